@@ -1,0 +1,10 @@
+//! Baking: from the painted profile and height map to the maps the renderer samples.
+
+pub mod depth;
+pub mod edt;
+pub mod pack;
+pub mod shape;
+
+pub use depth::{DepthMap, DepthMapRgba8, bake_depth_map};
+pub use pack::ShapeMapRgba8;
+pub use shape::{MapDomain, ShapeBakeOptions, ShapeMap, bake_shape_map, edge_offset};

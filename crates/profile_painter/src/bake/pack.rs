@@ -1,0 +1,62 @@
+//! 8-bit packing of the shape map in the paper's RGBA layout.
+
+use super::shape::{MapDomain, ShapeMap};
+
+/// The shape map packed in the paper's RGBA8 layout:
+/// R, G = the unit gradient's r and y components mapped from [−1, 1] to [0, 255];
+/// B = the signed distance, `d = distance_offset + distance_scale × B / 255` (object units);
+/// A = the binary shape (255 solid, 0 empty).
+#[derive(Clone, Debug)]
+pub struct ShapeMapRgba8 {
+    /// Where the texels lie.
+    pub domain: MapDomain,
+    /// Row-major RGBA texels, rows from the top.
+    pub texels: Vec<[u8; 4]>,
+    /// Signed distance at B = 0, object units.
+    pub distance_offset: f32,
+    /// Signed-distance span of B = 0…255, object units.
+    pub distance_scale: f32,
+}
+
+impl ShapeMapRgba8 {
+    /// Decodes the signed distance (object units) of a blue value.
+    pub fn distance_of(&self, blue: u8) -> f32 {
+        self.distance_offset + self.distance_scale * blue as f32 / 255.0
+    }
+
+    /// The texels as a flat byte slice (R, G, B, A per texel).
+    pub fn as_bytes(&self) -> &[u8] {
+        self.texels.as_flattened()
+    }
+}
+
+/// Maps [−1, 1] to [0, 255].
+fn unorm8_signed(value: f32) -> u8 {
+    ((value.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8
+}
+
+impl ShapeMap {
+    /// Packs into the paper's RGBA8 layout; the distance range is the map's own.
+    pub fn to_rgba8(&self) -> ShapeMapRgba8 {
+        let (min, max) = self
+            .texels
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| (lo.min(t[2]), hi.max(t[2])));
+        let (offset, scale) =
+            if min.is_finite() && max > min { (min, max - min) } else { (min.min(0.0), 1.0) };
+        let texels = self
+            .texels
+            .iter()
+            .map(|&[gr, gy, d, shape]| {
+                let blue = (((d - offset) / scale).clamp(0.0, 1.0) * 255.0).round() as u8;
+                [unorm8_signed(gr), unorm8_signed(gy), blue, if shape >= 0.5 { 255 } else { 0 }]
+            })
+            .collect();
+        ShapeMapRgba8 { domain: self.domain, texels, distance_offset: offset, distance_scale: scale }
+    }
+
+    /// The texels as flat `f32` values, the float layout (R = ∂d/∂r, G = ∂d/∂y, B = d, A = shape).
+    pub fn as_floats(&self) -> &[f32] {
+        self.texels.as_flattened()
+    }
+}

@@ -1,0 +1,94 @@
+//! PNG decoding with size limits checked before allocation, and 16-bit grey encoding.
+
+use std::io::Cursor;
+
+use image::{DynamicImage, ImageBuffer, ImageReader, Limits, Pixel, Primitive};
+
+use crate::profile::MAX_SIDE;
+
+/// Why an image file could not be read or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    /// The bytes are not a decodable image of a supported format (PNG).
+    #[error("the file is not a readable PNG image: {0}")]
+    Decode(#[source] image::ImageError),
+    /// The header announces an image larger than revbump accepts.
+    #[error("the image is {width} × {height} pixels; the largest supported side is {MAX_SIDE}")]
+    TooLarge {
+        /// Width from the header.
+        width: u32,
+        /// Height from the header.
+        height: u32,
+    },
+    /// The image could not be encoded.
+    #[error("the image could not be encoded: {0}")]
+    Encode(#[source] image::ImageError),
+    /// The pixel layout is one revbump does not read (e.g. an unknown future variant).
+    #[error("the image's pixel layout is not supported")]
+    UnsupportedLayout,
+}
+
+/// Decodes an image, refusing headers over [`MAX_SIDE`] per side before any pixel is allocated.
+pub fn decode_limited(bytes: &[u8]) -> Result<DynamicImage, ImageError> {
+    let reader = || {
+        ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| ImageError::Decode(e.into()))
+    };
+    let (width, height) = reader()?.into_dimensions().map_err(ImageError::Decode)?;
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(ImageError::TooLarge { width, height });
+    }
+    let mut limits = Limits::default();
+    limits.max_image_width = Some(MAX_SIDE);
+    limits.max_image_height = Some(MAX_SIDE);
+    // RGBA16 at the largest side is 2 GiB; nothing larger is ever needed.
+    limits.max_alloc = Some(MAX_SIDE as u64 * MAX_SIDE as u64 * 8);
+    let mut reader = reader()?;
+    reader.limits(limits);
+    reader.decode().map_err(ImageError::Decode)
+}
+
+/// Encodes 16-bit grey texels (row-major from the top) as PNG bytes.
+pub fn encode_grey16(width: u32, height: u32, luma: &[u16]) -> Result<Vec<u8>, ImageError> {
+    let buffer: ImageBuffer<image::Luma<u16>, &[u16]> =
+        ImageBuffer::from_raw(width, height, luma).ok_or(ImageError::UnsupportedLayout)?;
+    let mut bytes = Vec::new();
+    buffer.write_to(&mut Cursor::new(&mut bytes), image::ImageFormat::Png).map_err(ImageError::Encode)?;
+    Ok(bytes)
+}
+
+/// Maps every pixel of any layout to a value, given RGBA normalized to [0, 1] at full precision.
+pub fn map_rgba_unit<T>(
+    image: &DynamicImage,
+    mut f: impl FnMut(f32, f32, f32, f32) -> T,
+) -> Result<Vec<T>, ImageError> {
+    fn each<P, T>(
+        buffer: &ImageBuffer<P, Vec<P::Subpixel>>,
+        f: &mut impl FnMut(f32, f32, f32, f32) -> T,
+    ) -> Vec<T>
+    where
+        P: Pixel,
+        P::Subpixel: Into<f32>,
+    {
+        let max: f32 = <P::Subpixel as Primitive>::DEFAULT_MAX_VALUE.into();
+        buffer
+            .pixels()
+            .map(|p| {
+                let [r, g, b, a] = p.to_rgba().0.map(|v| v.into() / max);
+                f(r, g, b, a)
+            })
+            .collect()
+    }
+    Ok(match image {
+        DynamicImage::ImageLuma8(b) => each(b, &mut f),
+        DynamicImage::ImageLumaA8(b) => each(b, &mut f),
+        DynamicImage::ImageRgb8(b) => each(b, &mut f),
+        DynamicImage::ImageRgba8(b) => each(b, &mut f),
+        DynamicImage::ImageLuma16(b) => each(b, &mut f),
+        DynamicImage::ImageLumaA16(b) => each(b, &mut f),
+        DynamicImage::ImageRgb16(b) => each(b, &mut f),
+        DynamicImage::ImageRgba16(b) => each(b, &mut f),
+        DynamicImage::ImageRgb32F(b) => each(b, &mut f),
+        DynamicImage::ImageRgba32F(b) => each(b, &mut f),
+        _ => return Err(ImageError::UnsupportedLayout),
+    })
+}

@@ -5,6 +5,7 @@
 //! No egui, eframe or wgpu here: the editor and renderer build on this crate.
 
 pub mod bake;
+pub mod demo;
 pub mod height_map;
 pub mod history;
 pub mod image_io;

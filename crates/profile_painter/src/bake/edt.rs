@@ -1,9 +1,17 @@
-//! Exact Euclidean distance and feature transform (Meijster et al. 2000), linear time,
-//! separable and multi-threaded.
+//! Euclidean feature transform: for every pixel, the nearest of a set of point sites — linear
+//! time, separable (Felzenszwalb & Huttenlocher's lower envelope of parabolas) and
+//! multi-threaded.
 //!
-//! Phase 1 runs down every column (two 1-D scans) in vertical strips, one strip per task, so that
-//! memory is read row by row; phase 2 takes the lower envelope of parabolas along every row, one
-//! row per task. Distances are between pixel centres, in texels.
+//! Each site belongs to one pixel and sits at a point of its own (texel coordinates, y down):
+//! the pixel centre for the exact binary EDT, the sub-texel edge point for the anti-aliased
+//! bake. Phase 1 runs down every column in vertical strips (one strip per task, memory read row
+//! by row) and keeps, per pixel, the column's site nearest in y; phase 2 takes the lower
+//! envelope of the parabolas `(x − site.x)² + dy²` along every row, one row per task.
+//!
+//! With sites at pixel centres the result is exact (every quantity is an integer or half
+//! integer held exactly in `f64`): [`distance_sq_to_mask`] is the exact EDT. With sub-texel
+//! sites, phase 1's choice by y alone is an approximation that the shape bake corrects near the
+//! edge.
 
 use rayon::prelude::*;
 
@@ -16,183 +24,285 @@ pub const INFINITE_DISTANCE_SQ: u32 = u32::MAX;
 /// Column strip width of phase 1, in pixels.
 const STRIP: usize = 64;
 
-/// Vertical distance "infinity" of phase 1 (larger than any real distance in rows).
-const FAR: u32 = u32::MAX / 4;
-
-/// For every pixel: the id of the nearest site (by centre-to-centre distance, ties broken
-/// arbitrarily but deterministically) and the squared distance to it.
-#[derive(Clone, Debug)]
-pub struct FeatureTransform {
-    /// Grid width in pixels.
-    pub width: usize,
-    /// Grid height in pixels.
-    pub height: usize,
-    /// Row-major nearest site id, [`NO_SITE`] when the grid has no site.
+/// Reusable memory of one feature transform. Keeping it between bakes avoids re-faulting tens
+/// of megabytes of fresh pages per bake.
+#[derive(Default)]
+pub struct FeatureBuffers {
+    /// Phase 1 result, strip-major: strip `k` holds `height` rows of `STRIP` site ids.
+    columns: Vec<u32>,
+    /// Row-major nearest site id of every pixel: the result.
     pub nearest: Vec<u32>,
-    /// Row-major squared distance in texels², [`INFINITE_DISTANCE_SQ`] when the grid has no site.
-    pub distance_sq: Vec<u32>,
 }
 
-/// Computes the feature transform of a grid whose pixels hold a site id or [`NO_SITE`].
+/// Computes, for every pixel, the id of the nearest site into `buffers.nearest` (row-major,
+/// [`NO_SITE`] when there is none). `site_ids` holds, per pixel, the id of the site in it or
+/// [`NO_SITE`]; `points[id]` is that site's position in texel coordinates (pixel (i, j) spans
+/// [i, i+1] × [j, j+1], y down), within a texel of the pixel's centre.
 ///
 /// # Panics
-/// If `site_ids.len() != width * height`.
-pub fn feature_transform(site_ids: &[u32], width: usize, height: usize) -> FeatureTransform {
-    assert_eq!(site_ids.len(), width * height, "site grid size");
-    let mut nearest = vec![NO_SITE; width * height];
-    let mut distance_sq = vec![INFINITE_DISTANCE_SQ; width * height];
-    if width == 0 || height == 0 {
-        return FeatureTransform { width, height, nearest, distance_sq };
-    }
-    let columns = vertical_pass(site_ids, width, height);
-    nearest.par_chunks_mut(width).zip(distance_sq.par_chunks_mut(width)).enumerate().for_each_init(
-        RowScratch::default,
-        |scratch, (row, (nearest_row, distance_row))| {
-            horizontal_pass(&columns, row, scratch, nearest_row, distance_row);
-        },
-    );
-    FeatureTransform { width, height, nearest, distance_sq }
-}
-
-/// Phase 1 result, stored strip-major: strip `k` holds `height` rows of `STRIP` entries.
-struct Columns {
+/// If `site_ids.len() != width * height` or an id is out of `points`' range.
+pub fn feature_transform_into(
+    site_ids: &[u32],
+    points: &[[f32; 2]],
     width: usize,
     height: usize,
-    /// Vertical distance in rows to the nearest site in the same column (`FAR` if none).
-    rows_to_site: Vec<u32>,
-    /// That site's id.
-    site: Vec<u32>,
-}
-
-impl Columns {
-    fn at(&self, x: usize, y: usize) -> (u32, u32) {
-        let index = (x / STRIP) * self.height * STRIP + y * STRIP + x % STRIP;
-        (self.rows_to_site[index], self.site[index])
+    buffers: &mut FeatureBuffers,
+) {
+    assert_eq!(site_ids.len(), width * height, "site grid size");
+    let FeatureBuffers { columns, nearest } = buffers;
+    reset(nearest, width * height);
+    if width == 0 || height == 0 || points.is_empty() {
+        return;
     }
+    vertical_pass(site_ids, points, width, height, columns);
+    let columns = &*columns;
+    nearest.par_chunks_mut(width).enumerate().for_each_init(
+        RowScratch::default,
+        |scratch, (row, nearest_row)| {
+            horizontal_pass(columns, width, height, points, row, scratch, nearest_row);
+        },
+    );
 }
 
-fn vertical_pass(site_ids: &[u32], width: usize, height: usize) -> Columns {
+/// The nearest site of every pixel (see [`feature_transform_into`]), in fresh memory.
+pub fn feature_transform(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: usize) -> Vec<u32> {
+    let mut buffers = FeatureBuffers::default();
+    feature_transform_into(site_ids, points, width, height, &mut buffers);
+    buffers.nearest
+}
+
+/// Clears `buffer` to `len` × [`NO_SITE`], keeping its memory.
+fn reset(buffer: &mut Vec<u32>, len: usize) {
+    buffer.clear();
+    buffer.resize(len, NO_SITE);
+}
+
+fn vertical_pass(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: usize, columns: &mut Vec<u32>) {
     let strips = width.div_ceil(STRIP);
-    let mut rows_to_site = vec![FAR; strips * height * STRIP];
-    let mut site = vec![NO_SITE; strips * height * STRIP];
-    rows_to_site
-        .par_chunks_mut(height * STRIP)
-        .zip(site.par_chunks_mut(height * STRIP))
-        .enumerate()
-        .for_each(|(strip, (distance, site))| {
-            let x0 = strip * STRIP;
-            let strip_width = STRIP.min(width - x0);
-            // Downward scan: distance to the nearest site at or above.
-            for y in 0..height {
-                let ids = &site_ids[y * width + x0..][..strip_width];
-                let (above, here) = distance.split_at_mut(y * STRIP);
-                let (site_above, site_here) = site.split_at_mut(y * STRIP);
-                for dx in 0..strip_width {
-                    if ids[dx] != NO_SITE {
-                        here[dx] = 0;
-                        site_here[dx] = ids[dx];
-                    } else if y > 0 && above[(y - 1) * STRIP + dx] < FAR {
-                        here[dx] = above[(y - 1) * STRIP + dx] + 1;
-                        site_here[dx] = site_above[(y - 1) * STRIP + dx];
-                    }
+    reset(columns, strips * height * STRIP);
+    columns.par_chunks_mut(height * STRIP).enumerate().for_each(|(strip, column_sites)| {
+        let x0 = strip * STRIP;
+        let strip_width = STRIP.min(width - x0);
+        // Downward scan: the nearest site at or above (the lowest one seen).
+        let mut above = [NO_SITE; STRIP];
+        for y in 0..height {
+            let ids = &site_ids[y * width + x0..][..strip_width];
+            let out = &mut column_sites[y * STRIP..][..strip_width];
+            for dx in 0..strip_width {
+                if ids[dx] != NO_SITE {
+                    above[dx] = ids[dx];
+                }
+                out[dx] = above[dx];
+            }
+        }
+        // Upward scan: the nearest site at or below; keep whichever point is nearer in y.
+        let mut below = [NO_SITE; STRIP];
+        for y in (0..height).rev() {
+            let ids = &site_ids[y * width + x0..][..strip_width];
+            let out = &mut column_sites[y * STRIP..][..strip_width];
+            let centre = y as f32 + 0.5;
+            for dx in 0..strip_width {
+                if ids[dx] != NO_SITE {
+                    below[dx] = ids[dx];
+                }
+                let candidate = below[dx];
+                if candidate == NO_SITE || candidate == out[dx] {
+                    continue;
+                }
+                if out[dx] == NO_SITE
+                    || (points[candidate as usize][1] - centre).abs()
+                        < (points[out[dx] as usize][1] - centre).abs()
+                {
+                    out[dx] = candidate;
                 }
             }
-            // Upward scan: keep the nearer of that and the nearest site below.
-            for y in (0..height.saturating_sub(1)).rev() {
-                let (here, below) = distance.split_at_mut((y + 1) * STRIP);
-                let (site_here, site_below) = site.split_at_mut((y + 1) * STRIP);
-                let here = &mut here[y * STRIP..];
-                let site_here = &mut site_here[y * STRIP..];
-                for dx in 0..strip_width {
-                    let candidate = below[dx].saturating_add(1);
-                    if candidate < here[dx] {
-                        here[dx] = candidate;
-                        site_here[dx] = site_below[dx];
-                    }
-                }
-            }
-        });
-    Columns { width, height, rows_to_site, site }
+        }
+    });
 }
 
-/// Reusable buffers of the lower-envelope pass.
+/// Reusable buffers of the lower-envelope pass: the parabolas `(x − apex)² + height` of the
+/// columns with a site, sorted by apex, and the envelope.
 #[derive(Default)]
 struct RowScratch {
-    /// Columns of the parabolas on the envelope.
-    apex: Vec<i64>,
-    /// Their vertical offsets squared (g²).
-    apex_height: Vec<i64>,
-    /// First column each parabola is lowest at.
-    start: Vec<i64>,
+    apex: Vec<f64>,
+    apex_height: Vec<f64>,
+    site: Vec<u32>,
+    /// Indices of the envelope's parabolas and where each starts being the lowest.
+    envelope: Vec<(usize, f64)>,
 }
 
 fn horizontal_pass(
-    columns: &Columns,
+    columns: &[u32],
+    width: usize,
+    height: usize,
+    points: &[[f32; 2]],
     row: usize,
     scratch: &mut RowScratch,
     nearest_row: &mut [u32],
-    distance_row: &mut [u32],
 ) {
-    let width = columns.width as i64;
-    let RowScratch { apex, apex_height, start } = scratch;
+    let RowScratch { apex, apex_height, site, envelope } = scratch;
     apex.clear();
     apex_height.clear();
-    start.clear();
-    // f(x, i) = (x − i)² + g(i)²: the squared distance from (x, row) to column i's nearest site.
-    let f = |x: i64, i: i64, gi: i64| (x - i) * (x - i) + gi;
-    for u in 0..columns.width {
-        let (g, _) = columns.at(u, row);
-        if g >= FAR {
-            continue;
-        }
-        let u = u as i64;
-        let gu = g as i64 * g as i64;
-        while let (Some(&s), Some(&gs), Some(&t)) = (apex.last(), apex_height.last(), start.last()) {
-            if f(t, s, gs) > f(t, u, gu) {
-                apex.pop();
-                apex_height.pop();
-                start.pop();
-            } else {
-                break;
-            }
-        }
-        match (apex.last(), apex_height.last()) {
-            (None, _) | (_, None) => {
-                apex.push(u);
-                apex_height.push(gu);
-                start.push(0);
-            }
-            (Some(&s), Some(&gs)) => {
-                // First column where parabola u is strictly lower than parabola s.
-                let separation = (u * u - s * s + gu - gs).div_euclid(2 * (u - s));
-                let first = separation + 1;
-                if first < width {
-                    apex.push(u);
-                    apex_height.push(gu);
-                    start.push(first);
-                }
+    site.clear();
+    envelope.clear();
+    let centre_y = row as f64 + 0.5;
+    let mut sorted = true;
+    for strip in 0..width.div_ceil(STRIP) {
+        for &id in &columns[(strip * height + row) * STRIP..][..STRIP] {
+            if id != NO_SITE {
+                let [x, y] = points[id as usize];
+                let dy = y as f64 - centre_y;
+                sorted &= apex.last().is_none_or(|&last| last <= x as f64);
+                apex.push(x as f64);
+                apex_height.push(dy * dy);
+                site.push(id);
             }
         }
     }
     if apex.is_empty() {
         return;
     }
+    if !sorted {
+        // Sub-texel apexes of neighbouring columns may cross: an insertion sort restores the
+        // order in linear time on such nearly sorted input.
+        for i in 1..apex.len() {
+            let mut j = i;
+            while j > 0 && apex[j - 1] > apex[j] {
+                apex.swap(j - 1, j);
+                apex_height.swap(j - 1, j);
+                site.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+    for q in 0..apex.len() {
+        let (a, h) = (apex[q], apex_height[q]);
+        loop {
+            let Some(&(top, top_start)) = envelope.last() else {
+                envelope.push((q, f64::NEG_INFINITY));
+                break;
+            };
+            let (top_apex, top_height) = (apex[top], apex_height[top]);
+            if a == top_apex {
+                // Same apex: only the lower parabola matters.
+                if h < top_height {
+                    envelope.pop();
+                    continue;
+                }
+                break;
+            }
+            let crossing = ((h + a * a) - (top_height + top_apex * top_apex)) / (2.0 * (a - top_apex));
+            if crossing <= top_start {
+                envelope.pop();
+                continue;
+            }
+            envelope.push((q, crossing));
+            break;
+        }
+    }
     let mut k = 0;
-    for x in 0..columns.width {
-        while k + 1 < apex.len() && start[k + 1] <= x as i64 {
+    for (x, nearest) in nearest_row.iter_mut().enumerate() {
+        let px = x as f64 + 0.5;
+        while k + 1 < envelope.len() && envelope[k + 1].1 < px {
             k += 1;
         }
-        let s = apex[k];
-        distance_row[x] = f(x as i64, s, apex_height[k]) as u32;
-        nearest_row[x] = columns.at(s as usize, row).1;
+        *nearest = site[envelope[k].0];
     }
 }
 
-/// Squared distance (texels²) from every pixel centre to the nearest `true` pixel centre,
+/// Reusable memory of [`nearest_sites_both_ways_into`].
+#[derive(Default)]
+pub struct BothWaysBuffers {
+    /// The columns-first transform; its `nearest` is one of the two results.
+    pub columns_first: FeatureBuffers,
+    transposed_ids: Vec<u32>,
+    swapped_points: Vec<[f32; 2]>,
+    transposed: FeatureBuffers,
+    /// The rows-first result, row-major.
+    pub rows_first: Vec<u32>,
+}
+
+/// The nearest site of every pixel found twice: columns first (as [`feature_transform_into`])
+/// and rows first (the same transform of the transposed grid), into `buffers.columns_first`
+/// and `buffers.rows_first`. With sub-texel sites each pass is accurate where the edge crosses
+/// its first axis steeply, so the nearer of the two sites is accurate at every slope.
+pub fn nearest_sites_both_ways_into(
+    site_ids: &[u32],
+    points: &[[f32; 2]],
+    width: usize,
+    height: usize,
+    buffers: &mut BothWaysBuffers,
+) {
+    let BothWaysBuffers { columns_first, transposed_ids, swapped_points, transposed, rows_first } = buffers;
+    rayon::join(
+        || feature_transform_into(site_ids, points, width, height, columns_first),
+        || {
+            transpose_into(site_ids, width, height, transposed_ids);
+            swapped_points.clear();
+            swapped_points.extend(points.iter().map(|&[x, y]| [y, x]));
+            feature_transform_into(transposed_ids, swapped_points, height, width, transposed);
+            transpose_into(&transposed.nearest, height, width, rows_first);
+        },
+    );
+}
+
+/// Side of the square blocks [`transpose_into`] copies, in elements.
+const TRANSPOSE_BLOCK: usize = 32;
+
+/// Writes the transpose of a row-major `width × height` grid (a row-major `height × width`
+/// grid) into `out`, reusing its memory.
+pub fn transpose_into<T: Copy + Default + Send + Sync>(
+    grid: &[T],
+    width: usize,
+    height: usize,
+    out: &mut Vec<T>,
+) {
+    assert_eq!(grid.len(), width * height, "grid size");
+    out.clear();
+    out.resize(grid.len(), T::default());
+    if grid.is_empty() {
+        return;
+    }
+    // Output rows are input columns; each task fills a band of TRANSPOSE_BLOCK output rows.
+    out.par_chunks_mut(height * TRANSPOSE_BLOCK).enumerate().for_each(|(band, out)| {
+        let x0 = band * TRANSPOSE_BLOCK;
+        let band_rows = out.len() / height;
+        for y0 in (0..height).step_by(TRANSPOSE_BLOCK) {
+            let y1 = (y0 + TRANSPOSE_BLOCK).min(height);
+            for dx in 0..band_rows {
+                let out_row = &mut out[dx * height..][y0..y1];
+                for (dy, value) in out_row.iter_mut().enumerate() {
+                    *value = grid[(y0 + dy) * width + x0 + dx];
+                }
+            }
+        }
+    });
+}
+
+/// Squared distance (texels², exact) from every pixel centre to the nearest `true` pixel centre,
 /// [`INFINITE_DISTANCE_SQ`] where the mask has none.
 pub fn distance_sq_to_mask(mask: &[bool], width: usize, height: usize) -> Vec<u32> {
-    let ids: Vec<u32> = mask.iter().enumerate().map(|(i, &m)| if m { i as u32 } else { NO_SITE }).collect();
-    feature_transform(&ids, width, height).distance_sq
+    let mut ids = vec![NO_SITE; mask.len()];
+    let mut points = Vec::new();
+    let mut pixels = Vec::new();
+    for (index, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+        ids[index] = points.len() as u32;
+        let (x, y) = (index % width, index / width);
+        points.push([x as f32 + 0.5, y as f32 + 0.5]);
+        pixels.push((x as i64, y as i64));
+    }
+    feature_transform(&ids, &points, width, height)
+        .par_iter()
+        .enumerate()
+        .map(|(index, &id)| {
+            if id == NO_SITE {
+                return INFINITE_DISTANCE_SQ;
+            }
+            let (x, y) = ((index % width) as i64, (index / width) as i64);
+            let (sx, sy) = pixels[id as usize];
+            ((x - sx) * (x - sx) + (y - sy) * (y - sy)) as u32
+        })
+        .collect()
 }
 
 /// Signed distance of a binary shape in texels, with the boundary on pixel edges: outside,
@@ -204,9 +314,8 @@ pub fn signed_distance(mask: &[bool], width: usize, height: usize) -> Vec<f32> {
         || distance_sq_to_mask(mask, width, height),
         || distance_sq_to_mask(&inverse, width, height),
     );
-    let magnitude = |d2: u32| {
-        if d2 == INFINITE_DISTANCE_SQ { f32::INFINITY } else { (d2 as f32).sqrt() - 0.5 }
-    };
+    let magnitude =
+        |d2: u32| if d2 == INFINITE_DISTANCE_SQ { f32::INFINITY } else { (d2 as f64).sqrt() as f32 - 0.5 };
     mask.iter()
         .zip(to_solid.iter().zip(&to_empty))
         .map(|(&solid, (&out, &inside))| if solid { -magnitude(inside) } else { magnitude(out) })

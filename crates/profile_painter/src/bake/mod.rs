@@ -4,7 +4,9 @@ pub mod depth;
 pub mod edt;
 pub mod pack;
 pub mod shape;
+mod sites;
 
 pub use depth::{DepthMap, DepthMapRgba8, bake_depth_map};
 pub use pack::ShapeMapRgba8;
-pub use shape::{MapDomain, ShapeBakeOptions, ShapeMap, bake_shape_map, edge_offset};
+pub use shape::{MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap, bake_shape_map};
+pub use sites::edge_offset;

@@ -1,5 +1,7 @@
 //! 8-bit packing of the shape map in the paper's RGBA layout.
 
+use rayon::prelude::*;
+
 use super::shape::{MapDomain, ShapeMap};
 
 /// The shape map packed in the paper's RGBA8 layout:
@@ -30,9 +32,15 @@ impl ShapeMapRgba8 {
     }
 }
 
-/// Maps [−1, 1] to [0, 255].
+/// Maps [−1, 1] to [0, 255], rounding to nearest.
 fn unorm8_signed(value: f32) -> u8 {
-    ((value.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8
+    unorm8(value * 0.5 + 0.5)
+}
+
+/// Maps [0, 1] to [0, 255], rounding to nearest (no libm `round` call: it is not inlined on
+/// baseline x86-64 and dominated the packing time).
+fn unorm8(value: f32) -> u8 {
+    (value.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
 }
 
 impl ShapeMap {
@@ -40,15 +48,17 @@ impl ShapeMap {
     pub fn to_rgba8(&self) -> ShapeMapRgba8 {
         let (min, max) = self
             .texels
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| (lo.min(t[2]), hi.max(t[2])));
+            .par_iter()
+            .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| (lo.min(t[2]), hi.max(t[2])))
+            .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
         let (offset, scale) =
             if min.is_finite() && max > min { (min, max - min) } else { (min.min(0.0), 1.0) };
+        let inverse_scale = 1.0 / scale;
         let texels = self
             .texels
-            .iter()
+            .par_iter()
             .map(|&[gr, gy, d, shape]| {
-                let blue = (((d - offset) / scale).clamp(0.0, 1.0) * 255.0).round() as u8;
+                let blue = unorm8((d - offset) * inverse_scale);
                 [unorm8_signed(gr), unorm8_signed(gy), blue, if shape >= 0.5 { 255 } else { 0 }]
             })
             .collect();

@@ -1,0 +1,262 @@
+//! Edge sites of the anti-aliased distance bake: the pixels the profile's edge crosses, each
+//! with the straight piece of edge it holds (Gustavson & Strand's `edgedf` from the coverage),
+//! and the normal refinement that makes barely-touched pixels accurate.
+
+use rayon::prelude::*;
+
+use super::edt::NO_SITE;
+use crate::profile::{COVERAGE_ONE, Profile, SOLID_THRESHOLD};
+
+/// Half the length of a site's edge segment, in texels.
+pub(super) const SEGMENT_HALF_LENGTH: f32 = 0.5;
+
+/// Pixels per run checked at once when skipping uniform parts of a row.
+const SKIP_RUN: usize = 32;
+
+/// One edge site: a short segment through `foot` with its outward unit normal (texel space,
+/// y down), in pixel `pixel`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct EdgeSite {
+    pub foot: [f32; 2],
+    pub normal: [f32; 2],
+    pub pixel: (u32, u32),
+}
+
+/// Coverage in [0, 1] of the padded domain, with the axis mirror and empty space beyond.
+pub(super) struct DomainCoverage<'a> {
+    pub profile: &'a Profile,
+    pub pad: i64,
+}
+
+impl DomainCoverage<'_> {
+    pub fn at(&self, x: i64, y: i64) -> f32 {
+        let x = if x < 0 { -1 - x } else { x };
+        let y = y - self.pad;
+        if x >= self.profile.width() as i64 || y < 0 || y >= self.profile.height() as i64 {
+            return 0.0;
+        }
+        self.profile.coverage()[y as usize * self.profile.width() as usize + x as usize] as f32
+            / COVERAGE_ONE as f32
+    }
+
+    pub fn raw(&self, x: i64, y: i64) -> u16 {
+        let x = if x < 0 { -1 - x } else { x };
+        let y = y - self.pad;
+        if x >= self.profile.width() as i64 || y < 0 || y >= self.profile.height() as i64 {
+            return 0;
+        }
+        self.profile.coverage()[y as usize * self.profile.width() as usize + x as usize]
+    }
+
+    /// Calls `found(x)` for every edge site of domain row `y` with x < `x_end`.
+    pub fn for_each_site_in_row(&self, y: i64, x_end: i64, mut found: impl FnMut(i64)) {
+        let w = self.profile.width() as usize;
+        let row = |y: i64| {
+            let j = y - self.pad;
+            (j >= 0 && j < self.profile.height() as i64)
+                .then(|| &self.profile.coverage()[j as usize * w..(j as usize + 1) * w])
+        };
+        let (above, here, below) = (row(y - 1), row(y), row(y + 1));
+        let mut x = 0usize;
+        let x_end = x_end as usize;
+        while x < x_end {
+            // Skip a run whose pixels and 4-neighbours are all empty or all full.
+            if x > 0 && x + SKIP_RUN < w {
+                if let Some(here) = here {
+                    let value = here[x];
+                    let uniform = |r: Option<&[u16]>| {
+                        r.map_or(value == 0, |r| r[x..x + SKIP_RUN].iter().all(|&c| c == value))
+                    };
+                    if (value == 0 || value == COVERAGE_ONE)
+                        && here[x - 1] == value
+                        && here[x + SKIP_RUN] == value
+                        && uniform(Some(here))
+                        && uniform(above)
+                        && uniform(below)
+                    {
+                        x += SKIP_RUN;
+                        continue;
+                    }
+                } else if above.is_none() && below.is_none() {
+                    return;
+                }
+            }
+            if self.is_site_in_rows(x, above, here, below) {
+                found(x as i64);
+            }
+            x += 1;
+        }
+    }
+
+    fn is_site_in_rows(
+        &self,
+        x: usize,
+        above: Option<&[u16]>,
+        here: Option<&[u16]>,
+        below: Option<&[u16]>,
+    ) -> bool {
+        let at = |r: Option<&[u16]>, x: usize| r.and_then(|r| r.get(x).copied()).unwrap_or(0);
+        let c = at(here, x);
+        let opposite = match c {
+            0 => COVERAGE_ONE,
+            COVERAGE_ONE => 0,
+            _ => return true,
+        };
+        // Left of column 0 is the axis mirror: the pixel itself.
+        let left = if x == 0 { c } else { at(here, x - 1) };
+        [left, at(here, x + 1), at(above, x), at(below, x)].contains(&opposite)
+    }
+
+    pub fn site(&self, x: i64, y: i64) -> EdgeSite {
+        let c = |dx: i64, dy: i64| self.at(x + dx, y + dy);
+        let s2 = std::f32::consts::SQRT_2;
+        let gx = (c(1, -1) + s2 * c(1, 0) + c(1, 1)) - (c(-1, -1) + s2 * c(-1, 0) + c(-1, 1));
+        let gy = (c(-1, 1) + s2 * c(0, 1) + c(1, 1)) - (c(-1, -1) + s2 * c(0, -1) + c(1, -1));
+        let length = (gx * gx + gy * gy).sqrt();
+        let coverage = c(0, 0);
+        let centre = [x as f32 + 0.5, y as f32 + 0.5];
+        if length < 1e-6 {
+            // No direction (an isolated fractional pixel): a point at the centre.
+            return EdgeSite { foot: centre, normal: [1.0, 0.0], pixel: (x as u32, y as u32) };
+        }
+        // Coverage grows into the solid, so the outward normal is against its gradient.
+        let normal = [-gx / length, -gy / length];
+        let offset = edge_offset(normal, coverage);
+        EdgeSite {
+            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+            normal,
+            pixel: (x as u32, y as u32),
+        }
+    }
+}
+
+/// Signed distance (texels) from a pixel's centre to a straight edge with unit normal `normal`
+/// crossing the pixel so that it covers `coverage` of it; positive when the centre is outside.
+pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
+    let (mut gx, mut gy) = (normal[0].abs(), normal[1].abs());
+    if gx < gy {
+        std::mem::swap(&mut gx, &mut gy);
+    }
+    if gy < 1e-6 {
+        return 0.5 - coverage;
+    }
+    let a1 = 0.5 * gy / gx;
+    if coverage < a1 {
+        0.5 * (gx + gy) - (2.0 * gx * gy * coverage).sqrt()
+    } else if coverage < 1.0 - a1 {
+        (0.5 - coverage) * gx
+    } else {
+        -0.5 * (gx + gy) + (2.0 * gx * gy * (1.0 - coverage)).sqrt()
+    }
+}
+
+/// Squared distance (texels²) from `p` to a site's segment, and the foot point on it.
+pub(super) fn distance_sq_to_site(p: [f32; 2], site: &EdgeSite) -> (f32, [f32; 2]) {
+    let v = [p[0] - site.foot[0], p[1] - site.foot[1]];
+    let tangent = [-site.normal[1], site.normal[0]];
+    let along = (v[0] * tangent[0] + v[1] * tangent[1]).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
+    let foot = [site.foot[0] + along * tangent[0], site.foot[1] + along * tangent[1]];
+    let d = [p[0] - foot[0], p[1] - foot[1]];
+    (d[0] * d[0] + d[1] * d[1], foot)
+}
+
+#[derive(Default)]
+/// For every site, the other sites among its 8 neighbouring pixels (compressed rows): the
+/// steps of a walk along the edge.
+pub(super) struct SiteNeighbours {
+    start: Vec<u32>,
+    ids: Vec<u32>,
+}
+
+impl SiteNeighbours {
+    pub fn rebuild(&mut self, sites: &[EdgeSite], site_ids: &[u32], width: usize, height: usize) {
+        let Self { start, ids } = self;
+        start.clear();
+        ids.clear();
+        for site in sites {
+            start.push(ids.len() as u32);
+            let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+            for ny in y.saturating_sub(1)..(y + 2).min(height) {
+                for nx in x.saturating_sub(1)..(x + 2).min(width) {
+                    let id = site_ids[ny * width + nx];
+                    if id != NO_SITE && (nx, ny) != (x, y) {
+                        ids.push(id);
+                    }
+                }
+            }
+        }
+        start.push(ids.len() as u32);
+    }
+
+    pub fn of(&self, site: u32) -> &[u32] {
+        &self.ids[self.start[site as usize] as usize..self.start[site as usize + 1] as usize]
+    }
+}
+
+impl DomainCoverage<'_> {
+    /// Every edge site of a `width × height` domain, in row order.
+    pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {
+        let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
+        let x_end = (self.profile.width() as i64 + 1).min(width as i64);
+        let rows: Vec<Vec<EdgeSite>> = (0..height)
+            .into_par_iter()
+            .map(|y| {
+                let mut sites = Vec::new();
+                // Only rows touching the profile can hold sites.
+                if y + 1 >= pad && y <= pad + profile_height {
+                    self.for_each_site_in_row(y as i64, x_end, |x| sites.push(self.site(x, y as i64)));
+                }
+                sites
+            })
+            .collect();
+        rows.into_iter().flatten().collect()
+    }
+
+    /// Re-estimates every site's normal from the distance to the segments around it: the
+    /// coverage gradient is a poor normal where a pixel is barely touched, while that first
+    /// distance estimate is smooth.
+    pub fn refine_normals(
+        &self,
+        sites: &[EdgeSite],
+        site_ids: &[u32],
+        width: usize,
+        height: usize,
+    ) -> Vec<EdgeSite> {
+        let local_signed = |x: usize, y: usize| {
+            let mut best = f32::INFINITY;
+            let p = [x as f32 + 0.5, y as f32 + 0.5];
+            for ny in y.saturating_sub(2)..(y + 3).min(height) {
+                for nx in x.saturating_sub(2)..(x + 3).min(width) {
+                    let id = site_ids[ny * width + nx];
+                    if id != NO_SITE {
+                        best = best.min(distance_sq_to_site(p, &sites[id as usize]).0);
+                    }
+                }
+            }
+            let solid = self.raw(x as i64, y as i64) >= SOLID_THRESHOLD;
+            if solid { -best.sqrt() } else { best.sqrt() }
+        };
+        sites
+            .par_iter()
+            .map(|site| {
+                let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+                let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
+                let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
+                let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
+                let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
+                let length = gx.hypot(gy);
+                if !(length > 1e-3) {
+                    return *site;
+                }
+                let normal = [gx / length, gy / length];
+                let offset = edge_offset(normal, self.at(x as i64, y as i64));
+                let centre = [x as f32 + 0.5, y as f32 + 0.5];
+                EdgeSite {
+                    foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+                    normal,
+                    pixel: site.pixel,
+                }
+            })
+            .collect()
+    }
+}

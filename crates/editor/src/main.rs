@@ -1,1 +1,15 @@
-fn main() {}
+//! `revbump`: the command line (CONTRACT §3). Only subcommands that work are offered; the
+//! editor window, `render`, `export` and `bench` arrive with their issues.
+
+mod cli;
+
+fn main() -> std::process::ExitCode {
+    match cli::run(std::env::args_os()) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            // One clear sentence: the context chain joined, on stderr.
+            eprintln!("revbump: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

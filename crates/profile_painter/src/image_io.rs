@@ -10,8 +10,8 @@ use crate::profile::MAX_SIDE;
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
     /// The bytes are not a decodable image of a supported format (PNG).
-    #[error("the file is not a readable PNG image: {0}")]
-    Decode(#[source] image::ImageError),
+    #[error("the file is not a readable PNG image ({0})")]
+    Decode(image::ImageError),
     /// The header announces an image larger than revbump accepts.
     #[error("the image is {width} × {height} pixels; the largest supported side is {MAX_SIDE}")]
     TooLarge {
@@ -21,8 +21,8 @@ pub enum ImageError {
         height: u32,
     },
     /// The image could not be encoded.
-    #[error("the image could not be encoded: {0}")]
-    Encode(#[source] image::ImageError),
+    #[error("the image could not be encoded ({0})")]
+    Encode(image::ImageError),
     /// The pixel layout is one revbump does not read (e.g. an unknown future variant).
     #[error("the image's pixel layout is not supported")]
     UnsupportedLayout,

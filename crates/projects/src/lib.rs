@@ -1,1 +1,15 @@
-//! placeholder
+//! The revbump project as a file (CONTRACT §4): one zip holding `project.json` (format name,
+//! version, parameters, camera, light, quality) and 16-bit grey PNG layers (`profile.png`,
+//! optional `height.png`). Saving is atomic; loading validates everything and fails with a
+//! typed error, never a panic.
+
+mod error;
+mod file;
+mod manifest;
+mod project;
+
+pub use error::ProjectError;
+pub use file::{
+    CURRENT_VERSION, FORMAT_NAME, MAX_LAYER_BYTES, MAX_MEMBERS, load, load_bytes, save, to_bytes,
+};
+pub use project::Project;

@@ -1,0 +1,80 @@
+//! Argument parsing and the subcommands.
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use clap::{Parser, Subcommand};
+use profile_painter::{HeightMap, Profile};
+use projects::Project;
+
+/// revbump — revolution-bump mapping: paint a profile, get a revolved solid.
+#[derive(Parser, Debug)]
+#[command(name = "revbump", version, arg_required_else_help = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Create a project file from a profile PNG (black ink on white or transparent is solid).
+    New {
+        /// The base profile image (PNG); its width is one object unit, column 0 is the axis.
+        #[arg(long, value_name = "P.png")]
+        profile: PathBuf,
+        /// Optional micro-relief height map (PNG, white = high), wrapped around the axis.
+        #[arg(long, value_name = "H.png")]
+        height_map: Option<PathBuf>,
+        /// The project file to write (written atomically).
+        #[arg(long, value_name = "X.revbump")]
+        out: PathBuf,
+    },
+}
+
+/// Parses `args` and runs the subcommand.
+pub fn run(args: impl IntoIterator<Item = OsString>) -> anyhow::Result<()> {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        // Help and version go to stdout with success; usage errors print clap's message.
+        Err(error) => error.exit(),
+    };
+    match cli.command {
+        Command::New { profile, height_map, out } => new_project(&profile, height_map.as_deref(), &out),
+    }
+}
+
+fn read(path: &Path) -> anyhow::Result<Vec<u8>> {
+    std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))
+}
+
+fn new_project(profile_path: &Path, height_path: Option<&Path>, out: &Path) -> anyhow::Result<()> {
+    let profile = Profile::from_image_bytes(&read(profile_path)?)
+        .with_context(|| format!("cannot use {} as a profile", profile_path.display()))?;
+    if profile.y_extent().is_none() {
+        anyhow::bail!(
+            "{} has no solid pixel (coverage = alpha × (1 − luma) must reach 0.5 somewhere)",
+            profile_path.display()
+        );
+    }
+    let height_map = height_path
+        .map(|path| {
+            HeightMap::from_image_bytes(&read(path)?)
+                .with_context(|| format!("cannot use {} as a height map", path.display()))
+        })
+        .transpose()?;
+    let project = Project::new(profile, height_map);
+    projects::save(&project, out).with_context(|| format!("cannot save the project {}", out.display()))?;
+    println!(
+        "wrote {} ({} × {} profile{})",
+        out.display(),
+        project.profile.width(),
+        project.profile.height(),
+        project
+            .height_map
+            .as_ref()
+            .map(|h| format!(", {} × {} height map", h.width(), h.height()))
+            .unwrap_or_default()
+    );
+    Ok(())
+}

@@ -1,0 +1,65 @@
+//! `revbump` end to end: the contract's `new` command, and clear failures that write nothing.
+
+use std::process::Command;
+
+fn revbump() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_revbump"))
+}
+
+fn examples() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+#[test]
+fn new_makes_a_project_from_the_example_pngs() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("vase.revbump");
+    let status = revbump()
+        .args(["new", "--profile"])
+        .arg(examples().join("vase.png"))
+        .arg("--height-map")
+        .arg(examples().join("fluted.png"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{}", String::from_utf8_lossy(&status.stderr));
+    let project = projects::load(&out).unwrap();
+    let profile =
+        profile_painter::Profile::from_image_bytes(&std::fs::read(examples().join("vase.png")).unwrap())
+            .unwrap();
+    assert_eq!(project.profile, profile);
+    assert_eq!(project.height_map.unwrap().width(), 512);
+    assert_eq!(project.params, renderer::Params::default());
+}
+
+#[test]
+fn bad_input_is_one_sentence_on_stderr_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.revbump");
+    let not_png = dir.path().join("notes.png");
+    std::fs::write(&not_png, "plain text").unwrap();
+    let blank = dir.path().join("blank.png");
+    image::GrayImage::from_pixel(8, 8, image::Luma([255])).save(&blank).unwrap();
+    for (args, expected) in [
+        (vec!["new", "--profile", "missing.png", "--out"], "cannot read missing.png"),
+        (vec!["new", "--profile", not_png.to_str().unwrap(), "--out"], "not a readable PNG"),
+        (vec!["new", "--profile", blank.to_str().unwrap(), "--out"], "has no solid pixel"),
+    ] {
+        let output = revbump().args(&args).arg(&out).output().unwrap();
+        assert!(!output.status.success());
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
+        assert!(!out.exists(), "nothing written");
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2, "no temporary files left");
+}
+
+#[test]
+fn no_arguments_shows_the_offered_commands() {
+    let output = revbump().output().unwrap();
+    let text = String::from_utf8_lossy(&output.stderr).to_string() + &String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("new"), "{text}");
+    assert!(!text.contains("render"), "only working subcommands are offered: {text}");
+}

@@ -1,0 +1,242 @@
+//! The `.revbump` container: reading with limits checked before allocating, writing atomically.
+
+use std::io::{Cursor, Read, Write};
+use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use profile_painter::{HeightMap, Profile};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipArchive, ZipWriter};
+
+use crate::manifest::{LayerEntry, Manifest, VersionProbe};
+use crate::{Project, ProjectError};
+
+/// The format name in `project.json`.
+pub const FORMAT_NAME: &str = "revbump-project";
+
+/// The format version this build writes, and the newest it reads.
+pub const CURRENT_VERSION: u32 = 1;
+
+/// Most members a project archive may hold (it has three at most today).
+pub const MAX_MEMBERS: usize = 16;
+
+/// Largest uncompressed `project.json`, bytes.
+const MAX_MANIFEST_BYTES: u64 = 1 << 20;
+
+/// Largest uncompressed PNG layer, bytes (a 16384² 16-bit layer compresses to well under this).
+pub const MAX_LAYER_BYTES: u64 = 1 << 30;
+
+const MANIFEST: &str = "project.json";
+const PROFILE: &str = "profile.png";
+const HEIGHT: &str = "height.png";
+
+/// Serializes a project into the bytes of a `.revbump` file.
+pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
+    project.validate()?;
+    let encode = |layer: &'static str, result: Result<Vec<u8>, profile_painter::ProfileError>| {
+        result.map_err(|e| ProjectError::Encode { layer, reason: e.to_string() })
+    };
+    let profile_png = encode("profile", project.profile.to_png_bytes())?;
+    let height_png =
+        project.height_map.as_ref().map(|h| encode("height map", h.to_png_bytes())).transpose()?;
+    let manifest = Manifest {
+        format: FORMAT_NAME.to_owned(),
+        version: CURRENT_VERSION,
+        params: project.params,
+        camera: project.camera,
+        light: project.light,
+        quality: project.quality,
+        profile: LayerEntry {
+            file: PROFILE.to_owned(),
+            width: project.profile.width(),
+            height: project.profile.height(),
+        },
+        height_map: project.height_map.as_ref().map(|h| LayerEntry {
+            file: HEIGHT.to_owned(),
+            width: h.width(),
+            height: h.height(),
+        }),
+    };
+    let json = serde_json::to_vec_pretty(&manifest).map_err(|e| ProjectError::BadJson(e.to_string()))?;
+
+    let zip_error =
+        |e: zip::result::ZipError| ProjectError::Encode { layer: "archive", reason: e.to_string() };
+    let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
+    // PNG is already compressed: store it; deflate the JSON.
+    let deflated = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let stored = SimpleFileOptions::default().compression_method(CompressionMethod::Stored).large_file(true);
+    writer.start_file(MANIFEST, deflated).map_err(zip_error)?;
+    writer.write_all(&json).map_err(|e| zip_error(e.into()))?;
+    writer.start_file(PROFILE, stored).map_err(zip_error)?;
+    writer.write_all(&profile_png).map_err(|e| zip_error(e.into()))?;
+    if let Some(png) = height_png {
+        writer.start_file(HEIGHT, stored).map_err(zip_error)?;
+        writer.write_all(&png).map_err(|e| zip_error(e.into()))?;
+    }
+    Ok(writer.finish().map_err(zip_error)?.into_inner())
+}
+
+/// Saves atomically: the bytes go to a temporary file beside `path`, are flushed to disk, and
+/// the temporary file is renamed over `path`. A crash at any moment leaves either the old file
+/// or the new one, complete.
+pub fn save(project: &Project, path: &Path) -> Result<(), ProjectError> {
+    static SAVE_COUNTER: AtomicU64 = AtomicU64::new(0);
+    let bytes = to_bytes(project)?;
+    let io_error = |action, error| ProjectError::Io { action, path: path.to_owned(), error };
+    let directory = match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| {
+        io_error("write", std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file"))
+    })?;
+    let temporary = directory.join(format!(
+        ".{}.{}-{}.tmp",
+        name.to_string_lossy(),
+        std::process::id(),
+        SAVE_COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let write = || -> std::io::Result<()> {
+        let mut file = std::fs::File::create(&temporary)?;
+        file.write_all(&bytes)?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&temporary, path)?;
+        // Make the rename itself durable; not every platform can open a directory.
+        if let Ok(dir) = std::fs::File::open(directory) {
+            let _ = dir.sync_all();
+        }
+        Ok(())
+    };
+    write().map_err(|error| {
+        let _ = std::fs::remove_file(&temporary);
+        io_error("write", error)
+    })
+}
+
+/// Loads a `.revbump` file.
+pub fn load(path: &Path) -> Result<Project, ProjectError> {
+    let bytes = std::fs::read(path).map_err(|error| ProjectError::Io {
+        action: "read",
+        path: path.to_owned(),
+        error,
+    })?;
+    load_bytes(&bytes)
+}
+
+/// Reads one member fully, refusing more than `limit` bytes whatever its header claims.
+fn read_member(
+    archive: &mut ZipArchive<Cursor<&[u8]>>,
+    name: &'static str,
+    limit: u64,
+) -> Result<Option<Vec<u8>>, ProjectError> {
+    let mut member = match archive.by_name(name) {
+        Ok(member) => member,
+        Err(zip::result::ZipError::FileNotFound) => return Ok(None),
+        Err(e) => return Err(ProjectError::DamagedMember { member: name.to_owned(), reason: e.to_string() }),
+    };
+    if member.size() > limit {
+        return Err(ProjectError::MemberTooLarge { member: name.to_owned(), size: member.size(), limit });
+    }
+    let mut bytes = Vec::with_capacity(member.size() as usize);
+    (&mut member)
+        .take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| ProjectError::DamagedMember { member: name.to_owned(), reason: e.to_string() })?;
+    if bytes.len() as u64 > limit {
+        return Err(ProjectError::MemberTooLarge {
+            member: name.to_owned(),
+            size: bytes.len() as u64,
+            limit,
+        });
+    }
+    Ok(Some(bytes))
+}
+
+/// Loads a project from the bytes of a `.revbump` file.
+pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
+    let mut archive =
+        ZipArchive::new(Cursor::new(bytes)).map_err(|e| ProjectError::NotAZip(e.to_string()))?;
+    if archive.len() > MAX_MEMBERS {
+        return Err(ProjectError::TooManyMembers(archive.len()));
+    }
+    let json = read_member(&mut archive, MANIFEST, MAX_MANIFEST_BYTES)?
+        .ok_or(ProjectError::MissingMember(MANIFEST))?;
+    let probe: VersionProbe =
+        serde_json::from_slice(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
+    if probe.format != FORMAT_NAME {
+        return Err(ProjectError::WrongFormat { found: probe.format });
+    }
+    if probe.version > CURRENT_VERSION {
+        return Err(ProjectError::NewerVersion { found: probe.version, supported: CURRENT_VERSION });
+    }
+    if probe.version == 0 {
+        return Err(ProjectError::UnknownVersion(probe.version));
+    }
+    // Version 1 is the first and current format: no migration yet.
+    let manifest: Manifest =
+        serde_json::from_slice(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
+
+    let profile = read_layer(&mut archive, "profile", &manifest.profile, Profile::from_image_bytes)?;
+    let height_map = match &manifest.height_map {
+        Some(entry) => Some(read_layer(&mut archive, "height map", entry, HeightMap::from_image_bytes)?),
+        None => None,
+    };
+    let project = Project {
+        profile,
+        height_map,
+        params: manifest.params,
+        camera: manifest.camera,
+        light: manifest.light,
+        quality: manifest.quality,
+    };
+    project.validate()?;
+    Ok(project)
+}
+
+/// Something with a size, decoded from a PNG member.
+trait Layer {
+    fn size(&self) -> (u32, u32);
+}
+
+impl Layer for Profile {
+    fn size(&self) -> (u32, u32) {
+        (self.width(), self.height())
+    }
+}
+
+impl Layer for HeightMap {
+    fn size(&self) -> (u32, u32) {
+        (self.width(), self.height())
+    }
+}
+
+fn read_layer<T: Layer>(
+    archive: &mut ZipArchive<Cursor<&[u8]>>,
+    layer: &'static str,
+    entry: &LayerEntry,
+    decode: impl Fn(&[u8]) -> Result<T, profile_painter::ProfileError>,
+) -> Result<T, ProjectError> {
+    let name: &'static str = match entry.file.as_str() {
+        PROFILE => PROFILE,
+        HEIGHT => HEIGHT,
+        other => {
+            return Err(ProjectError::BadLayer { layer, reason: format!("unexpected member name {other:?}") });
+        }
+    };
+    profile_painter::profile::check_size(entry.width, entry.height)
+        .map_err(|e| ProjectError::BadLayer { layer, reason: e.to_string() })?;
+    let bytes = read_member(archive, name, MAX_LAYER_BYTES)?.ok_or(ProjectError::MissingMember(name))?;
+    let decoded = decode(&bytes).map_err(|e| ProjectError::BadLayer { layer, reason: e.to_string() })?;
+    if decoded.size() != (entry.width, entry.height) {
+        let (width, height) = decoded.size();
+        return Err(ProjectError::BadLayer {
+            layer,
+            reason: format!(
+                "it is {width} × {height} pixels, but project.json says {} × {}",
+                entry.width, entry.height
+            ),
+        });
+    }
+    Ok(decoded)
+}

@@ -1,5 +1,6 @@
-//! The full shape-map bake (feature transform, sub-texel distance, gradient, RGBA8 packing) at
-//! 512² … 4096² on the example vase, and the binary exact EDT alone for reference.
+//! The full shape-map bake (edge sites, feature transforms, sub-texel distance, gradient, RGBA8
+//! packing) at 512² … 4096² on the example vase, reusing a `ShapeBaker` as the editor does and
+//! from cold; and the exact binary EDT alone.
 //!
 //! `benches/compare_opencv.sh` at the repository root runs this beside OpenCV's
 //! `cv2.distanceTransform(DIST_L2, DIST_MASK_PRECISE)` on the same images.
@@ -7,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use profile_painter::bake::{ShapeBakeOptions, bake_shape_map, edt};
+use profile_painter::bake::{ShapeBakeOptions, ShapeBaker, bake_shape_map, edt};
 use profile_painter::demo;
 
 fn bake(c: &mut Criterion) {
@@ -15,11 +16,19 @@ fn bake(c: &mut Criterion) {
     group.sample_size(10);
     for size in [512u32, 1024, 2048, 4096] {
         let profile = demo::vase(size, size).unwrap();
+        let mut baker = ShapeBaker::default();
+        let mut map = bake_shape_map(&profile, ShapeBakeOptions::default());
         group.bench_with_input(BenchmarkId::new("full_bake_rgba8", size), &profile, |b, profile| {
+            b.iter(|| {
+                baker.bake_into(black_box(profile), ShapeBakeOptions::default(), &mut map);
+                map.to_rgba8()
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("full_bake_rgba8_cold", size), &profile, |b, profile| {
             b.iter(|| bake_shape_map(black_box(profile), ShapeBakeOptions::default()).to_rgba8())
         });
         let mask = profile.solid_mask();
-        group.bench_with_input(BenchmarkId::new("binary_edt_unsigned", size), &mask, |b, mask| {
+        group.bench_with_input(BenchmarkId::new("exact_binary_edt", size), &mask, |b, mask| {
             b.iter(|| edt::distance_sq_to_mask(black_box(mask), size as usize, size as usize))
         });
     }

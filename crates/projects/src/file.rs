@@ -221,7 +221,10 @@ fn read_layer<T: Layer>(
         PROFILE => PROFILE,
         HEIGHT => HEIGHT,
         other => {
-            return Err(ProjectError::BadLayer { layer, reason: format!("unexpected member name {other:?}") });
+            return Err(ProjectError::BadLayer {
+                layer,
+                reason: format!("unexpected member name {other:?}"),
+            });
         }
     };
     profile_painter::profile::check_size(entry.width, entry.height)

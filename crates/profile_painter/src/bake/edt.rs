@@ -200,13 +200,17 @@ fn horizontal_pass(
             break;
         }
     }
-    let mut k = 0;
-    for (x, nearest) in nearest_row.iter_mut().enumerate() {
-        let px = x as f64 + 0.5;
-        while k + 1 < envelope.len() && envelope[k + 1].1 < px {
-            k += 1;
-        }
-        *nearest = site[envelope[k].0];
+    // Envelope parabola k is the lowest for pixel centres x + ½ in (start_k, start_k+1]: fill
+    // each run of pixels at once.
+    let mut x0 = 0usize;
+    for (k, &(parabola, _)) in envelope.iter().enumerate() {
+        let x1 = match envelope.get(k + 1) {
+            // First pixel whose centre lies beyond the next start: x + ½ > start.
+            Some(&(_, start)) => ((start - 0.5).floor() + 1.0).clamp(x0 as f64, width as f64) as usize,
+            None => width,
+        };
+        nearest_row[x0..x1].fill(site[parabola]);
+        x0 = x1;
     }
 }
 

@@ -8,5 +8,5 @@ mod sites;
 
 pub use depth::{DepthMap, DepthMapRgba8, bake_depth_map};
 pub use pack::ShapeMapRgba8;
-pub use shape::{MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap, bake_shape_map};
+pub use shape::{BakeTimings, MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap, bake_shape_map};
 pub use sites::edge_offset;

@@ -94,10 +94,24 @@ impl ShapeMap {
     }
 }
 
+/// Wall-clock time of each stage of the last bake, milliseconds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BakeTimings {
+    /// Finding the edge sites and their neighbours.
+    pub sites_ms: f64,
+    /// Refining the site normals.
+    pub refine_ms: f64,
+    /// The two feature transforms.
+    pub transform_ms: f64,
+    /// Sub-texel distance and gradient of every texel.
+    pub distance_ms: f64,
+}
+
 /// Reusable memory of the shape bake: a baker kept between bakes (as the editor does) does not
 /// re-fault tens of megabytes of fresh pages each time.
 #[derive(Default)]
 pub struct ShapeBaker {
+    timings: BakeTimings,
     site_ids: Vec<u32>,
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
@@ -129,6 +143,16 @@ impl ShapeBaker {
             y_max: (profile.height() as usize + pad) as f32 / profile.width() as f32,
         };
 
+        let start = std::time::Instant::now();
+        let mut lap = {
+            let mut last = start;
+            move || {
+                let now = std::time::Instant::now();
+                let ms = (now - last).as_secs_f64() * 1e3;
+                last = now;
+                ms
+            }
+        };
         // 1. Edge sites, numbered in row order.
         let sites = coverage.find_sites(width, height);
         let site_ids = &mut self.site_ids;
@@ -139,13 +163,17 @@ impl ShapeBaker {
         }
         self.neighbours.rebuild(&sites, site_ids, width, height);
 
+        self.timings.sites_ms = lap();
+
         // 2. Better normals.
         let sites = coverage.refine_normals(&sites, site_ids, width, height);
+        self.timings.refine_ms = lap();
 
         // 3. The nearest edge point of every texel, columns first and rows first.
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
         nearest_sites_both_ways_into(site_ids, &self.feet, width, height, &mut self.transforms);
+        self.timings.transform_ms = lap();
         let by_columns = &self.transforms.columns_first.nearest;
         let by_rows = &self.transforms.rows_first;
         let search =
@@ -195,6 +223,12 @@ impl ShapeBaker {
                 *texel = [gradient[0], -gradient[1], sign * distance * unit, shape];
             }
         });
+        self.timings.distance_ms = lap();
+    }
+
+    /// How long each stage of the last bake took.
+    pub fn last_timings(&self) -> BakeTimings {
+        self.timings
     }
 }
 

@@ -245,7 +245,7 @@ impl DomainCoverage<'_> {
                 let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
                 let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
                 let length = gx.hypot(gy);
-                if !(length > 1e-3) {
+                if length.is_nan() || length <= 1e-3 {
                     return *site;
                 }
                 let normal = [gx / length, gy / length];

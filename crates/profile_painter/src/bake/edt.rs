@@ -121,14 +121,18 @@ fn vertical_pass(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: us
 }
 
 /// Reusable buffers of the lower-envelope pass: the parabolas `(x − apex)² + height` of the
-/// columns with a site, sorted by apex, and the envelope.
+/// columns with a site, sorted by apex, and their lower envelope.
 #[derive(Default)]
 struct RowScratch {
     apex: Vec<f64>,
-    apex_height: Vec<f64>,
+    /// apex² + height: with it, parabola q at x is x² − 2·apex·x + offset, so comparing
+    /// parabolas is comparing lines.
+    offset: Vec<f64>,
     site: Vec<u32>,
-    /// Indices of the envelope's parabolas and where each starts being the lowest.
-    envelope: Vec<(usize, f64)>,
+    /// The envelope's parabolas, each with the x where it starts being the lowest as a fraction
+    /// `numerator / denominator` (denominator > 0; the first starts at −∞). Keeping fractions
+    /// makes building the envelope division-free.
+    envelope: Vec<(u32, f64, f64)>,
 }
 
 fn horizontal_pass(
@@ -140,77 +144,92 @@ fn horizontal_pass(
     scratch: &mut RowScratch,
     nearest_row: &mut [u32],
 ) {
-    let RowScratch { apex, apex_height, site, envelope } = scratch;
-    apex.clear();
-    apex_height.clear();
-    site.clear();
-    envelope.clear();
+    let RowScratch { apex, offset, site, envelope } = scratch;
+    if apex.len() < width {
+        apex.resize(width, 0.0);
+        offset.resize(width, 0.0);
+        site.resize(width, 0);
+    }
     let centre_y = row as f64 + 0.5;
+    let mut count = 0;
     let mut sorted = true;
+    let mut last_apex = f64::NEG_INFINITY;
     for strip in 0..width.div_ceil(STRIP) {
         for &id in &columns[(strip * height + row) * STRIP..][..STRIP] {
             if id != NO_SITE {
                 let [x, y] = points[id as usize];
-                let dy = y as f64 - centre_y;
-                sorted &= apex.last().is_none_or(|&last| last <= x as f64);
-                apex.push(x as f64);
-                apex_height.push(dy * dy);
-                site.push(id);
+                let (x, dy) = (x as f64, y as f64 - centre_y);
+                sorted &= last_apex <= x;
+                last_apex = x;
+                apex[count] = x;
+                offset[count] = x * x + dy * dy;
+                site[count] = id;
+                count += 1;
             }
         }
     }
-    if apex.is_empty() {
+    if count == 0 {
         return;
     }
+    let (apex, offset, site) = (&mut apex[..count], &mut offset[..count], &mut site[..count]);
     if !sorted {
         // Sub-texel apexes of neighbouring columns may cross: an insertion sort restores the
         // order in linear time on such nearly sorted input.
-        for i in 1..apex.len() {
+        for i in 1..count {
             let mut j = i;
             while j > 0 && apex[j - 1] > apex[j] {
                 apex.swap(j - 1, j);
-                apex_height.swap(j - 1, j);
+                offset.swap(j - 1, j);
                 site.swap(j - 1, j);
                 j -= 1;
             }
         }
     }
-    for q in 0..apex.len() {
-        let (a, h) = (apex[q], apex_height[q]);
+    envelope.clear();
+    envelope.push((0, f64::NEG_INFINITY, 1.0));
+    for q in 1..count {
+        let (a, c) = (apex[q], offset[q]);
         loop {
-            let Some(&(top, top_start)) = envelope.last() else {
-                envelope.push((q, f64::NEG_INFINITY));
+            let Some(&(top, start_numerator, start_denominator)) = envelope.last() else {
+                envelope.push((q as u32, f64::NEG_INFINITY, 1.0));
                 break;
             };
-            let (top_apex, top_height) = (apex[top], apex_height[top]);
-            if a == top_apex {
+            let (top_apex, top_offset) = (apex[top as usize], offset[top as usize]);
+            let denominator = 2.0 * (a - top_apex);
+            if denominator == 0.0 {
                 // Same apex: only the lower parabola matters.
-                if h < top_height {
+                if c < top_offset {
                     envelope.pop();
                     continue;
                 }
                 break;
             }
-            let crossing = ((h + a * a) - (top_height + top_apex * top_apex)) / (2.0 * (a - top_apex));
-            if crossing <= top_start {
-                envelope.pop();
-                continue;
+            // The new parabola is lower from x = (c − top_offset) / denominator on; if that is
+            // before the top one even starts, the top one is never lowest.
+            let numerator = c - top_offset;
+            if start_numerator == f64::NEG_INFINITY
+                || numerator * start_denominator > start_numerator * denominator
+            {
+                envelope.push((q as u32, numerator, denominator));
+                break;
             }
-            envelope.push((q, crossing));
-            break;
+            envelope.pop();
         }
     }
-    // Envelope parabola k is the lowest for pixel centres x + ½ in (start_k, start_k+1]: fill
-    // each run of pixels at once.
-    let mut x0 = 0usize;
-    for (k, &(parabola, _)) in envelope.iter().enumerate() {
-        let x1 = match envelope.get(k + 1) {
-            // First pixel whose centre lies beyond the next start: x + ½ > start.
-            Some(&(_, start)) => ((start - 0.5).floor() + 1.0).clamp(x0 as f64, width as f64) as usize,
-            None => width,
-        };
-        nearest_row[x0..x1].fill(site[parabola]);
-        x0 = x1;
+    // Envelope parabola k is the lowest for pixel centres x + ½ in (start_k, start_k+1].
+    let mut x = 0usize;
+    for (k, &(parabola, _, _)) in envelope.iter().enumerate() {
+        let id = site[parabola as usize];
+        match envelope.get(k + 1) {
+            Some(&(_, numerator, denominator)) => {
+                // x + ½ ≤ numerator / denominator, without dividing (denominator > 0).
+                while x < width && (x as f64 + 0.5) * denominator <= numerator {
+                    nearest_row[x] = id;
+                    x += 1;
+                }
+            }
+            None => nearest_row[x..].fill(id),
+        }
     }
 }
 

@@ -24,6 +24,51 @@ pub const INFINITE_DISTANCE_SQ: u32 = u32::MAX;
 /// Column strip width of phase 1, in pixels.
 const STRIP: usize = 64;
 
+/// Where each site lies, by id (texel coordinates, y down).
+pub trait SitePoints: Sync {
+    /// Whether there is no site at all.
+    fn is_empty(&self) -> bool;
+    /// The position of site `id`.
+    fn point(&self, id: u32) -> [f32; 2];
+}
+
+impl SitePoints for [[f32; 2]] {
+    fn is_empty(&self) -> bool {
+        self.is_empty()
+    }
+
+    fn point(&self, id: u32) -> [f32; 2] {
+        self[id as usize]
+    }
+}
+
+/// Sites at pixel centres whose id is the pixel itself, packed as `row << 16 | column` (both
+/// below 65536): the exact binary EDT needs no table of points.
+pub struct PixelCentres;
+
+impl PixelCentres {
+    /// The id of pixel (column, row).
+    pub fn id(column: usize, row: usize) -> u32 {
+        ((row as u32) << 16) | column as u32
+    }
+
+    /// The pixel of an id.
+    pub fn pixel(id: u32) -> (i64, i64) {
+        ((id & 0xffff) as i64, (id >> 16) as i64)
+    }
+}
+
+impl SitePoints for PixelCentres {
+    fn is_empty(&self) -> bool {
+        false
+    }
+
+    fn point(&self, id: u32) -> [f32; 2] {
+        let (x, y) = Self::pixel(id);
+        [x as f32 + 0.5, y as f32 + 0.5]
+    }
+}
+
 /// Reusable memory of one feature transform. Keeping it between bakes avoids re-faulting tens
 /// of megabytes of fresh pages per bake.
 #[derive(Default)]
@@ -43,7 +88,7 @@ pub struct FeatureBuffers {
 /// If `site_ids.len() != width * height` or an id is out of `points`' range.
 pub fn feature_transform_into(
     site_ids: &[u32],
-    points: &[[f32; 2]],
+    points: &(impl SitePoints + ?Sized),
     width: usize,
     height: usize,
     buffers: &mut FeatureBuffers,
@@ -65,7 +110,12 @@ pub fn feature_transform_into(
 }
 
 /// The nearest site of every pixel (see [`feature_transform_into`]), in fresh memory.
-pub fn feature_transform(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: usize) -> Vec<u32> {
+pub fn feature_transform(
+    site_ids: &[u32],
+    points: &(impl SitePoints + ?Sized),
+    width: usize,
+    height: usize,
+) -> Vec<u32> {
     let mut buffers = FeatureBuffers::default();
     feature_transform_into(site_ids, points, width, height, &mut buffers);
     buffers.nearest
@@ -77,7 +127,13 @@ fn reset(buffer: &mut Vec<u32>, len: usize) {
     buffer.resize(len, NO_SITE);
 }
 
-fn vertical_pass(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: usize, columns: &mut Vec<u32>) {
+fn vertical_pass(
+    site_ids: &[u32],
+    points: &(impl SitePoints + ?Sized),
+    width: usize,
+    height: usize,
+    columns: &mut Vec<u32>,
+) {
     let strips = width.div_ceil(STRIP);
     reset(columns, strips * height * STRIP);
     columns.par_chunks_mut(height * STRIP).enumerate().for_each(|(strip, column_sites)| {
@@ -110,8 +166,7 @@ fn vertical_pass(site_ids: &[u32], points: &[[f32; 2]], width: usize, height: us
                     continue;
                 }
                 if out[dx] == NO_SITE
-                    || (points[candidate as usize][1] - centre).abs()
-                        < (points[out[dx] as usize][1] - centre).abs()
+                    || (points.point(candidate)[1] - centre).abs() < (points.point(out[dx])[1] - centre).abs()
                 {
                     out[dx] = candidate;
                 }
@@ -139,7 +194,7 @@ fn horizontal_pass(
     columns: &[u32],
     width: usize,
     height: usize,
-    points: &[[f32; 2]],
+    points: &(impl SitePoints + ?Sized),
     row: usize,
     scratch: &mut RowScratch,
     nearest_row: &mut [u32],
@@ -157,7 +212,7 @@ fn horizontal_pass(
     for strip in 0..width.div_ceil(STRIP) {
         for &id in &columns[(strip * height + row) * STRIP..][..STRIP] {
             if id != NO_SITE {
-                let [x, y] = points[id as usize];
+                let [x, y] = points.point(id);
                 let (x, dy) = (x as f64, y as f64 - centre_y);
                 sorted &= last_apex <= x;
                 last_apex = x;
@@ -263,7 +318,7 @@ pub fn nearest_sites_both_ways_into(
             transpose_into(site_ids, width, height, transposed_ids);
             swapped_points.clear();
             swapped_points.extend(points.iter().map(|&[x, y]| [y, x]));
-            feature_transform_into(transposed_ids, swapped_points, height, width, transposed);
+            feature_transform_into(transposed_ids, swapped_points.as_slice(), height, width, transposed);
             transpose_into(&transposed.nearest, height, width, rows_first);
         },
     );
@@ -305,27 +360,32 @@ pub fn transpose_into<T: Copy + Default + Send + Sync>(
 /// Squared distance (texels², exact) from every pixel centre to the nearest `true` pixel centre,
 /// [`INFINITE_DISTANCE_SQ`] where the mask has none.
 pub fn distance_sq_to_mask(mask: &[bool], width: usize, height: usize) -> Vec<u32> {
+    assert_eq!(mask.len(), width * height, "mask size");
+    assert!(width <= 1 << 16 && height <= 1 << 16, "the binary EDT takes at most 65536 pixels per side");
     let mut ids = vec![NO_SITE; mask.len()];
-    let mut points = Vec::new();
-    let mut pixels = Vec::new();
-    for (index, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
-        ids[index] = points.len() as u32;
-        let (x, y) = (index % width, index / width);
-        points.push([x as f32 + 0.5, y as f32 + 0.5]);
-        pixels.push((x as i64, y as i64));
+    if width == 0 {
+        return Vec::new();
     }
-    feature_transform(&ids, &points, width, height)
-        .par_iter()
-        .enumerate()
-        .map(|(index, &id)| {
-            if id == NO_SITE {
-                return INFINITE_DISTANCE_SQ;
+    ids.par_chunks_mut(width).zip(mask.par_chunks(width)).enumerate().for_each(|(row, (ids, mask))| {
+        for (column, (id, &solid)) in ids.iter_mut().zip(mask).enumerate() {
+            if solid {
+                *id = PixelCentres::id(column, row);
             }
-            let (x, y) = ((index % width) as i64, (index / width) as i64);
-            let (sx, sy) = pixels[id as usize];
-            ((x - sx) * (x - sx) + (y - sy) * (y - sy)) as u32
-        })
-        .collect()
+        }
+    });
+    let mut nearest = feature_transform(&ids, &PixelCentres, width, height);
+    nearest.par_chunks_mut(width).enumerate().for_each(|(row, nearest)| {
+        for (column, value) in nearest.iter_mut().enumerate() {
+            *value = if *value == NO_SITE {
+                INFINITE_DISTANCE_SQ
+            } else {
+                let (sx, sy) = PixelCentres::pixel(*value);
+                let (dx, dy) = (column as i64 - sx, row as i64 - sy);
+                (dx * dx + dy * dy) as u32
+            };
+        }
+    });
+    nearest
 }
 
 /// Signed distance of a binary shape in texels, with the boundary on pixel edges: outside,

@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use profile_painter::bake::{ShapeBakeOptions, ShapeBaker, bake_shape_map, edt};
+use profile_painter::bake::{ShapeBakeOptions, ShapeBaker, ShapeMapRgba8, bake_shape_map, edt};
 use profile_painter::demo;
 
 fn bake(c: &mut Criterion) {
@@ -17,15 +17,20 @@ fn bake(c: &mut Criterion) {
     for size in [512u32, 1024, 2048, 4096] {
         let profile = demo::vase(size, size).unwrap();
         let mut baker = ShapeBaker::default();
-        let mut map = bake_shape_map(&profile, ShapeBakeOptions::default());
+        let mut map = bake_shape_map(&profile, ShapeBakeOptions::default()).to_rgba8();
         group.bench_with_input(BenchmarkId::new("full_bake_rgba8", size), &profile, |b, profile| {
-            b.iter(|| {
-                baker.bake_into(black_box(profile), ShapeBakeOptions::default(), &mut map);
-                map.to_rgba8()
-            })
+            b.iter(|| baker.bake_rgba8_into(black_box(profile), ShapeBakeOptions::default(), &mut map))
         });
         group.bench_with_input(BenchmarkId::new("full_bake_rgba8_cold", size), &profile, |b, profile| {
-            b.iter(|| bake_shape_map(black_box(profile), ShapeBakeOptions::default()).to_rgba8())
+            b.iter(|| {
+                let mut map = ShapeMapRgba8::default();
+                ShapeBaker::default().bake_rgba8_into(
+                    black_box(profile),
+                    ShapeBakeOptions::default(),
+                    &mut map,
+                );
+                map
+            })
         });
         let mask = profile.solid_mask();
         group.bench_with_input(BenchmarkId::new("exact_binary_edt", size), &mask, |b, mask| {

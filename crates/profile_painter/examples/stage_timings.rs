@@ -6,22 +6,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let size: u32 = std::env::args().nth(1).map_or(Ok(1024), |s| s.parse())?;
     let profile = profile_painter::demo::vase(size, size)?;
     let mut baker = profile_painter::bake::ShapeBaker::default();
-    let mut map = profile_painter::bake::bake_shape_map(&profile, Default::default());
+    let mut map = profile_painter::bake::ShapeMapRgba8::default();
     for _ in 0..5 {
         let start = std::time::Instant::now();
-        baker.bake_into(&profile, Default::default(), &mut map);
-        let baked = start.elapsed();
-        let packed = map.to_rgba8();
+        baker.bake_rgba8_into(&profile, Default::default(), &mut map);
         let t = baker.last_timings();
         println!(
-            "{size}²: bake {:.1} ms (sites {:.1}, refine {:.1}, transforms {:.1}, distance {:.1}), pack {:.1} ms, {} texels",
-            baked.as_secs_f64() * 1e3,
+            "{size}²: full RGBA8 bake {:.1} ms (sites {:.1}, refine {:.1}, transforms {:.1}, distance + packing {:.1}), {} texels",
+            start.elapsed().as_secs_f64() * 1e3,
             t.sites_ms,
             t.refine_ms,
             t.transform_ms,
             t.distance_ms,
-            (start.elapsed() - baked).as_secs_f64() * 1e3,
-            packed.texels.len()
+            map.texels.len()
         );
     }
     Ok(())

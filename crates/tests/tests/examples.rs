@@ -1,6 +1,6 @@
 //! The shipped example files are what the code generates, and bake cleanly.
 
-use profile_painter::bake::{ShapeBakeOptions, bake_depth_map, bake_shape_map};
+use profile_painter::bake::{ShapeBakeOptions, ShapeBaker, bake_depth_map, bake_shape_map};
 use profile_painter::{HeightMap, Profile};
 use projects::Project;
 
@@ -46,6 +46,15 @@ fn the_example_bakes_into_sane_maps() {
         assert!((packed.distance_of(byte[2]) - exact[2]).abs() <= packed.distance_scale / 255.0 * 0.5 + 1e-6);
         assert_eq!(byte[3] == 255, exact[3] == 1.0);
     }
+    // Baking straight to RGBA8 gives the very same bytes as packing the float map.
+    let mut direct = packed.clone();
+    direct.texels.clear();
+    ShapeBaker::default().bake_rgba8_into(&project.profile, ShapeBakeOptions { pad_texels: 16 }, &mut direct);
+    assert_eq!(direct.texels, packed.texels);
+    assert_eq!(
+        (direct.distance_offset, direct.distance_scale),
+        (packed.distance_offset, packed.distance_scale)
+    );
     let depth = bake_depth_map(project.height_map.as_ref().unwrap());
     assert!(depth.texels.iter().flatten().all(|v| v.is_finite()));
 }

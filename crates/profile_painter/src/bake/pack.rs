@@ -8,7 +8,7 @@ use super::shape::{MapDomain, ShapeMap};
 /// R, G = the unit gradient's r and y components mapped from [−1, 1] to [0, 255];
 /// B = the signed distance, `d = distance_offset + distance_scale × B / 255` (object units);
 /// A = the binary shape (255 solid, 0 empty).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct ShapeMapRgba8 {
     /// Where the texels lie.
     pub domain: MapDomain,
@@ -33,14 +33,23 @@ impl ShapeMapRgba8 {
 }
 
 /// Maps [−1, 1] to [0, 255], rounding to nearest.
-fn unorm8_signed(value: f32) -> u8 {
+pub(super) fn unorm8_signed(value: f32) -> u8 {
     unorm8(value * 0.5 + 0.5)
 }
 
 /// Maps [0, 1] to [0, 255], rounding to nearest (no libm `round` call: it is not inlined on
 /// baseline x86-64 and dominated the packing time).
-fn unorm8(value: f32) -> u8 {
+pub(super) fn unorm8(value: f32) -> u8 {
     (value.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+/// The `(distance_offset, distance_scale)` that map `[min, max]` onto B = 0…255.
+pub(super) fn distance_range(min: f32, max: f32) -> (f32, f32) {
+    if min.is_finite() && max > min {
+        (min, max - min)
+    } else {
+        (if min.is_finite() { min.min(0.0) } else { 0.0 }, 1.0)
+    }
 }
 
 impl ShapeMap {
@@ -51,8 +60,7 @@ impl ShapeMap {
             .par_iter()
             .fold(|| (f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), t| (lo.min(t[2]), hi.max(t[2])))
             .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
-        let (offset, scale) =
-            if min.is_finite() && max > min { (min, max - min) } else { (min.min(0.0), 1.0) };
+        let (offset, scale) = distance_range(min, max);
         let inverse_scale = 1.0 / scale;
         let texels = self
             .texels

@@ -23,6 +23,7 @@
 use rayon::prelude::*;
 
 use super::edt::{BothWaysBuffers, NO_SITE, nearest_sites_both_ways_into};
+use super::pack::{ShapeMapRgba8, distance_range, unorm8, unorm8_signed};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
@@ -42,7 +43,7 @@ pub struct ShapeBakeOptions {
 }
 
 /// Where a map's texels lie in object space (CONTRACT §1 units: the profile's width is 1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct MapDomain {
     /// Width in texels.
     pub width: u32,
@@ -116,6 +117,7 @@ pub struct ShapeBaker {
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
     transforms: BothWaysBuffers,
+    distances: Vec<f32>,
 }
 
 /// Bakes the float shape map of a profile (in fresh memory; see [`ShapeBaker`] to reuse it).
@@ -132,27 +134,90 @@ impl ShapeBaker {
     /// Bakes the float shape map of `profile` into `map`, reusing both its memory and the
     /// baker's.
     pub fn bake_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMap) {
+        let mut lap = stopwatch();
+        let (domain, sites) = self.prepare(profile, options, &mut lap);
+        let solver = self.solver(profile, options, &sites);
+        let width = domain.width as usize;
+        map.domain = domain;
+        map.texels.clear();
+        map.texels.resize(width * domain.height as usize, [0.0; 4]);
+        map.texels.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
+            let coverage = solver.coverage_row(y);
+            for (x, texel) in row.iter_mut().enumerate() {
+                let solid = TexelSolver::is_solid(coverage, x);
+                let (distance, gradient) = solver.texel(x, y, solid);
+                *texel = [gradient[0], gradient[1], distance, if solid { 1.0 } else { 0.0 }];
+            }
+        });
+        self.timings.distance_ms = lap();
+    }
+
+    /// Bakes straight into the paper's RGBA8 layout (as [`ShapeMap::to_rgba8`] of the float
+    /// map gives, without writing and re-reading the float map), reusing `map`'s memory.
+    pub fn bake_rgba8_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMapRgba8) {
+        let mut lap = stopwatch();
+        let (domain, sites) = self.prepare(profile, options, &mut lap);
+        let width = domain.width as usize;
+        let texel_count = width * domain.height as usize;
+        let mut distances = std::mem::take(&mut self.distances);
+        distances.clear();
+        distances.resize(texel_count, 0.0);
+        map.domain = domain;
+        map.texels.clear();
+        map.texels.resize(texel_count, [0; 4]);
+        let solver = self.solver(profile, options, &sites);
+        let (min, max) = map
+            .texels
+            .par_chunks_mut(width)
+            .zip(distances.par_chunks_mut(width))
+            .enumerate()
+            .map(|(y, (row, row_distances))| {
+                let mut range = (f32::INFINITY, f32::NEG_INFINITY);
+                let coverage = solver.coverage_row(y);
+                for (x, (texel, distance_out)) in row.iter_mut().zip(row_distances).enumerate() {
+                    let solid = TexelSolver::is_solid(coverage, x);
+                    let (distance, gradient) = solver.texel(x, y, solid);
+                    *texel = [
+                        unorm8_signed(gradient[0]),
+                        unorm8_signed(gradient[1]),
+                        0,
+                        if solid { 255 } else { 0 },
+                    ];
+                    *distance_out = distance;
+                    range = (range.0.min(distance), range.1.max(distance));
+                }
+                range
+            })
+            .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+        let (offset, scale) = distance_range(min, max);
+        let inverse_scale = 1.0 / scale;
+        map.texels.par_iter_mut().zip(distances.par_iter()).for_each(|(texel, &distance)| {
+            texel[2] = unorm8((distance - offset) * inverse_scale);
+        });
+        map.distance_offset = offset;
+        map.distance_scale = scale;
+        self.distances = distances;
+        self.timings.distance_ms = lap();
+    }
+
+    /// Steps 1–3: edge sites, refined normals, and both feature transforms (into `self`).
+    fn prepare(
+        &mut self,
+        profile: &Profile,
+        options: ShapeBakeOptions,
+        lap: &mut impl FnMut() -> f64,
+    ) -> (MapDomain, Vec<EdgeSite>) {
         let pad = options.pad_texels as usize;
         let width = profile.width() as usize + pad;
         let height = profile.height() as usize + 2 * pad;
         let coverage = DomainCoverage { profile, pad: pad as i64 };
-        map.domain = MapDomain {
+        let domain = MapDomain {
             width: width as u32,
             height: height as u32,
             texels_per_unit: profile.width() as f32,
             y_max: (profile.height() as usize + pad) as f32 / profile.width() as f32,
         };
 
-        let start = std::time::Instant::now();
-        let mut lap = {
-            let mut last = start;
-            move || {
-                let now = std::time::Instant::now();
-                let ms = (now - last).as_secs_f64() * 1e3;
-                last = now;
-                ms
-            }
-        };
         // 1. Edge sites, numbered in row order.
         let sites = coverage.find_sites(width, height);
         let site_ids = &mut self.site_ids;
@@ -162,7 +227,6 @@ impl ShapeBaker {
             site_ids[site.pixel.1 as usize * width + site.pixel.0 as usize] = id as u32;
         }
         self.neighbours.rebuild(&sites, site_ids, width, height);
-
         self.timings.sites_ms = lap();
 
         // 2. Better normals.
@@ -174,61 +238,112 @@ impl ShapeBaker {
         self.feet.extend(sites.iter().map(|site| site.foot));
         nearest_sites_both_ways_into(site_ids, &self.feet, width, height, &mut self.transforms);
         self.timings.transform_ms = lap();
-        let by_columns = &self.transforms.columns_first.nearest;
-        let by_rows = &self.transforms.rows_first;
-        let search =
-            EdgeSearch { nearest: by_columns, width, height, sites: &sites, neighbours: &self.neighbours };
+        (domain, sites)
+    }
 
-        // 4. Sub-texel distance and gradient.
-        let unit = 1.0 / profile.width() as f32;
-        let far = (width as f32).hypot(height as f32) * 2.0 * unit;
-        map.texels.clear();
-        map.texels.resize(width * height, [0.0; 4]);
-        map.texels.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
-            let profile_row = y.checked_sub(pad).filter(|&j| j < profile.height() as usize).map(|j| {
-                &profile.coverage()[j * profile.width() as usize..(j + 1) * profile.width() as usize]
-            });
-            for (x, texel) in row.iter_mut().enumerate() {
-                let solid = profile_row.and_then(|r| r.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD);
-                let shape = if solid { 1.0 } else { 0.0 };
-                let sign = if solid { -1.0 } else { 1.0 };
-                let index = y * width + x;
-                let (column_site, row_site) = (by_columns[index], by_rows[index]);
-                if column_site == NO_SITE {
-                    *texel = [1.0, 0.0, sign * far, shape];
-                    continue;
-                }
-                let p = [x as f32 + 0.5, y as f32 + 0.5];
-                let to_foot = |id: u32| {
-                    let foot = sites[id as usize].foot;
-                    let d = [p[0] - foot[0], p[1] - foot[1]];
-                    (d[0] * d[0] + d[1] * d[1], d)
-                };
-                let (mut distance_sq, mut offset) = to_foot(column_site);
-                if row_site != column_site {
-                    let other = to_foot(row_site);
-                    if other.0 < distance_sq {
-                        (distance_sq, offset) = other;
-                    }
-                }
-                let (distance, gradient) = if distance_sq > BAND_SQ {
-                    // One division: packed divisions with idle lanes are very slow on some CPUs.
-                    let distance = distance_sq.sqrt();
-                    let inverse = sign / distance;
-                    (distance, [offset[0] * inverse, offset[1] * inverse])
-                } else {
-                    search.nearest(x, y, solid)
-                };
-                // Object space has +y up: flip the texel-space y component.
-                *texel = [gradient[0], -gradient[1], sign * distance * unit, shape];
-            }
-        });
-        self.timings.distance_ms = lap();
+    fn solver<'a>(
+        &'a self,
+        profile: &'a Profile,
+        options: ShapeBakeOptions,
+        sites: &'a [EdgeSite],
+    ) -> TexelSolver<'a> {
+        let pad = options.pad_texels as usize;
+        let width = profile.width() as usize + pad;
+        let height = profile.height() as usize + 2 * pad;
+        let by_columns = &self.transforms.columns_first.nearest;
+        TexelSolver {
+            profile,
+            pad,
+            width,
+            unit: 1.0 / profile.width() as f32,
+            far: (width as f32).hypot(height as f32) * 2.0 / profile.width() as f32,
+            sites,
+            by_columns,
+            by_rows: &self.transforms.rows_first,
+            search: EdgeSearch { nearest: by_columns, width, height, sites, neighbours: &self.neighbours },
+        }
     }
 
     /// How long each stage of the last bake took.
     pub fn last_timings(&self) -> BakeTimings {
         self.timings
+    }
+}
+
+/// A stopwatch returning the milliseconds since its previous call.
+fn stopwatch() -> impl FnMut() -> f64 {
+    let mut last = std::time::Instant::now();
+    move || {
+        let now = std::time::Instant::now();
+        let ms = (now - last).as_secs_f64() * 1e3;
+        last = now;
+        ms
+    }
+}
+
+/// Step 4: the sub-texel distance and gradient of any texel, from the prepared transforms.
+struct TexelSolver<'a> {
+    profile: &'a Profile,
+    pad: usize,
+    width: usize,
+    /// Object units per texel.
+    unit: f32,
+    /// The distance (object units) reported where there is no edge at all.
+    far: f32,
+    sites: &'a [EdgeSite],
+    by_columns: &'a [u32],
+    by_rows: &'a [u32],
+    search: EdgeSearch<'a>,
+}
+
+impl TexelSolver<'_> {
+    /// The profile's coverage along domain row `y` (`None` in the padding).
+    fn coverage_row(&self, y: usize) -> Option<&[u16]> {
+        let (width, height) = (self.profile.width() as usize, self.profile.height() as usize);
+        y.checked_sub(self.pad)
+            .filter(|&j| j < height)
+            .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
+    }
+
+    /// Whether texel `x` of a row with coverage `row` is solid.
+    #[inline]
+    fn is_solid(row: Option<&[u16]>, x: usize) -> bool {
+        row.and_then(|r| r.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
+    }
+
+    /// The signed distance (object units, negative inside) of texel (x, y), solid or not, and
+    /// the unit gradient of that distance in object space (+y up).
+    #[inline(always)]
+    fn texel(&self, x: usize, y: usize, solid: bool) -> (f32, [f32; 2]) {
+        let sign = if solid { -1.0 } else { 1.0 };
+        let index = y * self.width + x;
+        let (column_site, row_site) = (self.by_columns[index], self.by_rows[index]);
+        if column_site == NO_SITE {
+            return (sign * self.far, [1.0, 0.0]);
+        }
+        let p = [x as f32 + 0.5, y as f32 + 0.5];
+        let to_foot = |id: u32| {
+            let foot = self.sites[id as usize].foot;
+            let d = [p[0] - foot[0], p[1] - foot[1]];
+            (d[0] * d[0] + d[1] * d[1], d)
+        };
+        let (mut distance_sq, mut offset) = to_foot(column_site);
+        if row_site != column_site {
+            let other = to_foot(row_site);
+            if other.0 < distance_sq {
+                (distance_sq, offset) = other;
+            }
+        }
+        let (distance, gradient) = if distance_sq > BAND_SQ {
+            // One division: packed divisions with idle lanes are very slow on some CPUs.
+            let distance = distance_sq.sqrt();
+            let inverse = sign / distance;
+            (distance, [offset[0] * inverse, offset[1] * inverse])
+        } else {
+            self.search.nearest(x, y, solid)
+        };
+        // Object space has +y up: flip the texel-space y component.
+        (sign * distance * self.unit, [gradient[0], -gradient[1]])
     }
 }
 

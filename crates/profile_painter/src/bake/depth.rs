@@ -67,7 +67,8 @@ impl DepthMap {
     pub fn to_rgba8(&self, height_map: &HeightMap) -> DepthMapRgba8 {
         let largest = self.texels.iter().flatten().fold(0.0f32, |m, v| m.max(v.abs()));
         let scale = if largest > 0.0 { largest } else { 1.0 };
-        let encode = |v: f32| (128.0 + 127.0 * v / scale).round().clamp(0.0, 255.0) as u8;
+        // The saturating cast rounds (after + ½) and clamps to 0…255.
+        let encode = |v: f32| (128.5 + 127.0 * v / scale) as u8;
         let texels = self
             .texels
             .iter()

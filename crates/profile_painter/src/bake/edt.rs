@@ -95,10 +95,12 @@ pub fn feature_transform_into(
 ) {
     assert_eq!(site_ids.len(), width * height, "site grid size");
     let FeatureBuffers { columns, nearest } = buffers;
-    reset(nearest, width * height);
     if width == 0 || height == 0 || points.is_empty() {
+        reset(nearest, width * height);
         return;
     }
+    // Every pixel is written below (rows without any site get NO_SITE): no need to clear.
+    nearest.resize(width * height, NO_SITE);
     vertical_pass(site_ids, points, width, height, columns);
     let columns = &*columns;
     nearest.par_chunks_mut(width).enumerate().for_each_init(
@@ -135,7 +137,8 @@ fn vertical_pass(
     columns: &mut Vec<u32>,
 ) {
     let strips = width.div_ceil(STRIP);
-    reset(columns, strips * height * STRIP);
+    // Every entry is written below (lanes past the image's last column get NO_SITE).
+    columns.resize(strips * height * STRIP, NO_SITE);
     columns.par_chunks_mut(height * STRIP).enumerate().for_each(|(strip, column_sites)| {
         let x0 = strip * STRIP;
         let strip_width = STRIP.min(width - x0);
@@ -143,13 +146,14 @@ fn vertical_pass(
         let mut above = [NO_SITE; STRIP];
         for y in 0..height {
             let ids = &site_ids[y * width + x0..][..strip_width];
-            let out = &mut column_sites[y * STRIP..][..strip_width];
+            let out = &mut column_sites[y * STRIP..][..STRIP];
             for dx in 0..strip_width {
                 if ids[dx] != NO_SITE {
                     above[dx] = ids[dx];
                 }
                 out[dx] = above[dx];
             }
+            out[strip_width..].fill(NO_SITE);
         }
         // Upward scan: the nearest site at or below; keep whichever point is nearer in y.
         let mut below = [NO_SITE; STRIP];
@@ -224,6 +228,7 @@ fn horizontal_pass(
         }
     }
     if count == 0 {
+        nearest_row.fill(NO_SITE);
         return;
     }
     let (apex, offset, site) = (&mut apex[..count], &mut offset[..count], &mut site[..count]);
@@ -336,7 +341,7 @@ pub fn transpose_into<T: Copy + Default + Send + Sync>(
     out: &mut Vec<T>,
 ) {
     assert_eq!(grid.len(), width * height, "grid size");
-    out.clear();
+    // Every element is written below: resizing without clearing saves a pass over memory.
     out.resize(grid.len(), T::default());
     if grid.is_empty() {
         return;

@@ -37,10 +37,11 @@ pub(super) fn unorm8_signed(value: f32) -> u8 {
     unorm8(value * 0.5 + 0.5)
 }
 
-/// Maps [0, 1] to [0, 255], rounding to nearest (no libm `round` call: it is not inlined on
-/// baseline x86-64 and dominated the packing time).
+/// Maps [0, 1] to [0, 255], rounding to nearest; values outside saturate (the float-to-int
+/// cast saturates and maps NaN to 0, so no clamp is needed: `f32::clamp` and libm `round` were
+/// a fifth of the packing time on baseline x86-64).
 pub(super) fn unorm8(value: f32) -> u8 {
-    (value.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+    (value * 255.0 + 0.5) as u8
 }
 
 /// The `(distance_offset, distance_scale)` that map `[min, max]` onto B = 0…255.

@@ -184,7 +184,13 @@ impl ShapeBaker {
                         if solid { 255 } else { 0 },
                     ];
                     *distance_out = distance;
-                    range = (range.0.min(distance), range.1.max(distance));
+                    // Plain comparisons: `f32::min` / `max` carry NaN handling this loop does not need.
+                    if distance < range.0 {
+                        range.0 = distance;
+                    }
+                    if distance > range.1 {
+                        range.1 = distance;
+                    }
                 }
                 range
             })

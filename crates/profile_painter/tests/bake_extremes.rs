@@ -1,0 +1,90 @@
+//! The shape and depth bakes at the extremes: 1 × 1 and 1 × N maps, empty and full profiles,
+//! solids touching the axis, padding; every output finite, every gradient unit length.
+
+use profile_painter::bake::{
+    ShapeBakeOptions, ShapeBaker, ShapeMap, ShapeMapRgba8, bake_depth_map, bake_shape_map,
+};
+use profile_painter::{HeightMap, Profile};
+
+fn assert_sane(map: &ShapeMap) {
+    assert_eq!(map.texels.len(), (map.domain.width * map.domain.height) as usize);
+    for (i, texel) in map.texels.iter().enumerate() {
+        assert!(texel.iter().all(|v| v.is_finite()), "texel {i}: {texel:?}");
+        assert!((texel[0].hypot(texel[1]) - 1.0).abs() < 1e-4, "texel {i}: gradient {texel:?}");
+        assert!(if texel[3] == 1.0 { texel[2] <= 0.0 } else { texel[2] >= 0.0 }, "texel {i}: sign {texel:?}");
+    }
+}
+
+#[test]
+fn tiny_empty_and_full_profiles_bake_to_finite_maps() {
+    for (width, height) in [(1, 1), (1, 7), (7, 1), (3, 3)] {
+        for fill in [0.0f32, 1.0, 0.5, 0.3] {
+            let profile = Profile::from_fn(width, height, |_, _| fill).unwrap();
+            for pad_texels in [0, 2] {
+                let map = bake_shape_map(&profile, ShapeBakeOptions { pad_texels });
+                assert_sane(&map);
+                let mut rgba = ShapeMapRgba8::default();
+                ShapeBaker::default().bake_rgba8_into(&profile, ShapeBakeOptions { pad_texels }, &mut rgba);
+                assert_eq!(rgba.texels, map.to_rgba8().texels);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_full_profile_is_bounded_by_its_outer_top_and_bottom_edges_not_the_axis() {
+    let profile = Profile::from_fn(16, 8, |_, _| 1.0).unwrap();
+    let map = bake_shape_map(&profile, ShapeBakeOptions::default());
+    assert_sane(&map);
+    let texel = 1.0 / 16.0;
+    // Column 0, middle row: the nearest edge is the top or bottom (3.5 texels), not the axis.
+    let d = map.texel(0, 3)[2];
+    assert!((d + 3.5 * texel).abs() < 0.05 * texel, "{d}");
+    // The outermost column is half a texel inside the outer edge.
+    assert!((map.texel(15, 3)[2] + 0.5 * texel).abs() < 0.05 * texel);
+    assert!(map.texel(15, 3)[0] > 0.99, "gradient points outwards (+r)");
+}
+
+#[test]
+fn an_empty_profile_is_far_everywhere() {
+    let map = bake_shape_map(&Profile::new(8, 8).unwrap(), ShapeBakeOptions { pad_texels: 3 });
+    assert_sane(&map);
+    assert!(map.texels.iter().all(|t| t[2] > 1.0 && t[3] == 0.0));
+}
+
+#[test]
+fn a_cylinder_touching_the_axis_has_its_exact_radius() {
+    // Solid for r < 0.403 (columns 0..40 of 100 and a 0.3-covered column 40), 2 units tall, so
+    // that at mid-height the side is nearer than the top and bottom.
+    let profile = Profile::from_fn(100, 200, |i, _| match i {
+        0..40 => 1.0,
+        40 => 0.3,
+        _ => 0.0,
+    })
+    .unwrap();
+    let map = bake_shape_map(&profile, ShapeBakeOptions { pad_texels: 10 });
+    assert_sane(&map);
+    // Edge at r = 40.3 texels; texel (60, mid) has centre r = 60.5 → 20.2 texels outside.
+    let mid = map.domain.height / 2;
+    let d = map.texel(60, mid)[2] * 100.0;
+    assert!((d - 20.2).abs() < 0.05, "{d}");
+    let d = map.texel(0, mid)[2] * 100.0;
+    assert!((d + 39.8).abs() < 0.05, "axis column: {d}");
+}
+
+#[test]
+fn depth_maps_of_one_texel_and_one_row_are_flat() {
+    for (width, height) in [(1, 1), (5, 1), (1, 5)] {
+        let map = HeightMap::from_fn(width, height, |i, j| (i + j) as f32 * 0.1).unwrap();
+        let depth = bake_depth_map(&map);
+        assert!(depth.texels.iter().flatten().all(|v| v.is_finite()));
+        if width == 1 {
+            assert!(depth.texels.iter().all(|t| t[0] == 0.0), "a single column wraps onto itself");
+        }
+        if height == 1 {
+            assert!(depth.texels.iter().all(|t| t[1] == 0.0));
+        }
+        let packed = depth.to_rgba8(&map);
+        assert_eq!(packed.texels.len(), depth.texels.len());
+    }
+}

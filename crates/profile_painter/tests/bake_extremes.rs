@@ -88,3 +88,34 @@ fn depth_maps_of_one_texel_and_one_row_are_flat() {
         assert_eq!(packed.texels.len(), depth.texels.len());
     }
 }
+
+#[test]
+fn lines_one_pixel_thick_keep_their_half_texel_depth() {
+    let (w, h) = (40u32, 40u32);
+    let horizontal =
+        Profile::from_fn(w, h, |i, j| if j == 20 && (5..35).contains(&i) { 1.0 } else { 0.0 }).unwrap();
+    let vertical =
+        Profile::from_fn(w, h, |i, j| if i == 20 && (5..35).contains(&j) { 1.0 } else { 0.0 }).unwrap();
+    let lone = Profile::from_fn(w, h, |i, j| if (i, j) == (20, 20) { 1.0 } else { 0.0 }).unwrap();
+    for (name, profile) in [("horizontal", horizontal), ("vertical", vertical), ("lone pixel", lone)] {
+        let map = bake_shape_map(&profile, ShapeBakeOptions::default());
+        assert_sane(&map);
+        let d = map.texel(20, 20)[2] * w as f32;
+        assert!((d + 0.5).abs() < 1e-3, "{name}: centre of a one-pixel solid is −½ texel, got {d}");
+        let beside = map.texel(20, 22)[2] * w as f32;
+        if name == "horizontal" {
+            assert!((beside - 1.5).abs() < 1e-3, "{name}: two rows off the line, got {beside}");
+        }
+    }
+    // A checkerboard: every pixel border is an edge, so every centre away from the image's
+    // border is half a texel from one.
+    let checker = Profile::from_fn(16, 16, |i, j| ((i + j) % 2) as f32).unwrap();
+    let map = bake_shape_map(&checker, ShapeBakeOptions::default());
+    assert_sane(&map);
+    for row in 3..13 {
+        for column in 3..13 {
+            let texel = map.texel(column, row);
+            assert!((texel[2].abs() * 16.0 - 0.5).abs() < 1e-3, "({column}, {row}): {texel:?}");
+        }
+    }
+}

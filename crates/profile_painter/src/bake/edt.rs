@@ -364,6 +364,10 @@ pub fn transpose_into<T: Copy + Default + Send + Sync>(
 
 /// Squared distance (texels², exact) from every pixel centre to the nearest `true` pixel centre,
 /// [`INFINITE_DISTANCE_SQ`] where the mask has none.
+///
+/// # Panics
+/// If `mask.len() != width * height`, or a side exceeds 65536 pixels (four times the largest
+/// profile).
 pub fn distance_sq_to_mask(mask: &[bool], width: usize, height: usize) -> Vec<u32> {
     assert_eq!(mask.len(), width * height, "mask size");
     assert!(width <= 1 << 16 && height <= 1 << 16, "the binary EDT takes at most 65536 pixels per side");

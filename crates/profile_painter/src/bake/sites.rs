@@ -61,24 +61,23 @@ impl DomainCoverage<'_> {
         let x_end = x_end as usize;
         while x < x_end {
             // Skip a run whose pixels and 4-neighbours are all empty or all full.
-            if x > 0 && x + SKIP_RUN < w {
-                if let Some(here) = here {
-                    let value = here[x];
-                    let uniform = |r: Option<&[u16]>| {
-                        r.map_or(value == 0, |r| r[x..x + SKIP_RUN].iter().all(|&c| c == value))
-                    };
-                    if (value == 0 || value == COVERAGE_ONE)
-                        && here[x - 1] == value
-                        && here[x + SKIP_RUN] == value
-                        && uniform(Some(here))
-                        && uniform(above)
-                        && uniform(below)
-                    {
-                        x += SKIP_RUN;
-                        continue;
-                    }
-                } else if above.is_none() && below.is_none() {
-                    return;
+            if x > 0
+                && x + SKIP_RUN < w
+                && let Some(here) = here
+            {
+                let value = here[x];
+                let uniform = |r: Option<&[u16]>| {
+                    r.map_or(value == 0, |r| r[x..x + SKIP_RUN].iter().all(|&c| c == value))
+                };
+                if (value == 0 || value == COVERAGE_ONE)
+                    && here[x - 1] == value
+                    && here[x + SKIP_RUN] == value
+                    && uniform(Some(here))
+                    && uniform(above)
+                    && uniform(below)
+                {
+                    x += SKIP_RUN;
+                    continue;
                 }
             }
             if self.is_site_in_rows(x, above, here, below) {
@@ -115,18 +114,34 @@ impl DomainCoverage<'_> {
         let length = (gx * gx + gy * gy).sqrt();
         let coverage = c(0, 0);
         let centre = [x as f32 + 0.5, y as f32 + 0.5];
+        let pixel = (x as u32, y as u32);
         if length < 1e-6 {
-            // No direction (an isolated fractional pixel): a point at the centre.
-            return EdgeSite { foot: centre, normal: [1.0, 0.0], pixel: (x as u32, y as u32) };
+            // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
+            // pixel, a checkerboard. A full or empty pixel's edge then lies on its border with
+            // an opposite 4-neighbour; an isolated fractional pixel is a point at its centre.
+            let raw = self.raw(x, y);
+            let opposite = if raw == COVERAGE_ONE { 0 } else { COVERAGE_ONE };
+            let border = [(0i64, -1i64), (0, 1), (1, 0), (-1, 0)]
+                .into_iter()
+                .find(|&(dx, dy)| (raw == 0 || raw == COVERAGE_ONE) && self.raw(x + dx, y + dy) == opposite);
+            return match border {
+                Some((dx, dy)) => {
+                    let towards = [dx as f32, dy as f32];
+                    // Outward runs from solid to empty: towards the border from a solid pixel.
+                    let normal = if raw == COVERAGE_ONE { towards } else { [-towards[0], -towards[1]] };
+                    EdgeSite {
+                        foot: [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
+                        normal,
+                        pixel,
+                    }
+                }
+                None => EdgeSite { foot: centre, normal: [1.0, 0.0], pixel },
+            };
         }
         // Coverage grows into the solid, so the outward normal is against its gradient.
         let normal = [-gx / length, -gy / length];
         let offset = edge_offset(normal, coverage);
-        EdgeSite {
-            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
-            normal,
-            pixel: (x as u32, y as u32),
-        }
+        EdgeSite { foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel }
     }
 }
 

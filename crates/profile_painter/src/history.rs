@@ -69,6 +69,16 @@ fn copy_tile(profile: &Profile, tile_x: u32, tile_y: u32) -> TileRecord {
     TileRecord { tile_x, tile_y, texels: texels.into_boxed_slice() }
 }
 
+/// Whether the profile's tile holds exactly the record's texels (compared in place).
+fn tile_equals(profile: &Profile, record: &TileRecord) -> bool {
+    let bounds = tile_bounds(profile, record.tile_x, record.tile_y);
+    let row_len = bounds.width() as usize;
+    (bounds.y0..bounds.y1).zip(record.texels.chunks_exact(row_len)).all(|(row, stored)| {
+        let start = profile.index(bounds.x0, row);
+        &profile.coverage()[start..start + row_len] == stored
+    })
+}
+
 /// A step being recorded: which tiles already have their "before" copy.
 struct OpenStep {
     saved: Vec<bool>,
@@ -100,9 +110,7 @@ impl OpenStep {
 
     /// The finished step without the tiles that ended up unchanged; `None` if nothing changed.
     fn finish(mut self, profile: &Profile) -> Option<Step> {
-        self.step
-            .tiles
-            .retain(|before| copy_tile(profile, before.tile_x, before.tile_y).texels != before.texels);
+        self.step.tiles.retain(|before| !tile_equals(profile, before));
         (!self.step.tiles.is_empty()).then_some(self.step)
     }
 }
@@ -112,19 +120,20 @@ struct History {
     undo: VecDeque<Step>,
     redo: Vec<Step>,
     budget_bytes: usize,
+    /// Tile bytes held by both stacks (undo and redo move steps between them, keeping it).
+    bytes: usize,
 }
 
 impl History {
-    fn bytes(&self) -> usize {
-        self.undo.iter().chain(&self.redo).map(Step::bytes).sum()
-    }
-
     fn push(&mut self, step: Step) {
-        self.redo.clear();
+        self.bytes -= self.redo.drain(..).map(|s| s.bytes()).sum::<usize>();
+        self.bytes += step.bytes();
         self.undo.push_back(step);
         // Forget the oldest steps beyond the budget; the newest step is always kept.
-        while self.undo.len() > 1 && self.bytes() > self.budget_bytes {
-            self.undo.pop_front();
+        while self.undo.len() > 1 && self.bytes > self.budget_bytes {
+            if let Some(oldest) = self.undo.pop_front() {
+                self.bytes -= oldest.bytes();
+            }
         }
     }
 }
@@ -148,7 +157,7 @@ impl Canvas {
     pub fn with_history_budget(profile: Profile, budget_bytes: usize) -> Self {
         Self {
             profile,
-            history: History { undo: VecDeque::new(), redo: Vec::new(), budget_bytes },
+            history: History { undo: VecDeque::new(), redo: Vec::new(), budget_bytes, bytes: 0 },
             open: None,
             stroke: None,
         }
@@ -250,6 +259,6 @@ impl Canvas {
 
     /// Bytes of tile data the history holds now.
     pub fn history_bytes(&self) -> usize {
-        self.history.bytes()
+        self.history.bytes
     }
 }

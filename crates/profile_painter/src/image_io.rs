@@ -28,6 +28,15 @@ pub enum ImageError {
     UnsupportedLayout,
 }
 
+/// The width and height an image file's header announces, read without decoding pixels.
+pub fn dimensions(bytes: &[u8]) -> Result<(u32, u32), ImageError> {
+    ImageReader::new(Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| ImageError::Decode(e.into()))?
+        .into_dimensions()
+        .map_err(ImageError::Decode)
+}
+
 /// Decodes an image, refusing headers over [`MAX_SIDE`] per side before any pixel is allocated.
 pub fn decode_limited(bytes: &[u8]) -> Result<DynamicImage, ImageError> {
     let reader = || {

@@ -15,6 +15,14 @@ pub enum ProjectError {
         /// The system's reason.
         error: std::io::Error,
     },
+    /// The file is larger than any revbump project can be.
+    #[error("the file is {size} bytes, larger than any revbump project ({limit} bytes at most)")]
+    FileTooLarge {
+        /// The file's size.
+        size: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// The bytes are not a zip archive (or a badly damaged one).
     #[error("this is not a revbump project file (not a readable zip archive): {0}")]
     NotAZip(String),

@@ -26,6 +26,12 @@ const MAX_MANIFEST_BYTES: u64 = 1 << 20;
 /// Largest uncompressed PNG layer, bytes (a 16384² 16-bit layer compresses to well under this).
 pub const MAX_LAYER_BYTES: u64 = 1 << 30;
 
+/// Largest project file, bytes: two layers at their limit and the manifest.
+pub const MAX_FILE_BYTES: u64 = 2 * MAX_LAYER_BYTES + MAX_MANIFEST_BYTES;
+
+/// Most bytes reserved ahead of reading a member, whatever its header claims.
+const MAX_PREALLOCATION: u64 = 64 << 20;
+
 const MANIFEST: &str = "project.json";
 const PROFILE: &str = "profile.png";
 const HEIGHT: &str = "height.png";
@@ -116,11 +122,18 @@ pub fn save(project: &Project, path: &Path) -> Result<(), ProjectError> {
 
 /// Loads a `.revbump` file.
 pub fn load(path: &Path) -> Result<Project, ProjectError> {
-    let bytes = std::fs::read(path).map_err(|error| ProjectError::Io {
-        action: "read",
-        path: path.to_owned(),
-        error,
-    })?;
+    let io_error = |error| ProjectError::Io { action: "read", path: path.to_owned(), error };
+    let size = std::fs::metadata(path).map_err(io_error)?.len();
+    if size > MAX_FILE_BYTES {
+        return Err(ProjectError::FileTooLarge { size, limit: MAX_FILE_BYTES });
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    std::fs::File::open(path)
+        .and_then(|file| file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(io_error)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(ProjectError::FileTooLarge { size: bytes.len() as u64, limit: MAX_FILE_BYTES });
+    }
     load_bytes(&bytes)
 }
 
@@ -138,7 +151,7 @@ fn read_member(
     if member.size() > limit {
         return Err(ProjectError::MemberTooLarge { member: name.to_owned(), size: member.size(), limit });
     }
-    let mut bytes = Vec::with_capacity(member.size() as usize);
+    let mut bytes = Vec::with_capacity(member.size().min(MAX_PREALLOCATION) as usize);
     (&mut member)
         .take(limit + 1)
         .read_to_end(&mut bytes)
@@ -177,9 +190,11 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
     let manifest: Manifest =
         serde_json::from_slice(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
-    let profile = read_layer(&mut archive, "profile", &manifest.profile, Profile::from_image_bytes)?;
+    let profile = read_layer(&mut archive, "profile", PROFILE, &manifest.profile, Profile::from_image_bytes)?;
     let height_map = match &manifest.height_map {
-        Some(entry) => Some(read_layer(&mut archive, "height map", entry, HeightMap::from_image_bytes)?),
+        Some(entry) => {
+            Some(read_layer(&mut archive, "height map", HEIGHT, entry, HeightMap::from_image_bytes)?)
+        }
         None => None,
     };
     let project = Project {
@@ -214,32 +229,25 @@ impl Layer for HeightMap {
 fn read_layer<T: Layer>(
     archive: &mut ZipArchive<Cursor<&[u8]>>,
     layer: &'static str,
+    member: &'static str,
     entry: &LayerEntry,
     decode: impl Fn(&[u8]) -> Result<T, profile_painter::ProfileError>,
 ) -> Result<T, ProjectError> {
-    let name: &'static str = match entry.file.as_str() {
-        PROFILE => PROFILE,
-        HEIGHT => HEIGHT,
-        other => {
-            return Err(ProjectError::BadLayer {
-                layer,
-                reason: format!("unexpected member name {other:?}"),
-            });
-        }
-    };
-    profile_painter::profile::check_size(entry.width, entry.height)
-        .map_err(|e| ProjectError::BadLayer { layer, reason: e.to_string() })?;
-    let bytes = read_member(archive, name, MAX_LAYER_BYTES)?.ok_or(ProjectError::MissingMember(name))?;
-    let decoded = decode(&bytes).map_err(|e| ProjectError::BadLayer { layer, reason: e.to_string() })?;
-    if decoded.size() != (entry.width, entry.height) {
-        let (width, height) = decoded.size();
-        return Err(ProjectError::BadLayer {
-            layer,
-            reason: format!(
-                "it is {width} × {height} pixels, but project.json says {} × {}",
-                entry.width, entry.height
-            ),
-        });
+    let bad = |reason: String| ProjectError::BadLayer { layer, reason };
+    if entry.file != member {
+        return Err(bad(format!("it must be stored as {member:?}, not {:?}", entry.file)));
     }
+    profile_painter::profile::check_size(entry.width, entry.height).map_err(|e| bad(e.to_string()))?;
+    let bytes = read_member(archive, member, MAX_LAYER_BYTES)?.ok_or(ProjectError::MissingMember(member))?;
+    // Compare the header with the declaration before decoding any pixel.
+    let (width, height) = profile_painter::image_io::dimensions(&bytes).map_err(|e| bad(e.to_string()))?;
+    if (width, height) != (entry.width, entry.height) {
+        return Err(bad(format!(
+            "it is {width} × {height} pixels, but project.json says {} × {}",
+            entry.width, entry.height
+        )));
+    }
+    let decoded = decode(&bytes).map_err(|e| bad(e.to_string()))?;
+    debug_assert_eq!(decoded.size(), (width, height));
     Ok(decoded)
 }

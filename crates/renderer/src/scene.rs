@@ -204,7 +204,9 @@ impl Light {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stepping {
-    /// Steps bounded by the implicit function's Lipschitz constant √(1 + b²): never tunnels.
+    /// Steps bounded by the implicit function's Lipschitz constant: never tunnels. For
+    /// f = d − e − b·clamp(depth, 0, c), ∇f = ∇d + b·ŷ inside the bevel band, so |∇f| ≤ 1 + b
+    /// (the √(1 + b²) of the issue holds only where ∇d ⊥ ŷ; above a flat top it is 1 + b).
     #[default]
     Safe,
     /// The paper's stepping: max(0, d − e), bisection once inside.

@@ -63,8 +63,13 @@ pub fn bake_depth_map(height_map: &HeightMap) -> DepthMap {
 }
 
 impl DepthMap {
-    /// Packs into 8 bits with the map's own largest derivative as the scale.
+    /// Packs into 8 bits with the map's own largest derivative as the scale; `height_map` is
+    /// the map this was baked from (its H goes into B).
+    ///
+    /// # Panics
+    /// If `height_map`'s size differs from the depth map's.
     pub fn to_rgba8(&self, height_map: &HeightMap) -> DepthMapRgba8 {
+        assert_eq!((height_map.width(), height_map.height()), (self.width, self.height), "height map size");
         let largest = self.texels.iter().flatten().fold(0.0f32, |m, v| m.max(v.abs()));
         let scale = if largest > 0.0 { largest } else { 1.0 };
         // The saturating cast rounds (after + ½) and clamps to 0…255.
@@ -73,7 +78,7 @@ impl DepthMap {
             .texels
             .iter()
             .zip(height_map.values())
-            .map(|(&[du, dv], &h)| [encode(du), encode(dv), (h as u32 * 255 / 65535) as u8, 255])
+            .map(|(&[du, dv], &h)| [encode(du), encode(dv), ((h as u32 * 255 + 32_767) / 65_535) as u8, 255])
             .collect();
         DepthMapRgba8 { width: self.width, height: self.height, texels, derivative_scale: scale }
     }

@@ -43,7 +43,7 @@ impl SitePoints for [[f32; 2]] {
 }
 
 /// Sites at pixel centres whose id is the pixel itself, packed as `row << 16 | column` (both
-/// below 65536): the exact binary EDT needs no table of points.
+/// below 32768, so no id equals [`NO_SITE`]): the exact binary EDT needs no table of points.
 pub struct PixelCentres;
 
 impl PixelCentres {
@@ -366,11 +366,11 @@ pub fn transpose_into<T: Copy + Default + Send + Sync>(
 /// [`INFINITE_DISTANCE_SQ`] where the mask has none.
 ///
 /// # Panics
-/// If `mask.len() != width * height`, or a side exceeds 65536 pixels (four times the largest
-/// profile).
+/// If `mask.len() != width * height`, or a side exceeds 32768 pixels (twice the largest
+/// profile; beyond it packed ids could reach [`NO_SITE`] and squared distances overflow `u32`).
 pub fn distance_sq_to_mask(mask: &[bool], width: usize, height: usize) -> Vec<u32> {
     assert_eq!(mask.len(), width * height, "mask size");
-    assert!(width <= 1 << 16 && height <= 1 << 16, "the binary EDT takes at most 65536 pixels per side");
+    assert!(width <= 1 << 15 && height <= 1 << 15, "the binary EDT takes at most 32768 pixels per side");
     let mut ids = vec![NO_SITE; mask.len()];
     if width == 0 {
         return Vec::new();

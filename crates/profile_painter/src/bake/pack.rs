@@ -46,10 +46,11 @@ pub(super) fn unorm8(value: f32) -> u8 {
 
 /// The `(distance_offset, distance_scale)` that map `[min, max]` onto B = 0…255.
 pub(super) fn distance_range(min: f32, max: f32) -> (f32, f32) {
-    if min.is_finite() && max > min {
-        (min, max - min)
-    } else {
-        (if min.is_finite() { min.min(0.0) } else { 0.0 }, 1.0)
+    match (min.is_finite(), max > min) {
+        (true, true) => (min, max - min),
+        // A constant field (e.g. an empty profile): B = 0 decodes to that constant.
+        (true, false) => (min, 1.0),
+        (false, _) => (0.0, 1.0),
     }
 }
 

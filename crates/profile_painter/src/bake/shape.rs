@@ -34,10 +34,14 @@ const MAX_EDGE_WALK: usize = 8;
 /// segments themselves.
 const BAND_SQ: f32 = 3.0 * 3.0;
 
+/// Largest padding a bake adds, texels (larger requests are clamped).
+pub const MAX_PAD_TEXELS: u32 = 16_384;
+
 /// Options of the shape-map bake.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct ShapeBakeOptions {
-    /// Empty texels added beyond the profile on the outer (right), top and bottom sides, so the
+    /// Empty texels added beyond the profile on the outer (right), top and bottom sides (at most
+    /// [`MAX_PAD_TEXELS`]), so the
     /// distance field covers the space an extended or beveled solid reaches.
     pub pad_texels: u32,
 }
@@ -136,7 +140,7 @@ impl ShapeBaker {
     pub fn bake_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMap) {
         let mut lap = stopwatch();
         let (domain, sites) = self.prepare(profile, options, &mut lap);
-        let solver = self.solver(profile, options, &sites);
+        let solver = self.solver(profile, domain, &sites);
         let width = domain.width as usize;
         map.domain = domain;
         map.texels.clear();
@@ -165,7 +169,7 @@ impl ShapeBaker {
         map.domain = domain;
         map.texels.clear();
         map.texels.resize(texel_count, [0; 4]);
-        let solver = self.solver(profile, options, &sites);
+        let solver = self.solver(profile, domain, &sites);
         let (min, max) = map
             .texels
             .par_chunks_mut(width)
@@ -213,7 +217,7 @@ impl ShapeBaker {
         options: ShapeBakeOptions,
         lap: &mut impl FnMut() -> f64,
     ) -> (MapDomain, Vec<EdgeSite>) {
-        let pad = options.pad_texels as usize;
+        let pad = options.pad_texels.min(MAX_PAD_TEXELS) as usize;
         let width = profile.width() as usize + pad;
         let height = profile.height() as usize + 2 * pad;
         let coverage = DomainCoverage { profile, pad: pad as i64 };
@@ -250,16 +254,14 @@ impl ShapeBaker {
     fn solver<'a>(
         &'a self,
         profile: &'a Profile,
-        options: ShapeBakeOptions,
+        domain: MapDomain,
         sites: &'a [EdgeSite],
     ) -> TexelSolver<'a> {
-        let pad = options.pad_texels as usize;
-        let width = profile.width() as usize + pad;
-        let height = profile.height() as usize + 2 * pad;
+        let (width, height) = (domain.width as usize, domain.height as usize);
         let by_columns = &self.transforms.columns_first.nearest;
         TexelSolver {
             profile,
-            pad,
+            pad: width - profile.width() as usize,
             width,
             unit: 1.0 / profile.width() as f32,
             far: (width as f32).hypot(height as f32) * 2.0 / profile.width() as f32,

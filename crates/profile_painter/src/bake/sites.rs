@@ -13,8 +13,8 @@ pub(super) const SEGMENT_HALF_LENGTH: f32 = 0.5;
 /// Pixels per run checked at once when skipping uniform parts of a row.
 const SKIP_RUN: usize = 32;
 
-/// One edge site: a short segment through `foot` with its outward unit normal (texel space,
-/// y down), in pixel `pixel`.
+/// One edge site: a segment one texel long through `foot`, across its outward unit normal
+/// (texel space, y down), in pixel `pixel`.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct EdgeSite {
     pub foot: [f32; 2],

@@ -119,3 +119,68 @@ fn lines_one_pixel_thick_keep_their_half_texel_depth() {
         }
     }
 }
+
+mod random_profiles {
+    use super::*;
+    use profile_painter::bake::edt;
+    use proptest::prelude::*;
+
+    /// Random painted-looking profiles: blobs of random coverage, hard and anti-aliased.
+    fn profiles() -> impl Strategy<Value = Profile> {
+        (
+            1u32..40,
+            1u32..40,
+            proptest::collection::vec((0.0f32..1.0, 0.0f32..1.0, 0.5f32..12.0, 0.0f32..=1.0), 0..6),
+            any::<bool>(),
+        )
+            .prop_map(|(width, height, blobs, soft)| {
+                Profile::from_fn(width, height, |i, j| {
+                    blobs
+                        .iter()
+                        .map(|&(cx, cy, radius, level)| {
+                            let d = ((i as f32 + 0.5) - cx * width as f32)
+                                .hypot((j as f32 + 0.5) - cy * height as f32)
+                                - radius;
+                            let edge = if soft {
+                                (0.5 - d).clamp(0.0, 1.0)
+                            } else if d < 0.0 {
+                                1.0
+                            } else {
+                                0.0
+                            };
+                            edge * level
+                        })
+                        .fold(0.0, f32::max)
+                })
+                .unwrap()
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// Whatever is painted: finite texels, unit gradients, the sign of the solidity, and a
+        /// distance within one texel of the exact binary EDT's (which places edges on pixel
+        /// borders) wherever the binary one is finite.
+        #[test]
+        fn any_profile_bakes_sanely(profile in profiles(), pad_texels in 0u32..4) {
+            let map = bake_shape_map(&profile, ShapeBakeOptions { pad_texels });
+            assert_sane(&map);
+            let (w, h) = (profile.width() as usize, profile.height() as usize);
+            let binary = edt::signed_distance(&profile.solid_mask(), w, h);
+            let pad = pad_texels;
+            for j in 0..profile.height() {
+                for i in 0..profile.width() {
+                    let exact = binary[(j as usize) * w + i as usize];
+                    // The binary field ignores the padding and the border: compare where its
+                    // nearest edge is nearer than the image border.
+                    let border = (j as f32 + 0.5).min(h as f32 - j as f32 - 0.5).min(w as f32 - i as f32 - 0.5);
+                    if exact.is_finite() && exact.abs() + 1.0 < border {
+                        let aa = map.texel(i, j + pad)[2] * w as f32;
+                        prop_assert!((aa - exact).abs() <= 1.0, "({i}, {j}): AA {aa} vs binary {exact}");
+                    }
+                }
+            }
+        }
+    }
+}

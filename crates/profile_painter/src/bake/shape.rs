@@ -2,8 +2,8 @@
 //! anti-aliased coverage, its unit gradient, and the binary shape.
 //!
 //! Method (an anti-aliased EDT in the spirit of Gustavson & Strand 2011, made separable):
-//! 1. Edge sites: every pixel with fractional coverage, and every full pixel touching an empty
-//!    one (and vice versa). For each, the coverage gradient (3 × 3, √2-weighted) gives the edge
+//! 1. Edge sites: every fractional pixel with a 4-neighbour across the coverage-½ threshold,
+//!    and every full pixel touching an empty one (and vice versa). For each, the coverage gradient (3 × 3, √2-weighted) gives the edge
 //!    normal, and the coverage gives the edge's offset from the pixel centre exactly for a
 //!    straight edge (Gustavson's `edgedf`): the site is a short edge segment.
 //! 2. Each site's normal is re-estimated from the distance to the segments around it, which is

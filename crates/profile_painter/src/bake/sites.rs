@@ -87,6 +87,11 @@ impl DomainCoverage<'_> {
         }
     }
 
+    /// A pixel is an edge site when the edge crosses it or its border: a fractional pixel with
+    /// a 4-neighbour on the other side of the coverage-½ threshold (flat fractional regions, a
+    /// uniform 60 % ink say, are not edges), or a full pixel next to an empty one and vice versa
+    /// (hard edges). Left of column 0 is the axis mirror (the pixel itself); outside the
+    /// profile is empty.
     fn is_site_in_rows(
         &self,
         x: usize,
@@ -96,14 +101,16 @@ impl DomainCoverage<'_> {
     ) -> bool {
         let at = |r: Option<&[u16]>, x: usize| r.and_then(|r| r.get(x).copied()).unwrap_or(0);
         let c = at(here, x);
-        let opposite = match c {
-            0 => COVERAGE_ONE,
-            COVERAGE_ONE => 0,
-            _ => return true,
-        };
-        // Left of column 0 is the axis mirror: the pixel itself.
         let left = if x == 0 { c } else { at(here, x - 1) };
-        [left, at(here, x + 1), at(above, x), at(below, x)].contains(&opposite)
+        let neighbours = [left, at(here, x + 1), at(above, x), at(below, x)];
+        match c {
+            0 => neighbours.contains(&COVERAGE_ONE),
+            COVERAGE_ONE => neighbours.contains(&0),
+            _ => {
+                let solid = c >= SOLID_THRESHOLD;
+                neighbours.iter().any(|&n| (n >= SOLID_THRESHOLD) != solid)
+            }
+        }
     }
 
     pub fn site(&self, x: i64, y: i64) -> EdgeSite {
@@ -117,18 +124,17 @@ impl DomainCoverage<'_> {
         let pixel = (x as u32, y as u32);
         if length < 1e-6 {
             // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
-            // pixel, a checkerboard. A full or empty pixel's edge then lies on its border with
-            // an opposite 4-neighbour; an isolated fractional pixel is a point at its centre.
-            let raw = self.raw(x, y);
-            let opposite = if raw == COVERAGE_ONE { 0 } else { COVERAGE_ONE };
+            // pixel, a checkerboard. The edge then lies on the border with a 4-neighbour on the
+            // other side of the threshold.
+            let solid = self.raw(x, y) >= SOLID_THRESHOLD;
             let border = [(0i64, -1i64), (0, 1), (1, 0), (-1, 0)]
                 .into_iter()
-                .find(|&(dx, dy)| (raw == 0 || raw == COVERAGE_ONE) && self.raw(x + dx, y + dy) == opposite);
+                .find(|&(dx, dy)| (self.raw(x + dx, y + dy) >= SOLID_THRESHOLD) != solid);
             return match border {
                 Some((dx, dy)) => {
                     let towards = [dx as f32, dy as f32];
                     // Outward runs from solid to empty: towards the border from a solid pixel.
-                    let normal = if raw == COVERAGE_ONE { towards } else { [-towards[0], -towards[1]] };
+                    let normal = if solid { towards } else { [-towards[0], -towards[1]] };
                     EdgeSite {
                         foot: [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
                         normal,

@@ -33,7 +33,7 @@ impl ShapeMapRgba8 {
 }
 
 /// Maps [−1, 1] to [0, 255], rounding to nearest.
-pub(super) fn unorm8_signed(value: f32) -> u8 {
+fn unorm8_signed(value: f32) -> u8 {
     unorm8(value * 0.5 + 0.5)
 }
 
@@ -42,6 +42,12 @@ pub(super) fn unorm8_signed(value: f32) -> u8 {
 /// a fifth of the packing time on baseline x86-64).
 pub(super) fn unorm8(value: f32) -> u8 {
     (value * 255.0 + 0.5) as u8
+}
+
+/// One texel of the paper's layout: gradient in R, G, the quantized distance `blue` in B, the
+/// shape in A.
+pub(super) fn rgba8_texel(gradient: [f32; 2], blue: u8, solid: bool) -> [u8; 4] {
+    [unorm8_signed(gradient[0]), unorm8_signed(gradient[1]), blue, if solid { 255 } else { 0 }]
 }
 
 /// The `(distance_offset, distance_scale)` that map `[min, max]` onto B = 0…255.
@@ -68,8 +74,7 @@ impl ShapeMap {
             .texels
             .par_iter()
             .map(|&[gr, gy, d, shape]| {
-                let blue = unorm8((d - offset) * inverse_scale);
-                [unorm8_signed(gr), unorm8_signed(gy), blue, if shape >= 0.5 { 255 } else { 0 }]
+                rgba8_texel([gr, gy], unorm8((d - offset) * inverse_scale), shape >= 0.5)
             })
             .collect();
         ShapeMapRgba8 { domain: self.domain, texels, distance_offset: offset, distance_scale: scale }

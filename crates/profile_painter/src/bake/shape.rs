@@ -3,9 +3,10 @@
 //!
 //! Method (an anti-aliased EDT in the spirit of Gustavson & Strand 2011, made separable):
 //! 1. Edge sites: every fractional pixel with a 4-neighbour across the coverage-½ threshold,
-//!    and every full pixel touching an empty one (and vice versa). For each, the coverage gradient (3 × 3, √2-weighted) gives the edge
-//!    normal, and the coverage gives the edge's offset from the pixel centre exactly for a
-//!    straight edge (Gustavson's `edgedf`): the site is a short edge segment.
+//!    and every full pixel touching an empty one (and vice versa). For each, the coverage
+//!    gradient (3 × 3, √2-weighted) gives the edge normal, and the coverage gives the edge's
+//!    offset from the pixel centre exactly for a straight edge (Gustavson's `edgedf`): the site
+//!    is a short edge segment.
 //! 2. Each site's normal is re-estimated from the distance to the segments around it, which is
 //!    smooth where the coverage gradient is poor (barely touched pixels).
 //! 3. The separable feature transform ([`super::edt`]) finds every texel's nearest edge point,
@@ -23,11 +24,12 @@
 use rayon::prelude::*;
 
 use super::edt::{BothWaysBuffers, NO_SITE, nearest_sites_both_ways_into};
-use super::pack::{ShapeMapRgba8, distance_range, unorm8, unorm8_signed};
+use super::pack::{ShapeMapRgba8, distance_range, rgba8_texel, unorm8};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
-/// Most steps taken along the edge from the nearest site centre towards the nearest segment.
+/// Most steps taken along the edge from the transform's nearest edge point towards the nearest
+/// segment.
 const MAX_EDGE_WALK: usize = 8;
 
 /// Squared distance (texels²) to the nearest edge point within which texels search the edge
@@ -41,8 +43,8 @@ pub const MAX_PAD_TEXELS: u32 = 16_384;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct ShapeBakeOptions {
     /// Empty texels added beyond the profile on the outer (right), top and bottom sides (at most
-    /// [`MAX_PAD_TEXELS`]), so the
-    /// distance field covers the space an extended or beveled solid reaches.
+    /// [`MAX_PAD_TEXELS`]), so the distance field covers the space an extended or beveled solid
+    /// reaches.
     pub pad_texels: u32,
 }
 
@@ -126,10 +128,7 @@ pub struct ShapeBaker {
 
 /// Bakes the float shape map of a profile (in fresh memory; see [`ShapeBaker`] to reuse it).
 pub fn bake_shape_map(profile: &Profile, options: ShapeBakeOptions) -> ShapeMap {
-    let mut map = ShapeMap {
-        domain: MapDomain { width: 0, height: 0, texels_per_unit: 1.0, y_max: 0.0 },
-        texels: Vec::new(),
-    };
+    let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
     ShapeBaker::default().bake_into(profile, options, &mut map);
     map
 }
@@ -181,12 +180,8 @@ impl ShapeBaker {
                 for (x, (texel, distance_out)) in row.iter_mut().zip(row_distances).enumerate() {
                     let solid = TexelSolver::is_solid(coverage, x);
                     let (distance, gradient) = solver.texel(x, y, solid);
-                    *texel = [
-                        unorm8_signed(gradient[0]),
-                        unorm8_signed(gradient[1]),
-                        0,
-                        if solid { 255 } else { 0 },
-                    ];
+                    // B is filled in once the distance range is known.
+                    *texel = rgba8_texel(gradient, 0, solid);
                     *distance_out = distance;
                     // Plain comparisons: `f32::min` / `max` carry NaN handling this loop does not need.
                     if distance < range.0 {
@@ -377,8 +372,8 @@ impl EdgeSearch<'_> {
             (d2, foot, id)
         };
         let mut best = evaluate(own);
-        // The nearest site centres of the 4 neighbours (another part of the edge may be nearer
-        // across a Voronoi border), ...
+        // The transform's nearest sites of the 4 neighbours (another part of the edge may be
+        // nearer across a Voronoi border), ...
         let mut last = own;
         let around = [
             (x > 0).then(|| y * width + x - 1),
@@ -397,7 +392,7 @@ impl EdgeSearch<'_> {
             }
         }
         // ... then walk along the edge while a neighbouring site's segment is nearer: the
-        // nearest centre need not carry the segment holding the true foot point.
+        // nearest edge point need not lie on the segment holding the true foot point.
         for _ in 0..MAX_EDGE_WALK {
             let from = best.2;
             for &id in self.neighbours.of(from) {

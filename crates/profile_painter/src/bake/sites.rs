@@ -29,16 +29,12 @@ pub(super) struct DomainCoverage<'a> {
 }
 
 impl DomainCoverage<'_> {
+    /// Coverage in [0, 1] of domain pixel (x, y).
     pub fn at(&self, x: i64, y: i64) -> f32 {
-        let x = if x < 0 { -1 - x } else { x };
-        let y = y - self.pad;
-        if x >= self.profile.width() as i64 || y < 0 || y >= self.profile.height() as i64 {
-            return 0.0;
-        }
-        self.profile.coverage()[y as usize * self.profile.width() as usize + x as usize] as f32
-            / COVERAGE_ONE as f32
+        self.raw(x, y) as f32 / COVERAGE_ONE as f32
     }
 
+    /// Stored coverage of domain pixel (x, y): mirrored across the axis, 0 beyond the profile.
     pub fn raw(&self, x: i64, y: i64) -> u16 {
         let x = if x < 0 { -1 - x } else { x };
         let y = y - self.pad;

@@ -209,24 +209,7 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
     Ok(project)
 }
 
-/// Something with a size, decoded from a PNG member.
-trait Layer {
-    fn size(&self) -> (u32, u32);
-}
-
-impl Layer for Profile {
-    fn size(&self) -> (u32, u32) {
-        (self.width(), self.height())
-    }
-}
-
-impl Layer for HeightMap {
-    fn size(&self) -> (u32, u32) {
-        (self.width(), self.height())
-    }
-}
-
-fn read_layer<T: Layer>(
+fn read_layer<T>(
     archive: &mut ZipArchive<Cursor<&[u8]>>,
     layer: &'static str,
     member: &'static str,
@@ -247,7 +230,5 @@ fn read_layer<T: Layer>(
             entry.width, entry.height
         )));
     }
-    let decoded = decode(&bytes).map_err(|e| bad(e.to_string()))?;
-    debug_assert_eq!(decoded.size(), (width, height));
-    Ok(decoded)
+    decode(&bytes).map_err(|e| bad(e.to_string()))
 }

@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
+
+use crate::render_cmd::RenderArgs;
 use profile_painter::{HeightMap, Profile};
 use projects::Project;
 
@@ -30,6 +32,9 @@ enum Command {
         #[arg(long, value_name = "X.revbump")]
         out: PathBuf,
     },
+    /// Render a project to a PNG (and optionally its AOVs to .npy); flags override the
+    /// project's stored values for this run only.
+    Render(RenderArgs),
 }
 
 /// Parses `args` and runs the subcommand.
@@ -41,6 +46,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> anyhow::Result<()> {
     };
     match cli.command {
         Command::New { profile, height_map, out } => new_project(&profile, height_map.as_deref(), &out),
+        Command::Render(args) => crate::render_cmd::render(&args),
     }
 }
 

@@ -1,7 +1,8 @@
 //! `revbump`: the command line (CONTRACT §3). Only subcommands that work are offered; the
-//! editor window, `render`, `export` and `bench` arrive with their issues.
+//! editor window, `export` and `bench` arrive with their issues.
 
 mod cli;
+mod render_cmd;
 
 fn main() -> std::process::ExitCode {
     match cli::run(std::env::args_os()) {

@@ -60,6 +60,8 @@ fn bad_input_is_one_sentence_on_stderr_and_writes_nothing() {
 fn no_arguments_shows_the_offered_commands() {
     let output = revbump().output().unwrap();
     let text = String::from_utf8_lossy(&output.stderr).to_string() + &String::from_utf8_lossy(&output.stdout);
-    assert!(text.contains("new"), "{text}");
-    assert!(!text.contains("render"), "only working subcommands are offered: {text}");
+    assert!(text.contains("new") && text.contains("render"), "{text}");
+    for later in ["export", "bench", "edit"] {
+        assert!(!text.contains(later), "only working subcommands are offered: {text}");
+    }
 }

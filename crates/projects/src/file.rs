@@ -86,38 +86,59 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
 /// the temporary file is renamed over `path`. A crash at any moment leaves either the old file
 /// or the new one, complete.
 pub fn save(project: &Project, path: &Path) -> Result<(), ProjectError> {
-    static SAVE_COUNTER: AtomicU64 = AtomicU64::new(0);
     let bytes = to_bytes(project)?;
-    let io_error = |action, error| ProjectError::Io { action, path: path.to_owned(), error };
-    let directory = match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io_error("write", std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file"))
-    })?;
-    let temporary = directory.join(format!(
-        ".{}.{}-{}.tmp",
-        name.to_string_lossy(),
-        std::process::id(),
-        SAVE_COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let write = || -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(&bytes)?;
-        file.sync_all()?;
-        drop(file);
-        std::fs::rename(&temporary, path)?;
-        // Make the rename itself durable; not every platform can open a directory.
-        if let Ok(dir) = std::fs::File::open(directory) {
-            let _ = dir.sync_all();
+    write_files_atomically(&[(path, &bytes)]).map_err(|error| ProjectError::Io {
+        action: "write",
+        path: path.to_owned(),
+        error,
+    })
+}
+
+/// Writes several files so that none is ever seen half-written: every file's bytes go to a
+/// temporary file beside it and are flushed to disk first; only when all are written are they
+/// renamed into place. On an error no temporary file is left and no target is touched (unless
+/// the error strikes between two renames).
+pub fn write_files_atomically(files: &[(&Path, &[u8])]) -> std::io::Result<()> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let mut temporaries = Vec::with_capacity(files.len());
+    let result = (|| -> std::io::Result<()> {
+        for (path, bytes) in files {
+            let directory = match path.parent() {
+                Some(parent) if !parent.as_os_str().is_empty() => parent,
+                _ => Path::new("."),
+            };
+            let name = path.file_name().ok_or_else(|| {
+                std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!("{} names no file", path.display()),
+                )
+            })?;
+            let temporary = directory.join(format!(
+                ".{}.{}-{}.tmp",
+                name.to_string_lossy(),
+                std::process::id(),
+                COUNTER.fetch_add(1, Ordering::Relaxed)
+            ));
+            let mut file = std::fs::File::create(&temporary)?;
+            temporaries.push((temporary, *path, directory));
+            file.write_all(bytes)?;
+            file.sync_all()?;
+        }
+        for (temporary, path, directory) in &temporaries {
+            std::fs::rename(temporary, path)?;
+            // Make the rename itself durable; not every platform can open a directory.
+            if let Ok(dir) = std::fs::File::open(directory) {
+                let _ = dir.sync_all();
+            }
         }
         Ok(())
-    };
-    write().map_err(|error| {
-        let _ = std::fs::remove_file(&temporary);
-        io_error("write", error)
-    })
+    })();
+    if result.is_err() {
+        for (temporary, _, _) in &temporaries {
+            let _ = std::fs::remove_file(temporary);
+        }
+    }
+    result
 }
 
 /// Loads a `.revbump` file.

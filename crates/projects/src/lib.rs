@@ -11,5 +11,6 @@ mod project;
 pub use error::ProjectError;
 pub use file::{
     CURRENT_VERSION, FORMAT_NAME, MAX_LAYER_BYTES, MAX_MEMBERS, load, load_bytes, save, to_bytes,
+    write_files_atomically,
 };
 pub use project::Project;

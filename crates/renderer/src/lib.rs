@@ -1,10 +1,24 @@
-//! What a revbump pixel shows. For now the scene description every other crate shares: the
-//! variant parameters ([`Params`]), the [`Camera`], the [`Light`] and the [`Quality`] settings,
-//! each validated against what the renderer handles. The wgpu pipeline, the WGSL shader and its
-//! CPU twin build on these.
+//! What a revbump pixel shows: the scene description every other crate shares (variant
+//! parameters, camera, light, quality), the tight shape box, the one WGSL ray-march shader and
+//! its CPU twin, and behind the default `gpu` feature the wgpu pipeline with headless offscreen
+//! rendering.
 //!
 //! Units follow the contract: object space, +Y up, the profile's width is 1.
 
+pub mod cpu;
+pub mod frame;
+#[cfg(feature = "gpu")]
+pub mod gpu;
+pub mod image;
+pub mod maps;
+pub mod render;
 pub mod scene;
+pub mod shader;
+pub mod solid;
 
+pub use frame::{CameraBasis, FrameSettings, FrameUniforms};
+pub use image::RenderImage;
+pub use maps::RenderMaps;
+pub use render::{Backend, RenderOutcome, Renderer};
 pub use scene::{Camera, Light, MapPrecision, Params, Quality, SceneError, Stepping};
+pub use solid::{ShapeBox, SolidExtent};

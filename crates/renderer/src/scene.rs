@@ -240,7 +240,7 @@ pub struct Quality {
 
 impl Default for Quality {
     fn default() -> Self {
-        Self { iterations: 64, refinement: 8, stepping: Stepping::Safe, precision: MapPrecision::Float }
+        Self { iterations: 128, refinement: 8, stepping: Stepping::Safe, precision: MapPrecision::Float }
     }
 }
 

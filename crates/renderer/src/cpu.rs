@@ -1,0 +1,427 @@
+//! The CPU twin of `shader/revolution.wgsl`: the same functions, in the same order, with the
+//! same f32 arithmetic and the same texel fetches, multi-threaded over image rows. Used by
+//! `--backend cpu`, by tests as the reference the GPU is held to, and where no adapter exists.
+
+use std::f32::consts::TAU;
+
+use glam::{BVec3, Vec2, Vec3, Vec4, Vec4Swizzles};
+use rayon::prelude::*;
+
+use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
+use crate::image::RenderImage;
+use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
+
+const SHADOW_ITERATIONS: u32 = 48;
+const SHADOW_SOFTNESS: f32 = 8.0;
+const ALBEDO: Vec3 = Vec3::new(0.78, 0.74, 0.69);
+const SPECULAR: f32 = 0.25;
+const SHININESS: f32 = 48.0;
+
+/// What one pixel's march found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct March {
+    /// Whether the ray hit the solid.
+    pub hit: bool,
+    /// Ray parameter of the hit (object units along the unit direction).
+    pub t: f32,
+    /// March iterations plus bisection steps spent.
+    pub steps: u32,
+}
+
+/// One pixel's result: colour (sRGB, 8-bit) and the 8 AOV channels (CONTRACT §3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PixelResult {
+    /// sRGB colour with alpha.
+    pub colour: [u8; 4],
+    /// hit, x, y, z, nx, ny, nz, steps.
+    pub aov: [f32; 8],
+}
+
+/// The shader's view of the scene: uniforms plus the maps (its "textures").
+pub struct CpuShader<'a> {
+    frame: &'a FrameUniforms,
+    maps: &'a RenderMaps,
+    variant: Vec4,
+    profile: Vec4,
+    domain: Vec4,
+    decode: Vec4,
+    relief: Vec4,
+    light: Vec4,
+    image: Vec4,
+    box_min: Vec4,
+    box_max: Vec4,
+}
+
+fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
+    a * (1.0 - t) + b * t
+}
+
+fn lerp2(a: Vec2, b: Vec2, t: f32) -> Vec2 {
+    a * (1.0 - t) + b * t
+}
+
+fn fract(x: f32) -> f32 {
+    x - x.floor()
+}
+
+fn srgb_encode(linear: f32) -> f32 {
+    let x = linear.clamp(0.0, 1.0);
+    if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// Rounds a unorm value to 8 bits as a render target does.
+fn unorm8(value: f32) -> u8 {
+    (value.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+impl<'a> CpuShader<'a> {
+    /// Binds the uniforms and maps.
+    pub fn new(frame: &'a FrameUniforms, maps: &'a RenderMaps) -> Self {
+        Self {
+            frame,
+            maps,
+            variant: Vec4::from(frame.variant),
+            profile: Vec4::from(frame.profile),
+            domain: Vec4::from(frame.shape_domain),
+            decode: Vec4::from(frame.decode),
+            relief: Vec4::from(frame.relief),
+            light: Vec4::from(frame.light),
+            image: Vec4::from(frame.image),
+            box_min: Vec4::from(frame.box_min),
+            box_max: Vec4::from(frame.box_max),
+        }
+    }
+
+    // ------------------------------------------------------------ sampling
+
+    fn shape_texel(&self, i: i32, j: i32) -> Vec4 {
+        let index = j as usize * self.maps.shape_domain.width as usize + i as usize;
+        match &self.maps.shape {
+            ShapeTexels::Float(texels) => Vec4::from(texels[index]),
+            ShapeTexels::Rgba8(texels) => {
+                let raw = Vec4::from(texels[index].map(|c| c as f32 / 255.0));
+                Vec4::new(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0, self.decode.x + self.decode.y * raw.z, raw.w)
+            }
+        }
+    }
+
+    fn shape_bilinear(&self, s: f32, t: f32) -> Vec4 {
+        let w = self.domain.z;
+        let h = self.domain.w;
+        let sc = (s - 0.5).clamp(0.0, w - 1.0);
+        let tc = (t - 0.5).clamp(0.0, h - 1.0);
+        let i0 = sc.floor();
+        let j0 = tc.floor();
+        let fs = sc - i0;
+        let ft = tc - j0;
+        let i = i0 as i32;
+        let j = j0 as i32;
+        let i1 = (i + 1).min(w as i32 - 1);
+        let j1 = (j + 1).min(h as i32 - 1);
+        let top = lerp4(self.shape_texel(i, j), self.shape_texel(i1, j), fs);
+        let bottom = lerp4(self.shape_texel(i, j1), self.shape_texel(i1, j1), fs);
+        lerp4(top, bottom, ft)
+    }
+
+    /// (d, ∂/∂r, ∂/∂y) at (r, y) of the meridian half-plane; see the shader.
+    pub fn distance_at(&self, r: f32, y: f32) -> Vec3 {
+        let tpu = self.domain.x;
+        let y_top_map = self.domain.y;
+        let r_end = self.domain.z / tpu;
+        let y_end = y_top_map - self.domain.w / tpu;
+        let q = Vec2::new(r.min(r_end), y.clamp(y_end, y_top_map));
+        let texel = self.shape_bilinear(q.x * tpu, (y_top_map - q.y) * tpu);
+        let offset = Vec2::new(r, y) - q;
+        let offset_sq = offset.dot(offset);
+        if offset_sq > 0.0 {
+            let dq = texel.z.max(0.0);
+            let direction = offset + dq * texel.xy();
+            return Vec3::new((offset_sq + dq * dq).sqrt(), direction.x, direction.y);
+        }
+        Vec3::new(texel.z, texel.x, texel.y)
+    }
+
+    fn relief_texel(&self, i: i32, j: i32) -> Vec2 {
+        let index = j as usize * self.maps.relief_size[0] as usize + i as usize;
+        match &self.maps.relief {
+            ReliefTexels::Float(texels) => Vec2::from(texels[index]),
+            ReliefTexels::Rgba8(texels) => {
+                let raw = Vec2::new(texels[index][0] as f32 / 255.0, texels[index][1] as f32 / 255.0);
+                (raw * 255.0 - 128.0) / 127.0 * self.decode.z
+            }
+        }
+    }
+
+    fn relief_bilinear(&self, u: f32, v: f32) -> Vec2 {
+        let w = self.relief.z;
+        let h = self.relief.w;
+        let s = u * w - 0.5;
+        let tc = (v * h - 0.5).clamp(0.0, h - 1.0);
+        let i0 = s.floor();
+        let j0 = tc.floor();
+        let fs = s - i0;
+        let ft = tc - j0;
+        let wi = w as i32;
+        let i = (i0 as i32 + wi) % wi;
+        let i1 = (i + 1) % wi;
+        let j = j0 as i32;
+        let j1 = (j + 1).min(h as i32 - 1);
+        let top = lerp2(self.relief_texel(i, j), self.relief_texel(i1, j), fs);
+        let bottom = lerp2(self.relief_texel(i, j1), self.relief_texel(i1, j1), fs);
+        lerp2(top, bottom, ft)
+    }
+
+    // ------------------------------------------------------------ the solid
+
+    fn cell_centre(&self, p: Vec3) -> Vec2 {
+        let pitch = self.box_min.w;
+        let n = Vec2::new(self.frame.counts[0] as f32, self.frame.counts[1] as f32);
+        let index = ((Vec2::new(p.x, p.z) / pitch + 0.5 * n).floor()).clamp(Vec2::ZERO, n - 1.0);
+        (index + 0.5 - 0.5 * n) * pitch
+    }
+
+    fn cell_exit(&self, p: Vec3, centre: Vec2, dir: Vec3) -> f32 {
+        let half_pitch = 0.5 * self.box_min.w;
+        let mut exit = 3.0e38f32;
+        if self.frame.counts[0] > 1 && dir.x != 0.0 {
+            let wall = centre.x + if dir.x > 0.0 { half_pitch } else { -half_pitch };
+            exit = exit.min((wall - p.x) / dir.x);
+        }
+        if self.frame.counts[1] > 1 && dir.z != 0.0 {
+            let wall = centre.y + if dir.z > 0.0 { half_pitch } else { -half_pitch };
+            exit = exit.min((wall - p.z) / dir.z);
+        }
+        exit.max(0.0)
+    }
+
+    /// (f, slab, d − e) at a cell-local point.
+    pub fn field(&self, p: Vec3) -> Vec3 {
+        let e = self.variant.x;
+        let b = self.variant.y;
+        let c = self.variant.z;
+        let d = self.distance_at(Vec2::new(p.x, p.z).length(), p.y).x;
+        let depth = self.profile.x - p.y;
+        let f = d - e - b * depth.clamp(0.0, c);
+        let slab = (self.profile.y - e - p.y).max(p.y - self.profile.x - e);
+        Vec3::new(f, slab, d - e)
+    }
+
+    fn inside_value(&self, p: Vec3) -> f32 {
+        let v = self.field(p);
+        v.x.max(v.y)
+    }
+
+    fn step_bound(&self, v: Vec3, dir: Vec3) -> f32 {
+        if self.frame.flags[0] == 1 {
+            return v.z.max(v.y);
+        }
+        let lipschitz = 1.0 + self.variant.y * dir.y.abs();
+        (v.x / lipschitz).max(v.y)
+    }
+
+    /// The ray's interval inside the shape box, (t_enter ≥ 0, t_exit).
+    pub fn box_interval(&self, origin: Vec3, dir: Vec3) -> Vec2 {
+        let tiny = Vec3::splat(1.0e-30);
+        let signed_tiny = Vec3::select(dir.cmpge(Vec3::ZERO), tiny, -tiny);
+        let small: BVec3 = dir.abs().cmplt(tiny);
+        let safe_dir = Vec3::select(small, signed_tiny, dir);
+        let inverse = 1.0 / safe_dir;
+        let t0 = (self.box_min.xyz() - origin) * inverse;
+        let t1 = (self.box_max.xyz() - origin) * inverse;
+        let near = t0.min(t1);
+        let far = t0.max(t1);
+        let t_enter = near.x.max(near.y).max(near.z).max(0.0);
+        let t_exit = far.x.min(far.y).min(far.z);
+        Vec2::new(t_enter, t_exit)
+    }
+
+    fn local(p: Vec3, centre: Vec2) -> Vec3 {
+        p - Vec3::new(centre.x, 0.0, centre.y)
+    }
+
+    /// The ray march of one ray; see the shader's `march`.
+    pub fn march(&self, origin: Vec3, dir: Vec3) -> March {
+        let mut result = March { hit: false, t: 0.0, steps: 0 };
+        let span = self.box_interval(origin, dir);
+        if span.y < span.x {
+            return result;
+        }
+        let epsilon = self.decode.w;
+        let min_step = self.image.z;
+        let mut t = span.x;
+        let mut t_outside = t;
+        let mut inside = false;
+        for _ in 0..self.frame.counts[2] {
+            let p = origin + t * dir;
+            let centre = self.cell_centre(p);
+            let v = self.field(Self::local(p, centre));
+            result.steps += 1;
+            let bound = self.step_bound(v, dir);
+            if bound < epsilon {
+                result.hit = true;
+                inside = v.x.max(v.y) < 0.0;
+                break;
+            }
+            t_outside = t;
+            let least = min_step.max(t * self.image.w);
+            t += bound.max(least).min(self.cell_exit(p, centre, dir) + 0.01 * min_step);
+            if t > span.y {
+                break;
+            }
+        }
+        if result.hit && inside {
+            let mut lo = t_outside;
+            let mut hi = t;
+            for _ in 0..self.frame.counts[3] {
+                let mid = 0.5 * (lo + hi);
+                let p = origin + mid * dir;
+                let centre = self.cell_centre(p);
+                if self.inside_value(Self::local(p, centre)) < 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+                result.steps += 1;
+            }
+            t = 0.5 * (lo + hi);
+        }
+        result.t = t;
+        result
+    }
+
+    /// Unit geometric normal at a cell-local point; see the shader.
+    pub fn geometric_normal(&self, p: Vec3, dir: Vec3) -> Vec3 {
+        let e = self.variant.x;
+        let b = self.variant.y;
+        let c = self.variant.z;
+        let r = Vec2::new(p.x, p.z).length();
+        let dist = self.distance_at(r, p.y);
+        let depth = self.profile.x - p.y;
+        let f = dist.x - e - b * depth.clamp(0.0, c);
+        let above = p.y - self.profile.x - e;
+        let below = self.profile.y - e - p.y;
+        if above >= f && above >= below {
+            return Vec3::Y;
+        }
+        if below >= f {
+            return -Vec3::Y;
+        }
+        let mut g = Vec2::new(dist.y, dist.z);
+        let g_length = g.length();
+        if g_length > 0.0 {
+            g /= g_length;
+        }
+        let radial = if r > 1.0e-7 { Vec2::new(p.x, p.z) / r } else { Vec2::ZERO };
+        let bevel = if depth > 0.0 && depth < c { b } else { 0.0 };
+        let n = Vec3::new(g.x * radial.x, g.y + bevel, g.x * radial.y);
+        let n_length = n.length();
+        if n_length < 1.0e-12 {
+            return -dir;
+        }
+        n / n_length
+    }
+
+    fn bumped_normal(&self, p: Vec3, n: Vec3) -> Vec3 {
+        let a = self.variant.w;
+        if a == 0.0 {
+            return n;
+        }
+        let r = Vec2::new(p.x, p.z).length();
+        let u = fract(p.z.atan2(p.x) / TAU);
+        let v = 1.0 - p.y / self.profile.z;
+        let tiles = Vec2::new(self.relief.x, self.relief.y);
+        let slope = self.relief_bilinear(fract(u * tiles.x), fract(v * tiles.y)) * tiles;
+        let around = if r > 1.0e-7 { Vec3::new(-p.z, 0.0, p.x) / r } else { Vec3::Z };
+        let mut t = around - n * n.dot(around);
+        let t_length = t.length();
+        if t_length < 1.0e-6 {
+            return n;
+        }
+        t /= t_length;
+        let bt = n.cross(t);
+        let r_safe = r.max(0.5 / self.domain.x);
+        let dh_dt = a * slope.x / (TAU * r_safe);
+        let dh_db = a * slope.y * (-bt.y) / self.profile.z;
+        (n - dh_dt * t - dh_db * bt).normalize()
+    }
+
+    fn shadow(&self, p: Vec3, n: Vec3) -> f32 {
+        if self.frame.flags[1] == 0 {
+            return 1.0;
+        }
+        let dir = self.light.xyz();
+        let epsilon = self.decode.w;
+        let min_step = self.image.z;
+        let origin = p + n * (4.0 * epsilon + min_step);
+        let span = self.box_interval(origin, dir);
+        let mut lit = 1.0f32;
+        let mut t = span.x.max(min_step);
+        for _ in 0..SHADOW_ITERATIONS {
+            if t > span.y {
+                break;
+            }
+            let q = origin + t * dir;
+            let centre = self.cell_centre(q);
+            let v = self.field(Self::local(q, centre));
+            let lipschitz = 1.0 + self.variant.y * dir.y.abs();
+            let bound = (v.x / lipschitz).max(v.y);
+            if bound < epsilon {
+                return 0.0;
+            }
+            lit = lit.min(SHADOW_SOFTNESS * bound / t);
+            t += bound.max(min_step).min(self.cell_exit(q, centre, dir) + 0.01 * min_step);
+        }
+        lit.clamp(0.0, 1.0)
+    }
+
+    fn shade(&self, n: Vec3, dir: Vec3, lit: f32) -> Vec4 {
+        let l = self.light.xyz();
+        let ambient = self.light.w;
+        let diffuse = n.dot(l).max(0.0) * lit;
+        let h = (l - dir).normalize();
+        let specular = if diffuse > 0.0 { SPECULAR * n.dot(h).max(0.0).powf(SHININESS) * lit } else { 0.0 };
+        let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + Vec3::splat(specular);
+        Vec4::new(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0)
+    }
+
+    /// Shades the pixel whose centre is at `pixel` (framebuffer coordinates, y down).
+    pub fn pixel(&self, pixel: Vec2) -> PixelResult {
+        let origin = self.frame.eye();
+        let dir = self.frame.ray_direction(pixel.x, pixel.y);
+        let m = self.march(origin, dir);
+        if !m.hit {
+            let mut aov = [0.0; 8];
+            aov[7] = m.steps as f32;
+            return PixelResult { colour: BACKGROUND_SRGB8, aov };
+        }
+        let p = origin + m.t * dir;
+        let centre = self.cell_centre(p);
+        let local = Self::local(p, centre);
+        let n = self.geometric_normal(local, dir);
+        let shading_normal = self.bumped_normal(local, n);
+        let colour = self.shade(shading_normal, dir, self.shadow(p, shading_normal));
+        PixelResult {
+            colour: colour.to_array().map(unorm8),
+            aov: [1.0, p.x, p.y, p.z, n.x, n.y, n.z, m.steps as f32],
+        }
+    }
+}
+
+/// Renders a whole image on the CPU (all cores). Pixels whose ray misses the shape box are the
+/// background with zero AOVs, as on the GPU where the box is not rasterized there.
+pub fn render_cpu(maps: &RenderMaps, frame: &FrameUniforms) -> RenderImage {
+    let width = frame.image[0] as usize;
+    let height = frame.image[1] as usize;
+    let shader = CpuShader::new(frame, maps);
+    let mut image = RenderImage::new(width as u32, height as u32);
+    image.colour.par_chunks_mut(width).zip(image.aov.par_chunks_mut(width)).enumerate().for_each(
+        |(row, (colours, aovs))| {
+            for col in 0..width {
+                let result = shader.pixel(Vec2::new(col as f32 + 0.5, row as f32 + 0.5));
+                colours[col] = result.colour;
+                aovs[col] = result.aov;
+            }
+        },
+    );
+    image
+}

@@ -1,0 +1,496 @@
+//! The wgpu side (feature `gpu`): device setup, the ray-march pipeline, map textures and
+//! headless offscreen rendering with AOV readback.
+
+use std::sync::mpsc;
+
+use wgpu::util::{BufferInitDescriptor, DeviceExt as _, TextureDataOrder};
+
+use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
+use crate::image::RenderImage;
+use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
+use crate::shader::REVOLUTION_WGSL;
+use crate::solid::ShapeBox;
+
+/// Colour target format of offscreen renders (the shader writes sRGB-encoded values itself).
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// AOV target format (two targets: hit + position, normal + steps).
+pub const AOV_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// Depth format (reversed Z: 1 at the near plane, 0 at infinity).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Why the GPU path could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter (no GPU and no software Vulkan).
+    #[error("no GPU adapter is available ({0})")]
+    NoAdapter(String),
+    /// The adapter refused the device.
+    #[error("the GPU adapter {adapter} refused a device: {reason}")]
+    NoDevice {
+        /// Adapter name.
+        adapter: String,
+        /// wgpu's reason.
+        reason: String,
+    },
+    /// The adapter cannot hold what the frame needs.
+    #[error("the GPU adapter {adapter} cannot render this: {reason}")]
+    Unsupported {
+        /// Adapter name.
+        adapter: String,
+        /// What is missing.
+        reason: String,
+    },
+    /// Reading the image back failed.
+    #[error("reading the rendered image back from the GPU failed: {0}")]
+    Readback(String),
+}
+
+/// A wgpu device and queue with the limits the renderer needs.
+pub struct GpuContext {
+    /// The device.
+    pub device: wgpu::Device,
+    /// Its queue.
+    pub queue: wgpu::Queue,
+    /// What adapter it runs on.
+    pub adapter_info: wgpu::AdapterInfo,
+}
+
+impl GpuContext {
+    /// Opens the default adapter (honouring `WGPU_BACKEND` and friends) with its own limits.
+    pub fn new() -> Result<Self, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+            .map_err(|error| GpuError::NoAdapter(error.to_string()))?;
+        let adapter_info = adapter.get_info();
+        let limits = adapter.limits();
+        let needed_bytes = 4 + 2 * 16;
+        if limits.max_color_attachment_bytes_per_sample < needed_bytes {
+            return Err(GpuError::Unsupported {
+                adapter: adapter_info.name.clone(),
+                reason: format!(
+                    "it allows {} bytes of colour targets per sample, the AOV pass needs {needed_bytes}",
+                    limits.max_color_attachment_bytes_per_sample
+                ),
+            });
+        }
+        let descriptor = wgpu::DeviceDescriptor {
+            label: Some("revbump"),
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
+            required_limits: limits,
+            ..Default::default()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&descriptor)).map_err(|error| {
+            GpuError::NoDevice { adapter: adapter_info.name.clone(), reason: error.to_string() }
+        })?;
+        Ok(Self { device, queue, adapter_info })
+    }
+
+    /// A one-line description of the adapter, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)".
+    pub fn describe(&self) -> String {
+        format!(
+            "{} ({:?}, {:?})",
+            self.adapter_info.name, self.adapter_info.backend, self.adapter_info.device_type
+        )
+    }
+}
+
+/// The ray-march pipeline for offscreen frames (colour + two AOV targets + depth).
+pub struct OffscreenRenderer {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+}
+
+fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+/// The bind group layout of the ray-march shader: uniforms, shape map, depth map.
+pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("revbump frame"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(size_of::<FrameUniforms>() as u64),
+                },
+                count: None,
+            },
+            texture_entry(1),
+            texture_entry(2),
+        ],
+    })
+}
+
+/// The vertex layout of the shape box: positions only (object space).
+pub fn box_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
+    wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRIBUTES,
+    }
+}
+
+/// Back faces only: the box is seen from inside as well as from outside.
+pub fn box_primitive() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: Some(wgpu::Face::Front),
+        ..Default::default()
+    }
+}
+
+/// Depth state: reversed Z, the shader's `frag_depth` tested and written.
+pub fn depth_state() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
+/// GPU copies of a frame's maps, uniforms and box, bound together.
+pub struct FrameResources {
+    bind_group: wgpu::BindGroup,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+}
+
+fn upload_texture(
+    context: &GpuContext,
+    label: &str,
+    size: [u32; 2],
+    format: wgpu::TextureFormat,
+    bytes: &[u8],
+) -> Result<wgpu::Texture, GpuError> {
+    let largest = context.device.limits().max_texture_dimension_2d;
+    if size[0] > largest || size[1] > largest {
+        return Err(GpuError::Unsupported {
+            adapter: context.adapter_info.name.clone(),
+            reason: format!("the {label} is {} × {} texels, the adapter allows {largest}", size[0], size[1]),
+        });
+    }
+    Ok(context.device.create_texture_with_data(
+        &context.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        },
+        TextureDataOrder::LayerMajor,
+        bytes,
+    ))
+}
+
+impl FrameResources {
+    /// Uploads the maps, the uniforms and the shape box.
+    pub fn new(
+        context: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        maps: &RenderMaps,
+        frame: &FrameUniforms,
+        shape_box: &ShapeBox,
+    ) -> Result<Self, GpuError> {
+        let shape_size = [maps.shape_domain.width, maps.shape_domain.height];
+        let shape = match &maps.shape {
+            ShapeTexels::Float(texels) => upload_texture(
+                context,
+                "shape map",
+                shape_size,
+                wgpu::TextureFormat::Rgba32Float,
+                bytemuck::cast_slice(texels),
+            )?,
+            ShapeTexels::Rgba8(texels) => upload_texture(
+                context,
+                "shape map",
+                shape_size,
+                wgpu::TextureFormat::Rgba8Unorm,
+                texels.as_flattened(),
+            )?,
+        };
+        let relief = match &maps.relief {
+            ReliefTexels::Float(texels) => upload_texture(
+                context,
+                "depth map",
+                maps.relief_size,
+                wgpu::TextureFormat::Rg32Float,
+                bytemuck::cast_slice(texels),
+            )?,
+            ReliefTexels::Rgba8(texels) => upload_texture(
+                context,
+                "depth map",
+                maps.relief_size,
+                wgpu::TextureFormat::Rgba8Unorm,
+                texels.as_flattened(),
+            )?,
+        };
+        let device = &context.device;
+        let uniforms = device.create_buffer_init(&BufferInitDescriptor {
+            label: Some("frame uniforms"),
+            contents: bytemuck::bytes_of(frame),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let corners = shape_box.corners().map(|c| c.to_array());
+        let vertices = device.create_buffer_init(&BufferInitDescriptor {
+            label: Some("shape box vertices"),
+            contents: bytemuck::cast_slice(&corners),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&BufferInitDescriptor {
+            label: Some("shape box indices"),
+            contents: bytemuck::cast_slice(&ShapeBox::TRIANGLES),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("revbump frame"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shape.create_view(&Default::default())),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&relief.create_view(&Default::default())),
+                },
+            ],
+        });
+        Ok(Self { bind_group, vertices, indices })
+    }
+
+    /// Records the box draw into a render pass whose pipeline is already set.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed(0..(ShapeBox::TRIANGLES.len() as u32 * 3), 0, 0..1);
+    }
+}
+
+/// Render targets of one offscreen size.
+struct Targets {
+    colour: wgpu::Texture,
+    hit_position: wgpu::Texture,
+    normal_steps: wgpu::Texture,
+    depth: wgpu::Texture,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, size: [u32; 2]) -> Self {
+        let texture = |label, format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        };
+        Self {
+            colour: texture("colour", COLOUR_FORMAT),
+            hit_position: texture("hit position", AOV_FORMAT),
+            normal_steps: texture("normal steps", AOV_FORMAT),
+            depth: texture("depth", DEPTH_FORMAT),
+        }
+    }
+}
+
+/// Bytes per row of a readback buffer: padded to wgpu's 256-byte copy alignment.
+fn padded_row_bytes(width: u32, texel_bytes: u32) -> u32 {
+    (width * texel_bytes).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
+}
+
+impl OffscreenRenderer {
+    /// Compiles the pipeline.
+    pub fn new(context: &GpuContext) -> Self {
+        let device = &context.device;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("revolution.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+        });
+        let layout = bind_group_layout(device);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("revbump offscreen"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let targets = [COLOUR_FORMAT, AOV_FORMAT, AOV_FORMAT].map(|format| {
+            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("revbump offscreen"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(box_vertex_layout())],
+            },
+            primitive: box_primitive(),
+            depth_stencil: Some(depth_state()),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { pipeline, layout }
+    }
+
+    /// Renders one frame offscreen and reads back the colour and AOV images. Pixels outside the
+    /// box keep the background and zero AOVs.
+    pub fn render(
+        &self,
+        context: &GpuContext,
+        maps: &RenderMaps,
+        frame: &FrameUniforms,
+        shape_box: &ShapeBox,
+    ) -> Result<RenderImage, GpuError> {
+        let size = [frame.image[0] as u32, frame.image[1] as u32];
+        let largest = context.device.limits().max_texture_dimension_2d;
+        if size[0] > largest || size[1] > largest {
+            return Err(GpuError::Unsupported {
+                adapter: context.adapter_info.name.clone(),
+                reason: format!(
+                    "the image is {} × {} pixels, the adapter allows {largest}",
+                    size[0], size[1]
+                ),
+            });
+        }
+        let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
+        let targets = Targets::new(&context.device, size);
+        let mut encoder = context.device.create_command_encoder(&Default::default());
+        {
+            let background = BACKGROUND_SRGB8.map(|c| c as f64 / 255.0);
+            let views = [&targets.colour, &targets.hit_position, &targets.normal_steps]
+                .map(|t| t.create_view(&Default::default()));
+            let clear = [
+                wgpu::Color { r: background[0], g: background[1], b: background[2], a: background[3] },
+                wgpu::Color::TRANSPARENT,
+                wgpu::Color::TRANSPARENT,
+            ];
+            let attachments: Vec<_> = views
+                .iter()
+                .zip(clear)
+                .map(|(view, clear)| {
+                    Some(wgpu::RenderPassColorAttachment {
+                        view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(clear),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })
+                })
+                .collect();
+            let depth_view = targets.depth.create_view(&Default::default());
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("revbump offscreen"),
+                color_attachments: &attachments,
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            resources.draw(&mut pass);
+        }
+        let readbacks = [(&targets.colour, 4u32), (&targets.hit_position, 16), (&targets.normal_steps, 16)]
+            .map(|(texture, texel_bytes)| {
+                let row_bytes = padded_row_bytes(size[0], texel_bytes);
+                let buffer = context.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("readback"),
+                    size: row_bytes as u64 * size[1] as u64,
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                });
+                encoder.copy_texture_to_buffer(
+                    texture.as_image_copy(),
+                    wgpu::TexelCopyBufferInfo {
+                        buffer: &buffer,
+                        layout: wgpu::TexelCopyBufferLayout {
+                            offset: 0,
+                            bytes_per_row: Some(row_bytes),
+                            rows_per_image: Some(size[1]),
+                        },
+                    },
+                    wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+                );
+                (buffer, row_bytes, texel_bytes)
+            });
+        context.queue.submit([encoder.finish()]);
+        let mut rows: Vec<Vec<u8>> = Vec::with_capacity(3);
+        for (buffer, row_bytes, texel_bytes) in &readbacks {
+            let (sender, receiver) = mpsc::channel();
+            buffer.map_async(wgpu::MapMode::Read, .., move |result| {
+                let _ = sender.send(result);
+            });
+            context
+                .device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|error| GpuError::Readback(error.to_string()))?;
+            receiver
+                .recv()
+                .map_err(|error| GpuError::Readback(error.to_string()))?
+                .map_err(|error| GpuError::Readback(error.to_string()))?;
+            let mapped =
+                buffer.get_mapped_range(..).map_err(|error| GpuError::Readback(error.to_string()))?;
+            let tight = (size[0] * texel_bytes) as usize;
+            let mut packed = Vec::with_capacity(tight * size[1] as usize);
+            for row in mapped.chunks_exact(*row_bytes as usize) {
+                packed.extend_from_slice(&row[..tight]);
+            }
+            drop(mapped);
+            buffer.unmap();
+            rows.push(packed);
+        }
+        let mut image = RenderImage::new(size[0], size[1]);
+        for (pixel, rgba) in image.colour.iter_mut().zip(rows[0].chunks_exact(4)) {
+            pixel.copy_from_slice(rgba);
+        }
+        // Copied into f32 vectors: the byte vectors need not be aligned for f32.
+        let hit_position: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&rows[1]);
+        let normal_steps: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&rows[2]);
+        for ((aov, a), b) in image.aov.iter_mut().zip(&hit_position).zip(&normal_steps) {
+            *aov = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
+        }
+        Ok(image)
+    }
+}

@@ -1,0 +1,203 @@
+//! The texel data the renderer samples: the shape map and the depth map, in the float or the
+//! paper's RGBA8 layout, exactly as uploaded to the GPU and as read by the CPU twin.
+
+use profile_painter::bake::{
+    DepthMap, MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap, ShapeMapRgba8, bake_depth_map,
+};
+use profile_painter::{HeightMap, Profile};
+
+use crate::scene::{MapPrecision, Params};
+use crate::solid::{ShapeBox, SolidExtent};
+
+/// Largest side of a baked shape map: padding for very large extensions or bevels is capped so
+/// the map stays within every adapter's 2-D texture limit; beyond it the renderer uses a lower
+/// bound of the distance (safe, not exact).
+pub const MAX_MAP_SIDE: u32 = 8192;
+
+/// Largest number of shape-map texels (256 MiB in the float layout): padding is capped so
+/// extreme bevels cannot exhaust memory.
+pub const MAX_MAP_TEXELS: u64 = 1 << 24;
+
+/// Shape-map texels: `[∂d/∂r, ∂d/∂y, d, shape]` (d in object units) or the paper's RGBA8.
+#[derive(Clone, Debug)]
+pub enum ShapeTexels {
+    /// 32-bit floats, uploaded as `Rgba32Float`.
+    Float(Vec<[f32; 4]>),
+    /// The paper's layout, uploaded as `Rgba8Unorm`; d = offset + scale × B.
+    Rgba8(Vec<[u8; 4]>),
+}
+
+/// Depth-map texels: `[∂H/∂u, ∂H/∂v]` per unit of u (one turn) and v (the profile's height).
+#[derive(Clone, Debug)]
+pub enum ReliefTexels {
+    /// 32-bit floats, uploaded as `Rg32Float`.
+    Float(Vec<[f32; 2]>),
+    /// R, G = `128 + 127 × derivative / scale`, uploaded as `Rgba8Unorm`.
+    Rgba8(Vec<[u8; 4]>),
+}
+
+/// Everything a render samples, plus the numbers needed to decode it.
+#[derive(Clone, Debug)]
+pub struct RenderMaps {
+    /// Where the shape map's texels lie in object space.
+    pub shape_domain: MapDomain,
+    /// The shape map.
+    pub shape: ShapeTexels,
+    /// RGBA8 only: d = `distance_offset + distance_scale × B`, object units.
+    pub distance_offset: f32,
+    /// RGBA8 only: see `distance_offset`.
+    pub distance_scale: f32,
+    /// Depth-map size in texels (1 × 1 of zeros without a height map).
+    pub relief_size: [u32; 2],
+    /// The depth map.
+    pub relief: ReliefTexels,
+    /// RGBA8 only: the derivative that R or G = 255 stands for.
+    pub derivative_scale: f32,
+    /// The profile's height H/W in object units (v runs over it).
+    pub profile_height_units: f32,
+    /// The ink extent (y_top, y_bot, rows), for the shape box.
+    pub extent: SolidExtent,
+    /// The padding the shape map was baked with, texels.
+    pub pad_texels: u32,
+}
+
+impl RenderMaps {
+    /// Bakes the maps of a profile for the given variant parameters (the shape map is padded to
+    /// cover the variant's whole solid, up to [`MAX_MAP_SIDE`]); `None` for an empty profile.
+    pub fn bake(
+        profile: &Profile,
+        height_map: Option<&HeightMap>,
+        params: &Params,
+        precision: MapPrecision,
+    ) -> Option<Self> {
+        let extent = SolidExtent::of(profile)?;
+        let wanted = extent.pad_texels(params, profile.height_units());
+        let room = MAX_MAP_SIDE
+            .saturating_sub(profile.width())
+            .min(MAX_MAP_SIDE.saturating_sub(profile.height()) / 2);
+        let mut pad_texels = wanted.min(room);
+        let texels = |pad: u32| (profile.width() + pad) as u64 * (profile.height() + 2 * pad) as u64;
+        while pad_texels > 0 && texels(pad_texels) > MAX_MAP_TEXELS {
+            pad_texels = pad_texels * 7 / 8;
+        }
+        let options = ShapeBakeOptions { pad_texels };
+        let mut baker = ShapeBaker::default();
+        let (shape_domain, shape, distance_offset, distance_scale) = match precision {
+            MapPrecision::Float => {
+                let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
+                baker.bake_into(profile, options, &mut map);
+                (map.domain, ShapeTexels::Float(map.texels), 0.0, 1.0)
+            }
+            MapPrecision::Rgba8 => {
+                let mut map = ShapeMapRgba8::default();
+                baker.bake_rgba8_into(profile, options, &mut map);
+                (map.domain, ShapeTexels::Rgba8(map.texels), map.distance_offset, map.distance_scale)
+            }
+        };
+        let (relief_size, relief, derivative_scale) = match height_map {
+            None => ([1, 1], ReliefTexels::Float(vec![[0.0; 2]]), 1.0),
+            Some(height_map) => {
+                let depth: DepthMap = bake_depth_map(height_map);
+                let size = [depth.width, depth.height];
+                match precision {
+                    MapPrecision::Float => (size, ReliefTexels::Float(depth.texels), 1.0),
+                    MapPrecision::Rgba8 => {
+                        let packed = depth.to_rgba8(height_map);
+                        (size, ReliefTexels::Rgba8(packed.texels), packed.derivative_scale)
+                    }
+                }
+            }
+        };
+        Some(Self {
+            shape_domain,
+            shape,
+            distance_offset,
+            distance_scale,
+            relief_size,
+            relief,
+            derivative_scale,
+            profile_height_units: profile.height_units(),
+            extent,
+            pad_texels,
+        })
+    }
+
+    /// The signed distance of shape-map texel (column, row), decoded as the shader decodes it.
+    fn texel_distance(&self, column: usize, row: usize) -> f32 {
+        let index = row * self.shape_domain.width as usize + column;
+        match &self.shape {
+            ShapeTexels::Float(texels) => texels[index][2],
+            ShapeTexels::Rgba8(texels) => {
+                self.distance_offset + self.distance_scale * (texels[index][2] as f32 / 255.0)
+            }
+        }
+    }
+
+    /// The largest radius R_max of one copy of the variant's solid as the renderer reconstructs
+    /// it (CONTRACT §2: half the repetition pitch), object units: on every map row inside the
+    /// slab and on the slab's two faces, the outermost zero of f = d − e − b·clamp(depth, 0, c)
+    /// along r, with d interpolated linearly between texel centres as the shader does. `None`
+    /// when the solid reaches the map's outer edge (padding capped): then only the
+    /// conservative [`SolidExtent::cell_radius`] is known.
+    pub fn solid_radius(&self, params: &Params) -> Option<f32> {
+        let domain = self.shape_domain;
+        let (width, height) = (domain.width as usize, domain.height as usize);
+        let tpu = domain.texels_per_unit;
+        let e = params.extension;
+        let (slab_bottom, slab_top) = (self.extent.y_bot - e, self.extent.y_top + e);
+        // Continuous row coordinate of a height (texel centres at integers).
+        let row_of = |y: f32| (domain.y_max - y) * tpu - 0.5;
+        let mut heights: Vec<f32> = vec![slab_bottom, slab_top];
+        let first = row_of(slab_top).ceil().max(0.0) as usize;
+        let last = (row_of(slab_bottom).floor().max(0.0) as usize).min(height - 1);
+        heights.extend((first..=last).map(|row| domain.y_max - (row as f32 + 0.5) / tpu));
+        let mut largest: Option<f32> = None;
+        let mut row_values = vec![0.0f32; width];
+        for y in heights {
+            let rho = e + params.bevel * (self.extent.y_top - y).clamp(0.0, params.chamfer_depth());
+            let t = row_of(y).clamp(0.0, (height - 1) as f32);
+            let j0 = t.floor() as usize;
+            let j1 = (j0 + 1).min(height - 1);
+            let ft = t - j0 as f32;
+            for (i, value) in row_values.iter_mut().enumerate() {
+                let d = self.texel_distance(i, j0) * (1.0 - ft) + self.texel_distance(i, j1) * ft;
+                *value = d - rho;
+            }
+            let Some(inner) = row_values.iter().rposition(|&g| g <= 0.0) else { continue };
+            if inner + 1 == width {
+                return None;
+            }
+            let (g0, g1) = (row_values[inner], row_values[inner + 1]);
+            let fraction = if g1 > g0 { -g0 / (g1 - g0) } else { 0.0 };
+            let r = (inner as f32 + 0.5 + fraction) / tpu;
+            largest = Some(largest.map_or(r, |l: f32| l.max(r)));
+        }
+        largest
+    }
+
+    /// The shape box of the variant: copies on a grid of pitch 2 R_max ([`Self::solid_radius`],
+    /// or the conservative estimate where that is unknown), the box half a texel beyond the
+    /// outermost copies' R_max (the bilinear field may bulge between rows), the slab in y.
+    pub fn shape_box(&self, params: &Params) -> ShapeBox {
+        let conservative = self.extent.shape_box(params);
+        let Some(radius) = self.solid_radius(params) else { return conservative };
+        let margin = 0.5 * self.extent.texel_size;
+        let half_x = radius * params.repeat[0] as f32 + margin;
+        let half_z = radius * params.repeat[1] as f32 + margin;
+        ShapeBox {
+            min: glam::Vec3::new(-half_x, conservative.min.y, -half_z),
+            max: glam::Vec3::new(half_x, conservative.max.y, half_z),
+            cell_radius: radius,
+        }
+    }
+
+    /// Whether the shape map is in the RGBA8 layout.
+    pub fn is_rgba8(&self) -> bool {
+        matches!(self.shape, ShapeTexels::Rgba8(_))
+    }
+
+    /// Whether the depth map is in the RGBA8 layout.
+    pub fn relief_is_rgba8(&self) -> bool {
+        matches!(self.relief, ReliefTexels::Rgba8(_))
+    }
+}

@@ -1,0 +1,430 @@
+// revbump: revolution-bump mapping, one shader for all four variants and repetition.
+//
+// The solid (CONTRACT §2): { p : y_bot − e ≤ p.y ≤ y_top + e  and  f(p) ≤ 0 } with
+// f(p) = d(p) − e − b·clamp(y_top − p.y, 0, c), d the distance to the solid of revolution,
+// read from the shape map in p's meridian half-plane (r = √(x² + z²), y).
+//
+// The 12-triangle shape box is drawn with its back faces (so the camera may be inside it); each
+// fragment casts the ray through its pixel centre, clips it to the box and marches.
+// Every function here has a twin of the same name in `cpu.rs`; a test holds them equal.
+
+struct Frame {
+    clip_from_object: mat4x4<f32>,
+    eye: vec4<f32>,            // xyz eye, w near-plane distance
+    camera_right: vec4<f32>,   // xyz right · tan(fovy/2) · aspect
+    camera_up: vec4<f32>,      // xyz up · tan(fovy/2)
+    camera_forward: vec4<f32>, // xyz unit view direction
+    box_min: vec4<f32>,        // xyz box minimum, w repetition pitch
+    box_max: vec4<f32>,        // xyz box maximum, w R_max
+    variant: vec4<f32>,        // e, b, c, a
+    profile: vec4<f32>,        // y_top, y_bot, profile height H/W
+    shape_domain: vec4<f32>,   // texels per unit, y of row 0's top edge, width, height
+    decode: vec4<f32>,         // distance offset, distance scale, derivative scale, hit epsilon
+    relief: vec4<f32>,         // tu, tv, depth-map width, height
+    light: vec4<f32>,          // xyz unit direction to the light, w ambient
+    image: vec4<f32>,          // width, height, minimum step, minimum step per unit of t
+    counts: vec4<u32>,         // nx, nz, iterations, refinement
+    flags: vec4<u32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var shape_map: texture_2d<f32>;
+@group(0) @binding(2) var depth_map: texture_2d<f32>;
+
+const TAU: f32 = 6.28318530717958647692;
+const SHADOW_ITERATIONS: u32 = 48u;
+const SHADOW_SOFTNESS: f32 = 8.0;
+const ALBEDO: vec3<f32> = vec3<f32>(0.78, 0.74, 0.69);
+const SPECULAR: f32 = 0.25;
+const SHININESS: f32 = 48.0;
+// BACKGROUND_SRGB8 of frame.rs, as unorm values.
+const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0, 1.0);
+
+// ---------------------------------------------------------------- sampling
+
+// One shape-map texel decoded to (∂d/∂r, ∂d/∂y, d, shape).
+fn shape_texel(i: i32, j: i32) -> vec4<f32> {
+    let raw = textureLoad(shape_map, vec2<i32>(i, j), 0);
+    if (frame.flags.z & 1u) != 0u {
+        return vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
+                         frame.decode.x + frame.decode.y * raw.z, raw.w);
+    }
+    return raw;
+}
+
+fn lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {
+    return a * (1.0 - t) + b * t;
+}
+
+fn lerp2(a: vec2<f32>, b: vec2<f32>, t: f32) -> vec2<f32> {
+    return a * (1.0 - t) + b * t;
+}
+
+// Bilinear shape map at continuous texel coordinates (s, t), texel centres at +0.5, clamped
+// to the edge (column 0 mirrored across the axis reads as clamped).
+fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
+    let w = frame.shape_domain.z;
+    let h = frame.shape_domain.w;
+    let sc = clamp(s - 0.5, 0.0, w - 1.0);
+    let tc = clamp(t - 0.5, 0.0, h - 1.0);
+    let i0 = floor(sc);
+    let j0 = floor(tc);
+    let fs = sc - i0;
+    let ft = tc - j0;
+    let i = i32(i0);
+    let j = i32(j0);
+    let i1 = min(i + 1, i32(w) - 1);
+    let j1 = min(j + 1, i32(h) - 1);
+    let top = lerp4(shape_texel(i, j), shape_texel(i1, j), fs);
+    let bottom = lerp4(shape_texel(i, j1), shape_texel(i1, j1), fs);
+    return lerp4(top, bottom, ft);
+}
+
+// The distance d at (r, y) of the meridian half-plane and its direction of increase
+// (unnormalized), as (d, ∂/∂r, ∂/∂y). Beyond the map's domain q = the nearest domain point:
+// d ≥ √(|p − q|² + d(q)²), a lower bound (the solid lies inside the domain).
+fn distance_at(r: f32, y: f32) -> vec3<f32> {
+    let tpu = frame.shape_domain.x;
+    let y_top_map = frame.shape_domain.y;
+    let r_end = frame.shape_domain.z / tpu;
+    let y_end = y_top_map - frame.shape_domain.w / tpu;
+    let q = vec2<f32>(min(r, r_end), clamp(y, y_end, y_top_map));
+    let texel = shape_bilinear(q.x * tpu, (y_top_map - q.y) * tpu);
+    let offset = vec2<f32>(r, y) - q;
+    let offset_sq = dot(offset, offset);
+    if offset_sq > 0.0 {
+        let dq = max(texel.z, 0.0);
+        return vec3<f32>(sqrt(offset_sq + dq * dq), offset + dq * texel.xy);
+    }
+    return vec3<f32>(texel.z, texel.xy);
+}
+
+// The depth map's (∂H/∂u, ∂H/∂v) at texel (i, j).
+fn relief_texel(i: i32, j: i32) -> vec2<f32> {
+    let raw = textureLoad(depth_map, vec2<i32>(i, j), 0);
+    if (frame.flags.z & 2u) != 0u {
+        return (raw.xy * 255.0 - 128.0) / 127.0 * frame.decode.z;
+    }
+    return raw.xy;
+}
+
+// Bilinear depth map at (u, v) ∈ [0, 1)², wrapping in u, clamped in v.
+fn relief_bilinear(u: f32, v: f32) -> vec2<f32> {
+    let w = frame.relief.z;
+    let h = frame.relief.w;
+    let s = u * w - 0.5;
+    let tc = clamp(v * h - 0.5, 0.0, h - 1.0);
+    let i0 = floor(s);
+    let j0 = floor(tc);
+    let fs = s - i0;
+    let ft = tc - j0;
+    let wi = i32(w);
+    let i = (i32(i0) + wi) % wi;
+    let i1 = (i + 1) % wi;
+    let j = i32(j0);
+    let j1 = min(j + 1, i32(h) - 1);
+    let top = lerp2(relief_texel(i, j), relief_texel(i1, j), fs);
+    let bottom = lerp2(relief_texel(i, j1), relief_texel(i1, j1), fs);
+    return lerp2(top, bottom, ft);
+}
+
+// ---------------------------------------------------------------- the solid
+
+// The xz centre of the repetition cell holding p.
+fn cell_centre(p: vec3<f32>) -> vec2<f32> {
+    let pitch = frame.box_min.w;
+    let n = vec2<f32>(f32(frame.counts.x), f32(frame.counts.y));
+    let index = clamp(floor(p.xz / pitch + 0.5 * n), vec2<f32>(0.0), n - 1.0);
+    return (index + 0.5 - 0.5 * n) * pitch;
+}
+
+// How far the ray may go from p before leaving its cell (in x or z), object units.
+fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
+    let half_pitch = 0.5 * frame.box_min.w;
+    var exit = 3.0e38;
+    if frame.counts.x > 1u && dir.x != 0.0 {
+        let wall = centre.x + select(-half_pitch, half_pitch, dir.x > 0.0);
+        exit = min(exit, (wall - p.x) / dir.x);
+    }
+    if frame.counts.y > 1u && dir.z != 0.0 {
+        let wall = centre.y + select(-half_pitch, half_pitch, dir.z > 0.0);
+        exit = min(exit, (wall - p.z) / dir.z);
+    }
+    return max(exit, 0.0);
+}
+
+// (f, slab, d − e) at a point of one copy (cell-local coordinates). The solid is f ≤ 0 and
+// slab ≤ 0.
+fn field(p: vec3<f32>) -> vec3<f32> {
+    let e = frame.variant.x;
+    let b = frame.variant.y;
+    let c = frame.variant.z;
+    let d = distance_at(length(p.xz), p.y).x;
+    let depth = frame.profile.x - p.y;
+    let f = d - e - b * clamp(depth, 0.0, c);
+    let slab = max(frame.profile.y - e - p.y, p.y - frame.profile.x - e);
+    return vec3<f32>(f, slab, d - e);
+}
+
+// The implicit function of the solid, max(f, slab): negative inside.
+fn inside_value(p: vec3<f32>) -> f32 {
+    let v = field(p);
+    return max(v.x, v.y);
+}
+
+// A lower bound of the distance to the solid along a ray of direction dir (safe stepping):
+// d is 1-Lipschitz and the bevel term changes by at most b·|Δy| = b·|dir.y|·step, so f/(1 +
+// b|dir.y|) never passes the surface. The paper's stepping takes d − e instead, which can.
+fn step_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
+    if frame.flags.x == 1u {
+        return max(v.z, v.y);
+    }
+    let lipschitz = 1.0 + frame.variant.y * abs(dir.y);
+    return max(v.x / lipschitz, v.y);
+}
+
+// The ray's parameter interval inside the shape box, (t_enter, t_exit); empty when t_exit <
+// t_enter. t_enter ≥ 0, so an eye inside the box starts at the eye.
+fn box_interval(origin: vec3<f32>, dir: vec3<f32>) -> vec2<f32> {
+    let tiny = vec3<f32>(1.0e-30);
+    let safe_dir = select(dir, select(-tiny, tiny, dir >= vec3<f32>(0.0)), abs(dir) < tiny);
+    let inverse = 1.0 / safe_dir;
+    let t0 = (frame.box_min.xyz - origin) * inverse;
+    let t1 = (frame.box_max.xyz - origin) * inverse;
+    let near = min(t0, t1);
+    let far = max(t0, t1);
+    let t_enter = max(max(max(near.x, near.y), near.z), 0.0);
+    let t_exit = min(min(far.x, far.y), far.z);
+    return vec2<f32>(t_enter, t_exit);
+}
+
+struct March {
+    hit: bool,
+    t: f32,
+    steps: u32,
+}
+
+// Ray march through the box: bounded steps on the distance field (never shorter than the
+// minimum step, never past a cell wall), a hit when the bound drops below ε; a step that went
+// inside is refined by bisection between the last outside and the inside point.
+fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
+    var result = March(false, 0.0, 0u);
+    let span = box_interval(origin, dir);
+    if span.y < span.x {
+        return result;
+    }
+    let epsilon = frame.decode.w;
+    let min_step = frame.image.z;
+    var t = span.x;
+    var t_outside = t;
+    var inside = false;
+    for (var i = 0u; i < frame.counts.z; i += 1u) {
+        let p = origin + t * dir;
+        let centre = cell_centre(p);
+        let local = p - vec3<f32>(centre.x, 0.0, centre.y);
+        let v = field(local);
+        result.steps += 1u;
+        let bound = step_bound(v, dir);
+        if bound < epsilon {
+            result.hit = true;
+            inside = max(v.x, v.y) < 0.0;
+            break;
+        }
+        t_outside = t;
+        let least = max(min_step, t * frame.image.w);
+        t += min(max(bound, least), cell_exit(p, centre, dir) + 0.01 * min_step);
+        if t > span.y {
+            break;
+        }
+    }
+    if result.hit && inside {
+        var lo = t_outside;
+        var hi = t;
+        for (var k = 0u; k < frame.counts.w; k += 1u) {
+            let mid = 0.5 * (lo + hi);
+            let p = origin + mid * dir;
+            let centre = cell_centre(p);
+            if inside_value(p - vec3<f32>(centre.x, 0.0, centre.y)) < 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+            result.steps += 1u;
+        }
+        t = 0.5 * (lo + hi);
+    }
+    result.t = t;
+    return result;
+}
+
+// Unit geometric normal (before bump) at a cell-local point: the gradient of the active term,
+// f or a slab face. At the axis (r → 0) the radial part is dropped; a vanishing gradient
+// falls back to facing the ray.
+fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
+    let e = frame.variant.x;
+    let b = frame.variant.y;
+    let c = frame.variant.z;
+    let r = length(p.xz);
+    let dist = distance_at(r, p.y);
+    let depth = frame.profile.x - p.y;
+    let f = dist.x - e - b * clamp(depth, 0.0, c);
+    let above = p.y - frame.profile.x - e;
+    let below = frame.profile.y - e - p.y;
+    if above >= f && above >= below {
+        return vec3<f32>(0.0, 1.0, 0.0);
+    }
+    if below >= f {
+        return vec3<f32>(0.0, -1.0, 0.0);
+    }
+    var g = dist.yz;
+    let g_length = length(g);
+    if g_length > 0.0 {
+        g = g / g_length;
+    }
+    var radial = vec2<f32>(0.0);
+    if r > 1.0e-7 {
+        radial = p.xz / r;
+    }
+    var bevel = 0.0;
+    if depth > 0.0 && depth < c {
+        bevel = b;
+    }
+    let n = vec3<f32>(g.x * radial.x, g.y + bevel, g.x * radial.y);
+    let n_length = length(n);
+    if n_length < 1.0e-12 {
+        return -dir;
+    }
+    return n / n_length;
+}
+
+// The normal perturbed by the micro-relief: displacement a·H(u, v) along n, in the tangent
+// frame T (around the axis), B = n × T (down the profile).
+fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let a = frame.variant.w;
+    if a == 0.0 {
+        return n;
+    }
+    let r = length(p.xz);
+    let u = fract(atan2(p.z, p.x) / TAU);
+    let v = 1.0 - p.y / frame.profile.z;
+    let tiles = frame.relief.xy;
+    let slope = relief_bilinear(fract(u * tiles.x), fract(v * tiles.y)) * tiles;
+    var around = vec3<f32>(0.0, 0.0, 1.0);
+    if r > 1.0e-7 {
+        around = vec3<f32>(-p.z, 0.0, p.x) / r;
+    }
+    var t = around - n * dot(n, around);
+    let t_length = length(t);
+    if t_length < 1.0e-6 {
+        return n;
+    }
+    t = t / t_length;
+    let bt = cross(n, t);
+    let r_safe = max(r, 0.5 / frame.shape_domain.x);
+    let dh_dt = a * slope.x / (TAU * r_safe);
+    let dh_db = a * slope.y * (-bt.y) / frame.profile.z;
+    return normalize(n - dh_dt * t - dh_db * bt);
+}
+
+// Soft self-shadow towards the light: 1 lit, 0 fully shadowed.
+fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
+    if frame.flags.y == 0u {
+        return 1.0;
+    }
+    let dir = frame.light.xyz;
+    let epsilon = frame.decode.w;
+    let min_step = frame.image.z;
+    let origin = p + n * (4.0 * epsilon + min_step);
+    let span = box_interval(origin, dir);
+    var lit = 1.0;
+    var t = max(span.x, min_step);
+    for (var i = 0u; i < SHADOW_ITERATIONS; i += 1u) {
+        if t > span.y {
+            break;
+        }
+        let q = origin + t * dir;
+        let centre = cell_centre(q);
+        let local = q - vec3<f32>(centre.x, 0.0, centre.y);
+        let v = field(local);
+        let lipschitz = 1.0 + frame.variant.y * abs(dir.y);
+        let bound = max(v.x / lipschitz, v.y);
+        if bound < epsilon {
+            return 0.0;
+        }
+        lit = min(lit, SHADOW_SOFTNESS * bound / t);
+        t += min(max(bound, min_step), cell_exit(q, centre, dir) + 0.01 * min_step);
+    }
+    return clamp(lit, 0.0, 1.0);
+}
+
+fn srgb_encode(linear: f32) -> f32 {
+    let x = clamp(linear, 0.0, 1.0);
+    if x <= 0.0031308 {
+        return 12.92 * x;
+    }
+    return 1.055 * pow(x, 1.0 / 2.4) - 0.055;
+}
+
+// Blinn–Phong: a directional light plus ambient; sRGB-encoded colour.
+fn shade(n: vec3<f32>, dir: vec3<f32>, lit: f32) -> vec4<f32> {
+    let l = frame.light.xyz;
+    let ambient = frame.light.w;
+    let diffuse = max(dot(n, l), 0.0) * lit;
+    let h = normalize(l - dir);
+    var specular = 0.0;
+    if diffuse > 0.0 {
+        specular = SPECULAR * pow(max(dot(n, h), 0.0), SHININESS) * lit;
+    }
+    let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + vec3<f32>(specular);
+    return vec4<f32>(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0);
+}
+
+// The unit ray direction through a pixel centre (row 0 at the top).
+fn ray_direction(pixel: vec2<f32>) -> vec3<f32> {
+    let ndc_x = 2.0 * pixel.x / frame.image.x - 1.0;
+    let ndc_y = 1.0 - 2.0 * pixel.y / frame.image.y;
+    return normalize(frame.camera_forward.xyz + ndc_x * frame.camera_right.xyz + ndc_y * frame.camera_up.xyz);
+}
+
+// ---------------------------------------------------------------- entry points
+
+@vertex
+fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return frame.clip_from_object * vec4<f32>(position, 1.0);
+}
+
+struct Shaded {
+    @location(0) colour: vec4<f32>,
+    @location(1) hit_position: vec4<f32>, // hit, x, y, z
+    @location(2) normal_steps: vec4<f32>, // nx, ny, nz, steps
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs_main(@builtin(position) fragment: vec4<f32>) -> Shaded {
+    let origin = frame.eye.xyz;
+    let dir = ray_direction(fragment.xy);
+    let m = march(origin, dir);
+    var out: Shaded;
+    if !m.hit {
+        if frame.flags.w == 0u {
+            discard;
+        }
+        out.colour = BACKGROUND;
+        out.hit_position = vec4<f32>(0.0);
+        out.normal_steps = vec4<f32>(0.0, 0.0, 0.0, f32(m.steps));
+        out.depth = 0.0;
+        return out;
+    }
+    let p = origin + m.t * dir;
+    let centre = cell_centre(p);
+    let local = p - vec3<f32>(centre.x, 0.0, centre.y);
+    let n = geometric_normal(local, dir);
+    let shading_normal = bumped_normal(local, n);
+    out.colour = shade(shading_normal, dir, shadow(p, shading_normal));
+    out.hit_position = vec4<f32>(1.0, p);
+    out.normal_steps = vec4<f32>(n, f32(m.steps));
+    let clip = frame.clip_from_object * vec4<f32>(p, 1.0);
+    out.depth = clip.z / clip.w;
+    return out;
+}

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
+use crate::bench_cmd::BenchArgs;
 use crate::render_cmd::RenderArgs;
 use profile_painter::{HeightMap, Profile};
 use projects::Project;
@@ -35,6 +36,8 @@ enum Command {
     /// Render a project to a PNG (and optionally its AOVs to .npy); flags override the
     /// project's stored values for this run only.
     Render(RenderArgs),
+    /// Speed and accuracy measurements (`bench render`: frame cost against the fill-rate floor).
+    Bench(BenchArgs),
 }
 
 /// Parses `args` and runs the subcommand.
@@ -47,6 +50,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> anyhow::Result<()> {
     match cli.command {
         Command::New { profile, height_map, out } => new_project(&profile, height_map.as_deref(), &out),
         Command::Render(args) => crate::render_cmd::render(&args),
+        Command::Bench(args) => crate::bench_cmd::bench(&args),
     }
 }
 

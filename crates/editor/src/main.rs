@@ -1,6 +1,7 @@
 //! `revbump`: the command line (CONTRACT §3). Only subcommands that work are offered; the
-//! editor window, `export` and `bench` arrive with their issues.
+//! editor window and `export` arrive with their issues.
 
+mod bench_cmd;
 mod cli;
 mod render_cmd;
 

@@ -61,7 +61,7 @@ fn no_arguments_shows_the_offered_commands() {
     let output = revbump().output().unwrap();
     let text = String::from_utf8_lossy(&output.stderr).to_string() + &String::from_utf8_lossy(&output.stdout);
     assert!(text.contains("new") && text.contains("render"), "{text}");
-    for later in ["export", "bench", "edit"] {
+    for later in ["export", "edit"] {
         assert!(!text.contains(later), "only working subcommands are offered: {text}");
     }
 }

@@ -4,9 +4,7 @@
 use std::process::Command;
 
 fn revbump() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_revbump"));
-    command.env("XDG_RUNTIME_DIR", std::env::temp_dir());
-    command
+    Command::new(env!("CARGO_BIN_EXE_revbump"))
 }
 
 fn example_project() -> std::path::PathBuf {

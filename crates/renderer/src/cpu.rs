@@ -257,9 +257,11 @@ impl<'a> CpuShader<'a> {
             let v = self.field(Self::local(p, centre));
             result.steps += 1;
             let bound = self.step_bound(v, dir);
-            if bound < epsilon {
+            let value = v.x.max(v.y);
+            // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
+            if bound < epsilon || value < 0.0 {
                 result.hit = true;
-                inside = v.x.max(v.y) < 0.0;
+                inside = value < 0.0;
                 break;
             }
             t_outside = t;

@@ -326,8 +326,18 @@ fn padded_row_bytes(width: u32, texel_bytes: u32) -> u32 {
 }
 
 impl OffscreenRenderer {
-    /// Compiles the pipeline.
+    /// Compiles the ray-march pipeline.
     pub fn new(context: &GpuContext) -> Self {
+        Self::with_fragment(context, "fs_main")
+    }
+
+    /// The fill-rate floor: the same box, targets and depth writes with the trivial fragment
+    /// shader `fs_floor` (no march), the baseline the ray march's cost is measured against.
+    pub fn fill_rate_floor(context: &GpuContext) -> Self {
+        Self::with_fragment(context, "fs_floor")
+    }
+
+    fn with_fragment(context: &GpuContext, fragment_entry: &str) -> Self {
         let device = &context.device;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("revolution.wgsl"),
@@ -356,7 +366,7 @@ impl OffscreenRenderer {
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some("fs_main"),
+                entry_point: Some(fragment_entry),
                 compilation_options: Default::default(),
                 targets: &targets,
             }),
@@ -364,6 +374,92 @@ impl OffscreenRenderer {
             cache: None,
         });
         Self { pipeline, layout }
+    }
+
+    fn check_size(context: &GpuContext, size: [u32; 2]) -> Result<(), GpuError> {
+        let largest = context.device.limits().max_texture_dimension_2d;
+        if size[0] > largest || size[1] > largest {
+            return Err(GpuError::Unsupported {
+                adapter: context.adapter_info.name.clone(),
+                reason: format!(
+                    "the image is {} × {} pixels, the adapter allows {largest}",
+                    size[0], size[1]
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, resources: &FrameResources, targets: &Targets) {
+        let background = BACKGROUND_SRGB8.map(|c| c as f64 / 255.0);
+        let views = [&targets.colour, &targets.hit_position, &targets.normal_steps]
+            .map(|t| t.create_view(&Default::default()));
+        let clear = [
+            wgpu::Color { r: background[0], g: background[1], b: background[2], a: background[3] },
+            wgpu::Color::TRANSPARENT,
+            wgpu::Color::TRANSPARENT,
+        ];
+        let attachments: Vec<_> = views
+            .iter()
+            .zip(clear)
+            .map(|(view, clear)| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                })
+            })
+            .collect();
+        let depth_view = targets.depth.create_view(&Default::default());
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("revbump offscreen"),
+            color_attachments: &attachments,
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        resources.draw(&mut pass);
+    }
+
+    /// Renders `frames` frames (after one warm-up) without reading back, each submitted and
+    /// waited for, and returns every frame's wall-clock milliseconds (GPU work included).
+    pub fn time_frames(
+        &self,
+        context: &GpuContext,
+        maps: &RenderMaps,
+        frame: &FrameUniforms,
+        shape_box: &ShapeBox,
+        frames: u32,
+    ) -> Result<Vec<f64>, GpuError> {
+        let size = [frame.image[0] as u32, frame.image[1] as u32];
+        Self::check_size(context, size)?;
+        let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
+        let targets = Targets::new(&context.device, size);
+        let mut times = Vec::with_capacity(frames as usize);
+        for index in 0..=frames {
+            let started = std::time::Instant::now();
+            let mut encoder = context.device.create_command_encoder(&Default::default());
+            self.encode_pass(&mut encoder, &resources, &targets);
+            context.queue.submit([encoder.finish()]);
+            context
+                .device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|error| GpuError::Readback(error.to_string()))?;
+            if index > 0 {
+                times.push(started.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        Ok(times)
     }
 
     /// Renders one frame offscreen and reads back the colour and AOV images. Pixels outside the
@@ -376,62 +472,11 @@ impl OffscreenRenderer {
         shape_box: &ShapeBox,
     ) -> Result<RenderImage, GpuError> {
         let size = [frame.image[0] as u32, frame.image[1] as u32];
-        let largest = context.device.limits().max_texture_dimension_2d;
-        if size[0] > largest || size[1] > largest {
-            return Err(GpuError::Unsupported {
-                adapter: context.adapter_info.name.clone(),
-                reason: format!(
-                    "the image is {} × {} pixels, the adapter allows {largest}",
-                    size[0], size[1]
-                ),
-            });
-        }
+        Self::check_size(context, size)?;
         let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
         let targets = Targets::new(&context.device, size);
         let mut encoder = context.device.create_command_encoder(&Default::default());
-        {
-            let background = BACKGROUND_SRGB8.map(|c| c as f64 / 255.0);
-            let views = [&targets.colour, &targets.hit_position, &targets.normal_steps]
-                .map(|t| t.create_view(&Default::default()));
-            let clear = [
-                wgpu::Color { r: background[0], g: background[1], b: background[2], a: background[3] },
-                wgpu::Color::TRANSPARENT,
-                wgpu::Color::TRANSPARENT,
-            ];
-            let attachments: Vec<_> = views
-                .iter()
-                .zip(clear)
-                .map(|(view, clear)| {
-                    Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(clear),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })
-                })
-                .collect();
-            let depth_view = targets.depth.create_view(&Default::default());
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("revbump offscreen"),
-                color_attachments: &attachments,
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_pipeline(&self.pipeline);
-            resources.draw(&mut pass);
-        }
+        self.encode_pass(&mut encoder, &resources, &targets);
         let readbacks = [(&targets.colour, 4u32), (&targets.hit_position, 16), (&targets.normal_steps, 16)]
             .map(|(texture, texel_bytes)| {
                 let row_bytes = padded_row_bytes(size[0], texel_bytes);

@@ -225,9 +225,11 @@ fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
         let v = field(local);
         result.steps += 1u;
         let bound = step_bound(v, dir);
-        if bound < epsilon {
+        let value = max(v.x, v.y);
+        // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
+        if bound < epsilon || value < 0.0 {
             result.hit = true;
-            inside = max(v.x, v.y) < 0.0;
+            inside = value < 0.0;
             break;
         }
         t_outside = t;
@@ -426,5 +428,16 @@ fn fs_main(@builtin(position) fragment: vec4<f32>) -> Shaded {
     out.normal_steps = vec4<f32>(n, f32(m.steps));
     let clip = frame.clip_from_object * vec4<f32>(p, 1.0);
     out.depth = clip.z / clip.w;
+    return out;
+}
+
+// The fill-rate floor for benchmarks: the same box, targets and depth write, no march.
+@fragment
+fn fs_floor(@builtin(position) fragment: vec4<f32>) -> Shaded {
+    var out: Shaded;
+    out.colour = BACKGROUND;
+    out.hit_position = vec4<f32>(0.0);
+    out.normal_steps = vec4<f32>(0.0);
+    out.depth = fragment.z;
     return out;
 }

@@ -1,0 +1,171 @@
+//! `revbump bench render`: frame cost of the ray march per variant and image size, side by
+//! side in the same run with the fill-rate floor (same box, same targets, trivial fragment
+//! shader, same adapter), and the paper's stepping against safe stepping (error and cost).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use clap::{Args, Subcommand};
+use renderer::gpu::{GpuContext, OffscreenRenderer};
+use renderer::{
+    Backend, FrameSettings, FrameUniforms, Params, Quality, RenderImage, RenderMaps, Renderer, Stepping,
+};
+
+/// `revbump bench` arguments.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(subcommand)]
+    what: BenchWhat,
+}
+
+#[derive(Subcommand, Debug)]
+enum BenchWhat {
+    /// Ray-march frame time per variant at 800×600 and 1366×706 against the fill-rate floor,
+    /// and paper vs safe stepping.
+    Render {
+        /// The project (default: the built-in example).
+        #[arg(value_name = "PROJECT")]
+        project: Option<PathBuf>,
+        /// Timed frames per measurement (the median is reported).
+        #[arg(long, default_value_t = 9)]
+        frames: u32,
+    },
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+fn variants() -> [(&'static str, Params); 4] {
+    let base = Params { bump: 0.01, ..Params::default() };
+    [
+        ("revolution (e=0, b=0)", base),
+        ("extended (e=0.05)", Params { extension: 0.05, ..base }),
+        ("beveled (b=0.3)", Params { bevel: 0.3, ..base }),
+        ("chamfered (b=0.6, c=0.1)", Params { bevel: 0.6, chamfer: Some(0.1), ..base }),
+    ]
+}
+
+/// Mean steps over the pixels the box covers (steps ≥ 1) and over hits.
+fn mean_steps(image: &RenderImage) -> (f64, f64) {
+    let mean = |filter: &dyn Fn(&[f32; 8]) -> bool| {
+        let (sum, count) =
+            image.aov.iter().filter(|a| filter(a)).fold((0.0, 0usize), |(s, n), a| (s + a[7] as f64, n + 1));
+        sum / count.max(1) as f64
+    };
+    (mean(&|a| a[7] >= 1.0), mean(&|a| a[0] != 0.0))
+}
+
+/// Runs `revbump bench`.
+pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
+    let BenchWhat::Render { project, frames } = &args.what;
+    let project = match project {
+        Some(path) => {
+            projects::load(path).with_context(|| format!("cannot open the project {}", path.display()))?
+        }
+        None => projects::Project::example(),
+    };
+    let frames = (*frames).max(1);
+    let context = GpuContext::new().context("the render benchmark needs a GPU adapter")?;
+    let march = OffscreenRenderer::new(&context);
+    let floor = OffscreenRenderer::fill_rate_floor(&context);
+    println!("adapter: {}", context.describe());
+    println!(
+        "profile {} × {}, default quality ({} iterations, {} bisection steps, safe stepping), median of {frames} frames\n",
+        project.profile.width(),
+        project.profile.height(),
+        Quality::default().iterations,
+        Quality::default().refinement
+    );
+    println!(
+        "| size | variant | march ms | floor ms | ratio | steps/px (box) | steps/px (hits) | CPU twin ms |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---:|");
+    let mut cpu = Renderer::new();
+    for size in [[800u32, 600], [1366, 706]] {
+        for (name, params) in variants() {
+            let maps =
+                RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, Default::default())
+                    .context("the profile is empty")?;
+            let settings = FrameSettings {
+                params,
+                camera: project.camera,
+                light: project.light,
+                quality: Quality::default(),
+                size,
+                write_misses: false,
+            };
+            let shape_box = maps.shape_box(&params);
+            let frame = FrameUniforms::new(&maps, &shape_box, &settings);
+            let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
+            let floor_ms = median(&mut floor.time_frames(&context, &maps, &frame, &shape_box, frames)?);
+            // Steps are read from a frame that writes misses too (the timed one discards them).
+            let counted =
+                FrameUniforms::new(&maps, &shape_box, &FrameSettings { write_misses: true, ..settings });
+            let image = march.render(&context, &maps, &counted, &shape_box)?;
+            let (box_steps, hit_steps) = mean_steps(&image);
+            let started = Instant::now();
+            cpu.render(&maps, &settings, Backend::Cpu);
+            let cpu_ms = started.elapsed().as_secs_f64() * 1e3;
+            println!(
+                "| {}×{} | {name} | {march_ms:.2} | {floor_ms:.2} | {:.1} | {box_steps:.1} | {hit_steps:.1} | {cpu_ms:.0} |",
+                size[0],
+                size[1],
+                march_ms / floor_ms
+            );
+        }
+    }
+
+    println!("\nPaper vs safe stepping at 800×600 (reference: safe, 4096 iterations, 32 bisection steps)\n");
+    println!(
+        "| variant | stepping | mask mismatch | position median (texel) | position max (texel) | march ms | steps/px (box) |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|");
+    let texel = project.profile.texel_size() as f64;
+    for (name, params) in [
+        ("beveled (b=0.3)", variants()[2].1),
+        ("chamfered (b=0.6, c=0.1)", variants()[3].1),
+        ("steep bevel (b=2)", Params { bevel: 2.0, ..variants()[0].1 }),
+    ] {
+        let maps =
+            RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, Default::default())
+                .context("the profile is empty")?;
+        let settings = |quality| FrameSettings {
+            params,
+            camera: project.camera,
+            light: project.light,
+            quality,
+            size: [800, 600],
+            write_misses: true,
+        };
+        let shape_box = maps.shape_box(&params);
+        let reference_quality = Quality { iterations: 4096, refinement: 32, ..Quality::default() };
+        let reference = cpu.render(&maps, &settings(reference_quality), Backend::Cpu).image;
+        for stepping in [Stepping::Safe, Stepping::Paper] {
+            let quality = Quality { stepping, ..Quality::default() };
+            let frame = FrameUniforms::new(&maps, &shape_box, &settings(quality));
+            let image = march.render(&context, &maps, &frame, &shape_box)?;
+            let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
+            let mut mismatches = 0usize;
+            let mut errors = Vec::new();
+            for (a, r) in image.aov.iter().zip(&reference.aov) {
+                if (a[0] != 0.0) != (r[0] != 0.0) {
+                    mismatches += 1;
+                } else if a[0] != 0.0 {
+                    let d: f64 = (1..4).map(|k| (a[k] as f64 - r[k] as f64).powi(2)).sum::<f64>().sqrt();
+                    errors.push(d / texel);
+                }
+            }
+            let max = errors.iter().cloned().fold(0.0, f64::max);
+            let median_error = if errors.is_empty() { 0.0 } else { median(&mut errors) };
+            println!(
+                "| {name} | {stepping:?} | {:.3} % | {median_error:.4} | {max:.2} | {march_ms:.2} | {:.1} |",
+                100.0 * mismatches as f64 / reference.hit_count().max(1) as f64,
+                mean_steps(&image).0
+            );
+        }
+    }
+    Ok(())
+}

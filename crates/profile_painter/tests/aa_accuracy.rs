@@ -104,3 +104,53 @@ fn straight_edges_are_sub_texel_accurate_at_any_angle_and_offset() {
     let binary_max = check(cases);
     assert!(binary_max >= 0.5, "the binary EDT's max error {binary_max} should show what AA buys");
 }
+
+/// Exact signed distance (texels, y down) to the triangle `v` (either winding).
+fn triangle(v: [(f32, f32); 3]) -> impl Fn(f32, f32) -> f32 + Copy {
+    move |x, y| {
+        let mut best = f32::INFINITY;
+        let mut crossings = 0;
+        for k in 0..3 {
+            let (a, b) = (v[k], v[(k + 1) % 3]);
+            let (ex, ey) = (b.0 - a.0, b.1 - a.1);
+            let (wx, wy) = (x - a.0, y - a.1);
+            let t = ((wx * ex + wy * ey) / (ex * ex + ey * ey)).clamp(0.0, 1.0);
+            best = best.min((wx - ex * t).hypot(wy - ey * t));
+            if (a.1 > y) != (b.1 > y) && x < a.0 + (y - a.1) * ex / ey {
+                crossings += 1;
+            }
+        }
+        if crossings % 2 == 1 { -best } else { best }
+    }
+}
+
+/// Corners are the AA bake's weak spot: one straight edge per pixel rounds them. Corner sites
+/// (`sites::sharpen_corners`) bring the median error within 4 texels of a corner from ≈ 0.095
+/// to ≈ 0.02–0.025 texel where both edges are clean two pixels out (triangles 0 and 1); the
+/// largest error stays ≈ 0.5 texel at single texels right at acute corners, and triangle 2's
+/// corners are not yet recognised (median 0.094). Bounds: median ≤ 0.1, max ≤ 0.6 texel (the
+/// binary EDT: medians 0.23–0.30, max up to 0.81).
+#[test]
+fn corner_distances_stay_within_bounds() {
+    // Triangles with corners of 30° to 100° at sub-pixel positions; every texel within 4 texels
+    // of a corner.
+    let mut cases = Vec::new();
+    for (k, v) in [
+        [(40.3, 150.6), (140.16, 150.6), (40.3, 49.2)],
+        [(60.7, 40.45), (150.2, 160.8), (30.25, 140.1)],
+        [(100.5, 30.3), (160.4, 150.75), (40.6, 150.75)],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let sd = triangle(v);
+        let keep = move |x: f32, y: f32| v.iter().any(|c| (x - c.0).hypot(y - c.1) < 4.0);
+        cases.push((format!("triangle {k} corners"), measure(192, 192, sd, keep)));
+    }
+    for (name, errors) in cases {
+        let [aa, binary, _, length] = report(&name, errors);
+        assert!(aa.0 <= 0.1 && aa.1 <= 0.6, "{name}: AA median {} max {} texel", aa.0, aa.1);
+        assert!(aa.0 < binary.0 && aa.1 < binary.1, "{name}: no better than the binary EDT");
+        assert!(length.1 < 1e-4, "{name}: gradient not unit length");
+    }
+}

@@ -100,10 +100,12 @@ pub fn measure(
     (agreement, outcome.image)
 }
 
-/// The hit-mask bound: 0.5 % of object pixels, except for the cone, whose 57° rim the
-/// anti-aliased bake rounds by ≈ 0.5 texel (a known limit of the per-pixel straight-edge model
-/// at acute corners, see docs/bake.md): seen down the axis its whole silhouette is that rim, and
-/// 0.76 % of its pixels flip. The cone is held to 1 % until corner sites land.
+/// The hit-mask bound: 0.5 % of object pixels, except for the cone, held to 1 %. Its 57° base
+/// rim is where a texel-resolution distance field is weakest: bilinear interpolation of a
+/// distance field rounds a convex corner (near it d grows like |p − corner|, not linearly), by
+/// ≈ 0.4 texel here even though the baked texels are within ≈ 0.08 texel of exact (corner
+/// sites). Seen down the axis the cone's whole silhouette is that rim and 0.76 % of its pixels
+/// flip; every other view of it stays under 0.5 %.
 fn mismatch_bound(shape_name: &str) -> f64 {
     if shape_name == "cone" { 0.01 } else { 0.005 }
 }

@@ -234,8 +234,9 @@ impl ShapeBaker {
         self.neighbours.rebuild(&sites, site_ids, width, height);
         self.timings.sites_ms = lap();
 
-        // 2. Better normals.
+        // 2. Better normals, then sharp corners.
         let sites = coverage.refine_normals(&sites, site_ids, width, height);
+        let sites = coverage.sharpen_corners(&sites, site_ids, width, height);
         self.timings.refine_ms = lap();
 
         // 3. The nearest edge point of every texel, columns first and rows first.

@@ -20,6 +20,133 @@ pub(super) struct EdgeSite {
     pub foot: [f32; 2],
     pub normal: [f32; 2],
     pub pixel: (u32, u32),
+    /// A corner site ([`sharpen_corners`]): `foot` is the corner and the edge runs from it to
+    /// these two points (the neighbouring sites' feet on either edge) instead of along one
+    /// segment.
+    pub arms: Option<[[f32; 2]; 2]>,
+}
+
+/// Neighbouring sites whose normals turn by more than 60° (cos < ½) meet at a corner.
+const CORNER_COS: f32 = 0.5;
+
+/// Sharp corners: the per-pixel straight-edge model rounds a corner inside a pixel (a 57° rim
+/// by half a texel). Where two sites within two pixels of a site turn by more than 60°, their
+/// edge lines cross within 1.5 texels of the site, and that corner predicts the site pixel's
+/// own coverage, the site becomes the corner: its foot is the crossing and its edge two arms
+/// back to those sites' feet, so the distance field keeps the corner sharp. The coverage test
+/// keeps curves (and unrelated pieces of edge) as they were.
+/// A crossing is only taken when the corner model predicts the site pixel's own coverage to
+/// within this (so two unrelated pieces of edge never make a corner).
+const CORNER_COVERAGE_TOLERANCE: f32 = 0.06;
+
+/// Area of the unit pixel with lower corner `origin` inside every half-plane `n·x ≤ c`.
+fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32)]) -> f32 {
+    let mut polygon: Vec<[f32; 2]> = vec![
+        origin,
+        [origin[0] + 1.0, origin[1]],
+        [origin[0] + 1.0, origin[1] + 1.0],
+        [origin[0], origin[1] + 1.0],
+    ];
+    for &(n, c) in planes {
+        let mut clipped = Vec::with_capacity(polygon.len() + 2);
+        for k in 0..polygon.len() {
+            let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+            let (da, db) = (n[0] * a[0] + n[1] * a[1] - c, n[0] * b[0] + n[1] * b[1] - c);
+            if da <= 0.0 {
+                clipped.push(a);
+            }
+            if (da < 0.0) != (db < 0.0) && da != db {
+                let t = da / (da - db);
+                clipped.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+            }
+        }
+        polygon = clipped;
+        if polygon.is_empty() {
+            return 0.0;
+        }
+    }
+    let mut twice_area = 0.0;
+    for k in 0..polygon.len() {
+        let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+        twice_area += a[0] * b[1] - b[0] * a[1];
+    }
+    0.5 * twice_area.abs()
+}
+
+impl DomainCoverage<'_> {
+    pub(super) fn sharpen_corners(
+        &self,
+        sites: &[EdgeSite],
+        site_ids: &[u32],
+        width: usize,
+        height: usize,
+    ) -> Vec<EdgeSite> {
+        sites
+            .par_iter()
+            .map(|site| {
+                // Sites up to two pixels away: right next to a corner the sites see both edges and
+                // their normals are blends; two pixels out they are clean.
+                let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+                let mut around = [0u32; 24];
+                let mut count = 0;
+                for ny in y.saturating_sub(2)..(y + 3).min(height) {
+                    for nx in x.saturating_sub(2)..(x + 3).min(width) {
+                        let id = site_ids[ny * width + nx];
+                        if id != NO_SITE && (nx, ny) != (x, y) && count < around.len() {
+                            around[count] = id;
+                            count += 1;
+                        }
+                    }
+                }
+                let around = &around[..count];
+                let mut best: Option<(u32, u32)> = None;
+                let mut best_cos = CORNER_COS;
+                for (k, &a) in around.iter().enumerate() {
+                    let na = sites[a as usize].normal;
+                    for &b in &around[k + 1..] {
+                        let nb = sites[b as usize].normal;
+                        let cos = na[0] * nb[0] + na[1] * nb[1];
+                        if cos < best_cos {
+                            best_cos = cos;
+                            best = Some((a, b));
+                        }
+                    }
+                }
+                let Some((a, b)) = best else { return *site };
+                let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
+                let (na, nb) = (sa.normal, sb.normal);
+                let det = na[0] * nb[1] - na[1] * nb[0];
+                if det.abs() < 0.3 {
+                    return *site; // nearly parallel or opposite (a thin line): no corner
+                }
+                let ca = na[0] * sa.foot[0] + na[1] * sa.foot[1];
+                let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
+                let corner = [(ca * nb[1] - cb * na[1]) / det, (na[0] * cb - nb[0] * ca) / det];
+                let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
+                if (corner[0] - centre[0]).abs() > 0.75 || (corner[1] - centre[1]).abs() > 0.75 {
+                    return *site;
+                }
+                // Convex when B's foot lies inside A's half-plane: the solid is the intersection
+                // of the two half-planes; concave: their union.
+                let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
+                let origin = [site.pixel.0 as f32, site.pixel.1 as f32];
+                let predicted = if convex {
+                    clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
+                } else {
+                    1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
+                };
+                let coverage = self.at(site.pixel.0 as i64, site.pixel.1 as i64);
+                if (predicted - coverage).abs() > CORNER_COVERAGE_TOLERANCE {
+                    return *site;
+                }
+                let bisector = [na[0] + nb[0], na[1] + nb[1]];
+                let length = bisector[0].hypot(bisector[1]);
+                let normal =
+                    if length > 1e-6 { [bisector[0] / length, bisector[1] / length] } else { site.normal };
+                EdgeSite { foot: corner, normal, pixel: site.pixel, arms: Some([sa.foot, sb.foot]) }
+            })
+            .collect()
+    }
 }
 
 /// Coverage in [0, 1] of the padded domain, with the axis mirror and empty space beyond.
@@ -135,15 +262,21 @@ impl DomainCoverage<'_> {
                         foot: [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
                         normal,
                         pixel,
+                        arms: None,
                     }
                 }
-                None => EdgeSite { foot: centre, normal: [1.0, 0.0], pixel },
+                None => EdgeSite { foot: centre, normal: [1.0, 0.0], pixel, arms: None },
             };
         }
         // Coverage grows into the solid, so the outward normal is against its gradient.
         let normal = [-gx / length, -gy / length];
         let offset = edge_offset(normal, coverage);
-        EdgeSite { foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel }
+        EdgeSite {
+            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+            normal,
+            pixel,
+            arms: None,
+        }
     }
 }
 
@@ -169,10 +302,29 @@ pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
 
 /// Squared distance (texels²) from `p` to a site's segment, and the foot point on it.
 pub(super) fn distance_sq_to_site(p: [f32; 2], site: &EdgeSite) -> (f32, [f32; 2]) {
+    if let Some(arms) = &site.arms {
+        let first = distance_sq_to_segment(p, site.foot, arms[0]);
+        let second = distance_sq_to_segment(p, site.foot, arms[1]);
+        return if first.0 <= second.0 { first } else { second };
+    }
     let v = [p[0] - site.foot[0], p[1] - site.foot[1]];
     let tangent = [-site.normal[1], site.normal[0]];
     let along = (v[0] * tangent[0] + v[1] * tangent[1]).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
     let foot = [site.foot[0] + along * tangent[0], site.foot[1] + along * tangent[1]];
+    let d = [p[0] - foot[0], p[1] - foot[1]];
+    (d[0] * d[0] + d[1] * d[1], foot)
+}
+
+/// Squared distance from `p` to the segment a–b, and the nearest point on it.
+fn distance_sq_to_segment(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> (f32, [f32; 2]) {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let length_sq = ab[0] * ab[0] + ab[1] * ab[1];
+    let t = if length_sq > 0.0 {
+        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / length_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let foot = [a[0] + t * ab[0], a[1] + t * ab[1]];
     let d = [p[0] - foot[0], p[1] - foot[1]];
     (d[0] * d[0] + d[1] * d[1], foot)
 }
@@ -272,6 +424,7 @@ impl DomainCoverage<'_> {
                     foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
                     normal,
                     pixel: site.pixel,
+                    arms: None,
                 }
             })
             .collect()

@@ -118,9 +118,22 @@ impl<'a> CpuShader<'a> {
         let j = j0 as i32;
         let i1 = (i + 1).min(w as i32 - 1);
         let j1 = (j + 1).min(h as i32 - 1);
-        let top = lerp4(self.shape_texel(i, j), self.shape_texel(i1, j), fs);
-        let bottom = lerp4(self.shape_texel(i, j1), self.shape_texel(i1, j1), fs);
+        let top = lerp4(
+            self.planar(self.shape_texel(i, j), sc - i as f32, tc - j as f32),
+            self.planar(self.shape_texel(i1, j), sc - i1 as f32, tc - j as f32),
+            fs,
+        );
+        let bottom = lerp4(
+            self.planar(self.shape_texel(i, j1), sc - i as f32, tc - j1 as f32),
+            self.planar(self.shape_texel(i1, j1), sc - i1 as f32, tc - j1 as f32),
+            fs,
+        );
         lerp4(top, bottom, ft)
+    }
+
+    /// A texel's distance carried `(ds, dt)` texels along its own gradient; see the shader.
+    fn planar(&self, texel: Vec4, ds: f32, dt: f32) -> Vec4 {
+        Vec4::new(texel.x, texel.y, texel.z + (texel.x * ds - texel.y * dt) / self.domain.x, texel.w)
     }
 
     /// (d, ∂/∂r, ∂/∂y) at (r, y) of the meridian half-plane; see the shader.

@@ -22,9 +22,10 @@ pub const MIN_STEP_TEXELS: f32 = 0.1;
 
 /// The smallest march step also grows with the distance t along the ray, to this fraction of
 /// the width one pixel covers there: a step may then pass through solid only where the ray's
-/// chord through it is shorter than that (a sub-pixel sliver at a silhouette), and grazing rays
-/// no longer spend their iterations creeping along the surface.
-pub const MIN_STEP_PIXELS: f32 = 0.5;
+/// chord through it is shorter than that, and grazing rays no longer spend their iterations
+/// creeping along the surface. Half a pixel lost thin rims seen edge-on (a cone's base rim from
+/// above: 0.5 % of its pixels); a tenth keeps them.
+pub const MIN_STEP_PIXELS: f32 = 0.1;
 
 /// The background colour of rendered images (sRGB, 8-bit), where no solid is hit.
 pub const BACKGROUND_SRGB8: [u8; 4] = [38, 40, 46, 255];

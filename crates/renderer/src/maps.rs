@@ -122,22 +122,45 @@ impl RenderMaps {
         })
     }
 
-    /// The signed distance of shape-map texel (column, row), decoded as the shader decodes it.
-    fn texel_distance(&self, column: usize, row: usize) -> f32 {
+    /// Shape-map texel (column, row) decoded as the shader decodes it: (∂d/∂r, ∂d/∂y, d, shape).
+    fn texel_decoded(&self, column: usize, row: usize) -> [f32; 4] {
         let index = row * self.shape_domain.width as usize + column;
         match &self.shape {
-            ShapeTexels::Float(texels) => texels[index][2],
+            ShapeTexels::Float(texels) => texels[index],
             ShapeTexels::Rgba8(texels) => {
-                self.distance_offset + self.distance_scale * (texels[index][2] as f32 / 255.0)
+                let [r, g, b, a] = texels[index].map(|c| c as f32 / 255.0);
+                [r * 2.0 - 1.0, g * 2.0 - 1.0, self.distance_offset + self.distance_scale * b, a]
             }
         }
+    }
+
+    /// The distance d the renderer reconstructs at (r, y) inside the map's domain, object units:
+    /// the shader's `shape_bilinear` (bilinear weights over the four nearest texels' tangent
+    /// planes), in the same f32 arithmetic.
+    pub fn reconstructed_distance(&self, r: f32, y: f32) -> f32 {
+        let domain = self.shape_domain;
+        let tpu = domain.texels_per_unit;
+        let (w, h) = (domain.width as f32, domain.height as f32);
+        let sc = (r * tpu - 0.5).clamp(0.0, w - 1.0);
+        let tc = ((domain.y_max - y) * tpu - 0.5).clamp(0.0, h - 1.0);
+        let (i0, j0) = (sc.floor(), tc.floor());
+        let (fs, ft) = (sc - i0, tc - j0);
+        let (i, j) = (i0 as usize, j0 as usize);
+        let (i1, j1) = ((i + 1).min(w as usize - 1), (j + 1).min(h as usize - 1));
+        let planar = |column: usize, row: usize| {
+            let t = self.texel_decoded(column, row);
+            t[2] + (t[0] * (sc - column as f32) - t[1] * (tc - row as f32)) / tpu
+        };
+        let top = planar(i, j) * (1.0 - fs) + planar(i1, j) * fs;
+        let bottom = planar(i, j1) * (1.0 - fs) + planar(i1, j1) * fs;
+        top * (1.0 - ft) + bottom * ft
     }
 
     /// The largest radius R_max of one copy of the variant's solid as the renderer reconstructs
     /// it (CONTRACT §2: half the repetition pitch), object units: on every map row inside the
     /// slab and on the slab's two faces, the outermost zero of f = d − e − b·clamp(depth, 0, c)
-    /// along r, with d interpolated linearly between texel centres as the shader does. `None`
-    /// when the solid reaches the map's outer edge (padding capped): then only the
+    /// along r (the outermost texel centre with f ≤ 0, then bisection on the reconstruction).
+    /// `None` when the solid reaches the map's outer edge (padding capped): then only the
     /// conservative [`SolidExtent::cell_radius`] is known.
     pub fn solid_radius(&self, params: &Params) -> Option<f32> {
         let domain = self.shape_domain;
@@ -145,32 +168,30 @@ impl RenderMaps {
         let tpu = domain.texels_per_unit;
         let e = params.extension;
         let (slab_bottom, slab_top) = (self.extent.y_bot - e, self.extent.y_top + e);
-        // Continuous row coordinate of a height (texel centres at integers).
         let row_of = |y: f32| (domain.y_max - y) * tpu - 0.5;
         let mut heights: Vec<f32> = vec![slab_bottom, slab_top];
         let first = row_of(slab_top).ceil().max(0.0) as usize;
         let last = (row_of(slab_bottom).floor().max(0.0) as usize).min(height - 1);
         heights.extend((first..=last).map(|row| domain.y_max - (row as f32 + 0.5) / tpu));
         let mut largest: Option<f32> = None;
-        let mut row_values = vec![0.0f32; width];
         for y in heights {
             let rho = e + params.bevel * (self.extent.y_top - y).clamp(0.0, params.chamfer_depth());
-            let t = row_of(y).clamp(0.0, (height - 1) as f32);
-            let j0 = t.floor() as usize;
-            let j1 = (j0 + 1).min(height - 1);
-            let ft = t - j0 as f32;
-            for (i, value) in row_values.iter_mut().enumerate() {
-                let d = self.texel_distance(i, j0) * (1.0 - ft) + self.texel_distance(i, j1) * ft;
-                *value = d - rho;
-            }
-            let Some(inner) = row_values.iter().rposition(|&g| g <= 0.0) else { continue };
+            let f = |r: f32| self.reconstructed_distance(r, y) - rho;
+            let centre = |i: usize| (i as f32 + 0.5) / tpu;
+            let Some(inner) = (0..width).rev().find(|&i| f(centre(i)) <= 0.0) else { continue };
             if inner + 1 == width {
                 return None;
             }
-            let (g0, g1) = (row_values[inner], row_values[inner + 1]);
-            let fraction = if g1 > g0 { -g0 / (g1 - g0) } else { 0.0 };
-            let r = (inner as f32 + 0.5 + fraction) / tpu;
-            largest = Some(largest.map_or(r, |l: f32| l.max(r)));
+            let (mut inside, mut outside) = (centre(inner), centre(inner + 1));
+            for _ in 0..24 {
+                let mid = 0.5 * (inside + outside);
+                if f(mid) <= 0.0 {
+                    inside = mid;
+                } else {
+                    outside = mid;
+                }
+            }
+            largest = Some(largest.map_or(inside, |l: f32| l.max(inside)));
         }
         largest
     }

@@ -8,8 +8,7 @@ use renderer::{Backend, Camera, FrameSettings, Light, Params, Quality, RenderMap
 use tests::analytic::{Agreement, ExactCamera, ExactSolid, Shape, compare};
 
 /// Profile resolution: 512 × 512 texels (width 1, height 1); the objects span ≈ 100–250 pixels,
-/// so a pixel covers ≈ 2–4 texels. (At 256 texels the cone seen down the axis mismatches 0.99 %
-/// of its pixels: sharp corners are rounded by ≈ 0.1–0.3 texel in the anti-aliased bake.)
+/// so a pixel covers ≈ 2–4 texels.
 const SIDE: u32 = 512;
 const IMAGE: [u32; 2] = [320, 240];
 
@@ -100,16 +99,6 @@ pub fn measure(
     (agreement, outcome.image)
 }
 
-/// The hit-mask bound: 0.5 % of object pixels, except for the cone, held to 1 %. Its 57° base
-/// rim is where a texel-resolution distance field is weakest: bilinear interpolation of a
-/// distance field rounds a convex corner (near it d grows like |p − corner|, not linearly), by
-/// ≈ 0.4 texel here even though the baked texels are within ≈ 0.08 texel of exact (corner
-/// sites). Seen down the axis the cone's whole silhouette is that rim and 0.76 % of its pixels
-/// flip; every other view of it stays under 0.5 %.
-fn mismatch_bound(shape_name: &str) -> f64 {
-    if shape_name == "cone" { 0.01 } else { 0.005 }
-}
-
 #[test]
 fn renders_match_exact_intersections_for_all_shapes_variants_and_cameras() {
     let mut renderer = Renderer::new();
@@ -132,7 +121,7 @@ fn renders_match_exact_intersections_for_all_shapes_variants_and_cameras() {
                     a.normal_p99_degrees
                 );
                 let ok = a.object_pixels > 100
-                    && a.mismatch_fraction() < mismatch_bound(shape_name)
+                    && a.mismatch_fraction() < 0.005
                     && a.position_median_texels < 0.25
                     && a.normal_median_degrees < 2.0;
                 if !ok {

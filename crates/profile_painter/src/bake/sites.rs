@@ -99,15 +99,24 @@ impl DomainCoverage<'_> {
                     }
                 }
                 let around = &around[..count];
+                // Among pairs turning by more than 60°, the one farthest out (the cleanest
+                // normals), then the sharpest turn.
+                let reach = |id: u32| {
+                    let p = sites[id as usize].pixel;
+                    (p.0 as i64 - x as i64).abs().max((p.1 as i64 - y as i64).abs())
+                };
                 let mut best: Option<(u32, u32)> = None;
-                let mut best_cos = CORNER_COS;
+                let mut best_score = (i64::MIN, 0.0f32);
                 for (k, &a) in around.iter().enumerate() {
                     let na = sites[a as usize].normal;
                     for &b in &around[k + 1..] {
                         let nb = sites[b as usize].normal;
                         let cos = na[0] * nb[0] + na[1] * nb[1];
-                        if cos < best_cos {
-                            best_cos = cos;
+                        let score = (reach(a) + reach(b), -cos);
+                        if cos < CORNER_COS
+                            && (score.0 > best_score.0 || (score.0 == best_score.0 && score.1 > best_score.1))
+                        {
+                            best_score = score;
                             best = Some((a, b));
                         }
                     }

@@ -60,8 +60,9 @@ fn lerp2(a: vec2<f32>, b: vec2<f32>, t: f32) -> vec2<f32> {
     return a * (1.0 - t) + b * t;
 }
 
-// Bilinear shape map at continuous texel coordinates (s, t), texel centres at +0.5, clamped
-// to the edge (column 0 mirrored across the axis reads as clamped).
+// The shape map at continuous texel coordinates (s, t), texel centres at +0.5, clamped to the
+// edge (column 0 mirrored across the axis reads as clamped): bilinear weights over the four
+// nearest texels' tangent planes (see `planar`) for d, plain bilinear for the gradient.
 fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
     let w = frame.shape_domain.z;
     let h = frame.shape_domain.w;
@@ -75,9 +76,19 @@ fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
     let j = i32(j0);
     let i1 = min(i + 1, i32(w) - 1);
     let j1 = min(j + 1, i32(h) - 1);
-    let top = lerp4(shape_texel(i, j), shape_texel(i1, j), fs);
-    let bottom = lerp4(shape_texel(i, j1), shape_texel(i1, j1), fs);
+    let top = lerp4(planar(shape_texel(i, j), sc - f32(i), tc - f32(j)),
+                    planar(shape_texel(i1, j), sc - f32(i1), tc - f32(j)), fs);
+    let bottom = lerp4(planar(shape_texel(i, j1), sc - f32(i), tc - f32(j1)),
+                       planar(shape_texel(i1, j1), sc - f32(i1), tc - f32(j1)), fs);
     return lerp4(top, bottom, ft);
+}
+
+// A texel's distance carried to an offset (ds, dt) texels away (t runs down, y up) along its
+// own unit gradient: the texel's tangent plane. Blending tangent planes instead of values
+// reproduces straight edges exactly and keeps corners sharp, where plain bilinear
+// interpolation of a distance field rounds them.
+fn planar(texel: vec4<f32>, ds: f32, dt: f32) -> vec4<f32> {
+    return vec4<f32>(texel.x, texel.y, texel.z + (texel.x * ds - texel.y * dt) / frame.shape_domain.x, texel.w);
 }
 
 // The distance d at (r, y) of the meridian half-plane and its direction of increase

@@ -31,6 +31,13 @@ enum BenchWhat {
         #[arg(long, default_value_t = 9)]
         frames: u32,
     },
+    /// Edit → preview latency: one brush-stroke step applied to the profile, the shape map
+    /// re-baked, and the map uploaded to the GPU, at 512², 1024² and 2048².
+    Edit {
+        /// Stroke steps timed per size.
+        #[arg(long, default_value_t = 40)]
+        steps: u32,
+    },
 }
 
 fn median(values: &mut [f64]) -> f64 {
@@ -60,14 +67,104 @@ fn mean_steps(image: &RenderImage) -> (f64, f64) {
 
 /// Runs `revbump bench`.
 pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
-    let BenchWhat::Render { project, frames } = &args.what;
+    match &args.what {
+        BenchWhat::Render { project, frames } => bench_render(project.as_deref(), *frames),
+        BenchWhat::Edit { steps } => bench_edit((*steps).max(2)),
+    }
+}
+
+fn percentile(sorted: &[f64], fraction: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * fraction).round() as usize]
+}
+
+/// Edit → preview latency, the editor's loop without the window: a stroke step on the canvas
+/// (with undo tiles), a full shape-map bake (reused baker and output), and the float map
+/// written into a GPU texture with the queue waited on.
+fn bench_edit(steps: u32) -> anyhow::Result<()> {
+    use profile_painter::bake::{MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap};
+    use profile_painter::{Brush, Canvas, PaintMode};
+
+    let context = GpuContext::new().context("the edit benchmark needs a GPU adapter")?;
+    println!("adapter: {}", context.describe());
+    println!(
+        "one step = stroke segment + full shape-map bake (float, no padding) + texture upload; {steps} steps per size\n"
+    );
+    println!(
+        "| size | stroke ms (median) | bake ms (median) | upload ms (median) | total p50 ms | total p95 ms | goal p95 ≤ 16 ms |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---|");
+    for side in [512u32, 1024, 2048] {
+        let profile = profile_painter::demo::vase(side, side).context("the demo profile")?;
+        let mut canvas = Canvas::new(profile);
+        let mut baker = ShapeBaker::default();
+        let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
+        let options = ShapeBakeOptions::default();
+        baker.bake_into(canvas.profile(), options, &mut map);
+        let texture = context.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("shape map"),
+            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba32Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
+        let scale = side as f32;
+        canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);
+        let (mut stroke, mut bake, mut upload, mut total) = (vec![], vec![], vec![], vec![]);
+        for step in 0..steps {
+            let t = step as f32 / steps as f32;
+            let started = Instant::now();
+            canvas.stroke_to([(0.55 + 0.2 * t) * scale, (0.2 + 0.6 * t) * scale]);
+            let stroked = Instant::now();
+            baker.bake_into(canvas.profile(), options, &mut map);
+            let baked = Instant::now();
+            context.queue.write_texture(
+                texture.as_image_copy(),
+                bytemuck::cast_slice(&map.texels),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(side * 16),
+                    rows_per_image: Some(side),
+                },
+                wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+            );
+            context.queue.submit([]);
+            context
+                .device
+                .poll(wgpu::PollType::wait_indefinitely())
+                .map_err(|e| anyhow::anyhow!("waiting for the GPU failed: {e}"))?;
+            let done = Instant::now();
+            stroke.push((stroked - started).as_secs_f64() * 1e3);
+            bake.push((baked - stroked).as_secs_f64() * 1e3);
+            upload.push((done - baked).as_secs_f64() * 1e3);
+            total.push((done - started).as_secs_f64() * 1e3);
+        }
+        canvas.end_stroke();
+        total.sort_by(f64::total_cmp);
+        let p95 = percentile(&total, 0.95);
+        println!(
+            "| {side}² | {:.2} | {:.1} | {:.1} | {:.1} | {p95:.1} | {} |",
+            median(&mut stroke),
+            median(&mut bake),
+            median(&mut upload),
+            percentile(&total, 0.5),
+            if p95 <= 16.0 { "met" } else { "not met" }
+        );
+    }
+    Ok(())
+}
+
+fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Result<()> {
     let project = match project {
         Some(path) => {
             projects::load(path).with_context(|| format!("cannot open the project {}", path.display()))?
         }
         None => projects::Project::example(),
     };
-    let frames = (*frames).max(1);
+    let frames = frames.max(1);
     let context = GpuContext::new().context("the render benchmark needs a GPU adapter")?;
     let march = OffscreenRenderer::new(&context);
     let floor = OffscreenRenderer::fill_rate_floor(&context);

@@ -138,6 +138,12 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let maps = RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, quality.precision)
         .context("the project's profile has no solid pixel, so there is nothing to render")?;
     let bake_ms = started.elapsed().as_secs_f64() * 1e3;
+    if maps.pad_texels < maps.pad_wanted {
+        eprintln!(
+            "revbump: warning: the solid reaches {} texels beyond the profile but the shape map is capped at {}; beyond it the surface is approximate",
+            maps.pad_wanted, maps.pad_texels
+        );
+    }
     let settings =
         FrameSettings { params, camera, light: project.light, quality, size: args.size, write_misses: true };
     let backend = match args.backend {

@@ -194,15 +194,22 @@ impl<'a> CpuShader<'a> {
     }
 
     fn cell_exit(&self, p: Vec3, centre: Vec2, dir: Vec3) -> f32 {
-        let half_pitch = 0.5 * self.box_min.w;
+        let pitch = self.box_min.w;
+        let half_pitch = 0.5 * pitch;
+        let inner =
+            0.5 * pitch * Vec2::new(self.frame.counts[0] as f32, self.frame.counts[1] as f32) - 0.25 * pitch;
         let mut exit = 3.0e38f32;
         if self.frame.counts[0] > 1 && dir.x != 0.0 {
             let wall = centre.x + if dir.x > 0.0 { half_pitch } else { -half_pitch };
-            exit = exit.min((wall - p.x) / dir.x);
+            if wall.abs() < inner.x {
+                exit = exit.min((wall - p.x) / dir.x);
+            }
         }
         if self.frame.counts[1] > 1 && dir.z != 0.0 {
             let wall = centre.y + if dir.z > 0.0 { half_pitch } else { -half_pitch };
-            exit = exit.min((wall - p.z) / dir.z);
+            if wall.abs() < inner.y {
+                exit = exit.min((wall - p.z) / dir.z);
+            }
         }
         exit.max(0.0)
     }
@@ -342,7 +349,7 @@ impl<'a> CpuShader<'a> {
             return n;
         }
         let r = Vec2::new(p.x, p.z).length();
-        let u = fract(p.z.atan2(p.x) / TAU);
+        let u = if r > 1.0e-7 { fract(p.z.atan2(p.x) / TAU) } else { 0.0 };
         let v = 1.0 - p.y / self.profile.z;
         let tiles = Vec2::new(self.relief.x, self.relief.y);
         let slope = self.relief_bilinear(fract(u * tiles.x), fract(v * tiles.y)) * tiles;
@@ -401,8 +408,9 @@ impl<'a> CpuShader<'a> {
 
     /// Shades the pixel whose centre is at `pixel` (framebuffer coordinates, y down).
     pub fn pixel(&self, pixel: Vec2) -> PixelResult {
-        let origin = self.frame.eye();
         let dir = self.frame.ray_direction(pixel.x, pixel.y);
+        let eye = self.frame.eye();
+        let origin = eye + self.box_interval(eye, dir).x * dir;
         let m = self.march(origin, dir);
         if !m.hit {
             let mut aov = [0.0; 8];

@@ -128,7 +128,9 @@ impl FrameUniforms {
         // Near plane: just in front of the box, or a tiny fraction of its size from inside it.
         let diagonal = (shape_box.max - shape_box.min).length().max(1e-6);
         let outside_gap = (shape_box.min - eye).max(eye - shape_box.max).max(Vec3::ZERO).length();
-        let near = (0.5 * outside_gap).max(1e-5 * diagonal);
+        // Clipping works on view depth: a corner ray at angle θ reaches the box at depth gap·cos θ.
+        let corner_cos = 1.0 / (1.0 + (tan_half * aspect).powi(2) + tan_half * tan_half).sqrt();
+        let near = (0.5 * outside_gap * corner_cos).max(1e-5 * diagonal);
         let view_from_object = Mat4::from_cols(
             Vec4::new(basis.right.x, basis.up.x, -basis.forward.x, 0.0),
             Vec4::new(basis.right.y, basis.up.y, -basis.forward.y, 0.0),

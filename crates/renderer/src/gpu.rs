@@ -63,7 +63,8 @@ impl GpuContext {
             .map_err(|error| GpuError::NoAdapter(error.to_string()))?;
         let adapter_info = adapter.get_info();
         let limits = adapter.limits();
-        let needed_bytes = 4 + 2 * 16;
+        // wgpu counts an Rgba8Unorm target as 8 bytes per sample.
+        let needed_bytes = 8 + 2 * 16;
         if limits.max_color_attachment_bytes_per_sample < needed_bytes {
             return Err(GpuError::Unsupported {
                 adapter: adapter_info.name.clone(),

@@ -59,6 +59,9 @@ pub struct RenderMaps {
     pub extent: SolidExtent,
     /// The padding the shape map was baked with, texels.
     pub pad_texels: u32,
+    /// The padding the variant's solid needed; more than `pad_texels` when it was capped (the
+    /// solid then reaches beyond the map, where the renderer only has a lower bound of d).
+    pub pad_wanted: u32,
 }
 
 impl RenderMaps {
@@ -119,6 +122,7 @@ impl RenderMaps {
             profile_height_units: profile.height_units(),
             extent,
             pad_texels,
+            pad_wanted: wanted,
         })
     }
 

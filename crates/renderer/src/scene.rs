@@ -42,7 +42,7 @@ pub enum SceneError {
         /// Largest valid value.
         max: f64,
     },
-    /// The camera's eye and target coincide.
+    /// The camera's eye and target coincide (or nearly: no view direction).
     #[error("the camera's eye and target are the same point")]
     DegenerateCamera,
     /// The light direction is the zero vector.
@@ -162,7 +162,9 @@ impl Camera {
             }
         }
         check("camera field of view (degrees)", self.fovy_degrees, 1e-3, 179.0)?;
-        if self.eye == self.target {
+        let gap: f32 = (0..3).map(|i| (self.eye[i] - self.target[i]).powi(2)).sum::<f32>().sqrt();
+        let scale = self.eye.iter().chain(&self.target).fold(1.0f32, |m, v| m.max(v.abs()));
+        if gap <= 1e-6 * scale {
             return Err(SceneError::DegenerateCamera);
         }
         Ok(())
@@ -193,7 +195,8 @@ impl Light {
         for value in self.direction {
             check("light direction", value, -1e6, 1e6)?;
         }
-        if self.direction.iter().all(|&c| c == 0.0) {
+        let largest = self.direction.iter().fold(0.0f32, |m, v| m.max(v.abs()));
+        if largest < 1e-12 {
             return Err(SceneError::DegenerateLight);
         }
         check("ambient light", self.ambient, 0.0, 1.0)

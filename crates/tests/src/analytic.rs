@@ -188,6 +188,7 @@ impl ExactSolid {
             g[axis] = (self.implicit_local(plus) - self.implicit_local(minus)) / (2.0 * h);
         }
         let norm = length(length(g[0], g[1]), g[2]);
+        assert!(norm > 0.0 && norm.is_finite(), "the exact normal at {p:?} is undefined");
         g.map(|v| v / norm)
     }
 
@@ -343,6 +344,8 @@ pub struct Agreement {
     pub normal_median_degrees: f64,
     /// 99th percentile of that angle, degrees.
     pub normal_p99_degrees: f64,
+    /// Pixels with a NaN or infinite AOV value (must be 0).
+    pub non_finite: usize,
 }
 
 impl Agreement {
@@ -369,6 +372,9 @@ fn percentile(values: &mut [f64], fraction: f64) -> f64 {
 }
 
 /// Compares AOVs `(height, width, 8)` with the exact solid seen through `camera`.
+///
+/// # Panics
+/// If `aov` does not hold one entry per pixel of the camera's image.
 pub fn compare(
     aov: &[[f32; 8]],
     camera: &ExactCamera,
@@ -377,6 +383,7 @@ pub fn compare(
     t_max: f64,
 ) -> Agreement {
     let [width, height] = camera.size;
+    assert_eq!(aov.len(), (width * height) as usize, "one AOV entry per pixel");
     let exact: Vec<Option<ExactHit>> = (0..width * height)
         .into_par_iter()
         .map(|index| solid.trace(camera.eye, camera.ray(index % width, index / width), t_max))
@@ -385,6 +392,9 @@ pub fn compare(
     let mut positions = Vec::new();
     let mut angles = Vec::new();
     for (rendered, exact) in aov.iter().zip(&exact) {
+        if rendered.iter().any(|v| !v.is_finite()) {
+            agreement.non_finite += 1;
+        }
         let hit = rendered[0] != 0.0;
         if exact.is_some() {
             agreement.object_pixels += 1;

@@ -121,6 +121,7 @@ fn renders_match_exact_intersections_for_all_shapes_variants_and_cameras() {
                     a.normal_p99_degrees
                 );
                 let ok = a.object_pixels > 100
+                    && a.non_finite == 0
                     && a.mismatch_fraction() < 0.005
                     && a.position_median_texels < 0.25
                     && a.normal_median_degrees < 2.0;
@@ -140,7 +141,7 @@ fn repetition_matches_exact_intersections() {
         let params = Params { repeat: [3, 2], extension: 0.03, ..Params::default() };
         let (a, _) = measure(&mut renderer, shape, params, "oblique", Backend::Cpu);
         println!("{shape_name} 3×2: {a:?}");
-        assert!(a.object_pixels > 100);
+        assert!(a.object_pixels > 100 && a.non_finite == 0);
         assert!(a.mismatch_fraction() < 0.005, "{shape_name}: {a:?}");
         assert!(a.position_median_texels < 0.25, "{shape_name}: {a:?}");
         assert!(a.normal_median_degrees < 2.0, "{shape_name}: {a:?}");

@@ -149,17 +149,24 @@ fn cell_centre(p: vec3<f32>) -> vec2<f32> {
     return (index + 0.5 - 0.5 * n) * pitch;
 }
 
-// How far the ray may go from p before leaving its cell (in x or z), object units.
+// How far the ray may go from p before leaving its cell (in x or z), object units. The grid's
+// outer walls do not count: beyond them lies no other copy (only the box's margin).
 fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
-    let half_pitch = 0.5 * frame.box_min.w;
+    let pitch = frame.box_min.w;
+    let half_pitch = 0.5 * pitch;
+    let inner = 0.5 * pitch * vec2<f32>(f32(frame.counts.x), f32(frame.counts.y)) - 0.25 * pitch;
     var exit = 3.0e38;
     if frame.counts.x > 1u && dir.x != 0.0 {
         let wall = centre.x + select(-half_pitch, half_pitch, dir.x > 0.0);
-        exit = min(exit, (wall - p.x) / dir.x);
+        if abs(wall) < inner.x {
+            exit = min(exit, (wall - p.x) / dir.x);
+        }
     }
     if frame.counts.y > 1u && dir.z != 0.0 {
         let wall = centre.y + select(-half_pitch, half_pitch, dir.z > 0.0);
-        exit = min(exit, (wall - p.z) / dir.z);
+        if abs(wall) < inner.y {
+            exit = min(exit, (wall - p.z) / dir.z);
+        }
     }
     return max(exit, 0.0);
 }
@@ -318,7 +325,11 @@ fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
         return n;
     }
     let r = length(p.xz);
-    let u = fract(atan2(p.z, p.x) / TAU);
+    // atan2(0, 0) is undefined in SPIR-V: on the axis u = 0.
+    var u = 0.0;
+    if r > 1.0e-7 {
+        u = fract(atan2(p.z, p.x) / TAU);
+    }
     let v = 1.0 - p.y / frame.profile.z;
     let tiles = frame.relief.xy;
     let slope = relief_bilinear(fract(u * tiles.x), fract(v * tiles.y)) * tiles;
@@ -415,8 +426,9 @@ struct Shaded {
 
 @fragment
 fn fs_main(@builtin(position) fragment: vec4<f32>) -> Shaded {
-    let origin = frame.eye.xyz;
     let dir = ray_direction(fragment.xy);
+    // March from the box entry, not the eye: far eyes keep their precision near the solid.
+    let origin = frame.eye.xyz + box_interval(frame.eye.xyz, dir).x * dir;
     let m = march(origin, dir);
     var out: Shaded;
     if !m.hit {

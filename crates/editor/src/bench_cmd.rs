@@ -166,8 +166,8 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     };
     let frames = frames.max(1);
     let context = GpuContext::new().context("the render benchmark needs a GPU adapter")?;
-    let march = OffscreenRenderer::new(&context);
-    let floor = OffscreenRenderer::fill_rate_floor(&context);
+    let march = OffscreenRenderer::new(&context)?;
+    let floor = OffscreenRenderer::fill_rate_floor(&context)?;
     println!("adapter: {}", context.describe());
     println!(
         "profile {} × {}, default quality ({} iterations, {} bisection steps, safe stepping), median of {frames} frames\n",

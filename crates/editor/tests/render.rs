@@ -124,3 +124,26 @@ fn bad_render_input_is_one_sentence_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&output.stderr).contains("does not exist"));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "only the garbage file: no temporaries");
 }
+
+#[test]
+fn gpu_backend_without_adapter_says_so_and_renders_on_the_cpu() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, aov) = (dir.path().join("x.png"), dir.path().join("x.npy"));
+    // A backend this build has no driver for: no adapter at all.
+    let output = revbump()
+        .env("WGPU_BACKEND", "metal")
+        .arg("render")
+        .arg(example_project())
+        .args(["--out"])
+        .arg(&out)
+        .arg("--aov")
+        .arg(&aov)
+        .args(["--size", "64x48", "--backend", "gpu"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("GPU backend is unavailable") && stderr.contains("CPU"), "{stderr}");
+    assert!(String::from_utf8_lossy(&output.stdout).contains("on the CPU"));
+    assert!(out.exists() && aov.exists());
+}

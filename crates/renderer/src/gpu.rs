@@ -43,6 +43,23 @@ pub enum GpuError {
     /// Reading the image back failed.
     #[error("reading the rendered image back from the GPU failed: {0}")]
     Readback(String),
+    /// wgpu reported a validation or out-of-memory error.
+    #[error("the GPU refused the work: {0}")]
+    Refused(String),
+}
+
+/// Runs `work` inside validation and out-of-memory error scopes, so wgpu errors become
+/// [`GpuError::Refused`] (and the caller can fall back to the CPU) instead of a panic.
+fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> Result<T, GpuError>) -> Result<T, GpuError> {
+    let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let result = work();
+    let validation = pollster::block_on(validation.pop());
+    let out_of_memory = pollster::block_on(out_of_memory.pop());
+    if let Some(error) = validation.or(out_of_memory) {
+        return Err(GpuError::Refused(error.to_string()));
+    }
+    result
 }
 
 /// A wgpu device and queue with the limits the renderer needs.
@@ -328,14 +345,14 @@ fn padded_row_bytes(width: u32, texel_bytes: u32) -> u32 {
 
 impl OffscreenRenderer {
     /// Compiles the ray-march pipeline.
-    pub fn new(context: &GpuContext) -> Self {
-        Self::with_fragment(context, "fs_main")
+    pub fn new(context: &GpuContext) -> Result<Self, GpuError> {
+        scoped(&context.device, || Ok(Self::with_fragment(context, "fs_main")))
     }
 
     /// The fill-rate floor: the same box, targets and depth writes with the trivial fragment
     /// shader `fs_floor` (no march), the baseline the ray march's cost is measured against.
-    pub fn fill_rate_floor(context: &GpuContext) -> Self {
-        Self::with_fragment(context, "fs_floor")
+    pub fn fill_rate_floor(context: &GpuContext) -> Result<Self, GpuError> {
+        scoped(&context.device, || Ok(Self::with_fragment(context, "fs_floor")))
     }
 
     fn with_fragment(context: &GpuContext, fragment_entry: &str) -> Self {
@@ -378,13 +395,24 @@ impl OffscreenRenderer {
     }
 
     fn check_size(context: &GpuContext, size: [u32; 2]) -> Result<(), GpuError> {
-        let largest = context.device.limits().max_texture_dimension_2d;
+        let limits = context.device.limits();
+        let largest = limits.max_texture_dimension_2d;
         if size[0] > largest || size[1] > largest {
             return Err(GpuError::Unsupported {
                 adapter: context.adapter_info.name.clone(),
                 reason: format!(
                     "the image is {} × {} pixels, the adapter allows {largest}",
                     size[0], size[1]
+                ),
+            });
+        }
+        let readback_bytes = padded_row_bytes(size[0], 16) as u64 * size[1] as u64;
+        if readback_bytes > limits.max_buffer_size {
+            return Err(GpuError::Unsupported {
+                adapter: context.adapter_info.name.clone(),
+                reason: format!(
+                    "reading back {} × {} AOVs needs a {readback_bytes}-byte buffer, the adapter allows {}",
+                    size[0], size[1], limits.max_buffer_size
                 ),
             });
         }
@@ -464,8 +492,18 @@ impl OffscreenRenderer {
     }
 
     /// Renders one frame offscreen and reads back the colour and AOV images. Pixels outside the
-    /// box keep the background and zero AOVs.
+    /// box keep the background and zero AOVs. wgpu errors come back as [`GpuError::Refused`].
     pub fn render(
+        &self,
+        context: &GpuContext,
+        maps: &RenderMaps,
+        frame: &FrameUniforms,
+        shape_box: &ShapeBox,
+    ) -> Result<RenderImage, GpuError> {
+        scoped(&context.device, || self.render_unscoped(context, maps, frame, shape_box))
+    }
+
+    fn render_unscoped(
         &self,
         context: &GpuContext,
         maps: &RenderMaps,

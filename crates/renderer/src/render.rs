@@ -66,11 +66,12 @@ impl Renderer {
         shape_box: &crate::solid::ShapeBox,
     ) -> RenderOutcome {
         if self.gpu.is_none() && self.gpu_failure.is_none() {
-            match crate::gpu::GpuContext::new() {
-                Ok(context) => {
-                    let pipeline = crate::gpu::OffscreenRenderer::new(&context);
-                    self.gpu = Some((context, pipeline));
-                }
+            let opened = crate::gpu::GpuContext::new().and_then(|context| {
+                let pipeline = crate::gpu::OffscreenRenderer::new(&context)?;
+                Ok((context, pipeline))
+            });
+            match opened {
+                Ok(gpu) => self.gpu = Some(gpu),
                 Err(error) => self.gpu_failure = Some(error.to_string()),
             }
         }

@@ -13,14 +13,21 @@ use projects::Project;
 
 /// revbump — revolution-bump mapping: paint a profile, get a revolved solid.
 #[derive(Parser, Debug)]
-#[command(name = "revbump", version, arg_required_else_help = true)]
+#[command(name = "revbump", version)]
 struct Cli {
+    /// With no subcommand the editor opens on the built-in example project.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Open the editor (on the built-in example project when no file is given).
+    Edit {
+        /// The project file to open (and save to with Ctrl+S).
+        #[arg(value_name = "PROJECT")]
+        project: Option<PathBuf>,
+    },
     /// Create a project file from a profile PNG (black ink on white or transparent is solid).
     New {
         /// The base profile image (PNG); its width is one object unit, column 0 is the axis.
@@ -48,9 +55,16 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> anyhow::Result<()> {
         Err(error) => error.exit(),
     };
     match cli.command {
-        Command::New { profile, height_map, out } => new_project(&profile, height_map.as_deref(), &out),
-        Command::Render(args) => crate::render_cmd::render(&args),
-        Command::Bench(args) => crate::bench_cmd::bench(&args),
+        None => crate::app::run(Project::example(), None),
+        Some(Command::Edit { project: None }) => crate::app::run(Project::example(), None),
+        Some(Command::Edit { project: Some(path) }) => {
+            let project = projects::load(&path)
+                .with_context(|| format!("cannot open the project {}", path.display()))?;
+            crate::app::run(project, Some(path))
+        }
+        Some(Command::New { profile, height_map, out }) => new_project(&profile, height_map.as_deref(), &out),
+        Some(Command::Render(args)) => crate::render_cmd::render(&args),
+        Some(Command::Bench(args)) => crate::bench_cmd::bench(&args),
     }
 }
 

@@ -1,6 +1,7 @@
-//! `revbump`: the command line (CONTRACT §3). Only subcommands that work are offered; the
-//! editor window and `export` arrive with their issues.
+//! `revbump`: the command line (CONTRACT §3) and the editor window. Only subcommands that work
+//! are offered; `export` arrives with its issue.
 
+mod app;
 mod bench_cmd;
 mod cli;
 mod render_cmd;

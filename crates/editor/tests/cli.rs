@@ -57,11 +57,21 @@ fn bad_input_is_one_sentence_on_stderr_and_writes_nothing() {
 }
 
 #[test]
-fn no_arguments_shows_the_offered_commands() {
-    let output = revbump().output().unwrap();
-    let text = String::from_utf8_lossy(&output.stderr).to_string() + &String::from_utf8_lossy(&output.stdout);
-    assert!(text.contains("new") && text.contains("render"), "{text}");
-    for later in ["export", "edit"] {
-        assert!(!text.contains(later), "only working subcommands are offered: {text}");
+fn help_shows_the_offered_commands() {
+    let output = revbump().arg("--help").output().unwrap();
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout).to_string();
+    for offered in ["edit", "new", "render", "bench"] {
+        assert!(text.contains(offered), "{offered} missing: {text}");
     }
+    assert!(!text.contains("export"), "only working subcommands are offered: {text}");
+}
+
+#[test]
+fn the_editor_without_a_display_says_so_in_one_sentence() {
+    let output = revbump().env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("needs a display"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "one line: {stderr}");
 }

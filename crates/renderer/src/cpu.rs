@@ -403,6 +403,9 @@ impl<'a> CpuShader<'a> {
         let h = (l - dir).normalize();
         let specular = if diffuse > 0.0 { SPECULAR * n.dot(h).max(0.0).powf(SHININESS) * lit } else { 0.0 };
         let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + Vec3::splat(specular);
+        if self.frame.viewport[2] != 0.0 {
+            return linear.clamp(Vec3::ZERO, Vec3::ONE).extend(1.0);
+        }
         Vec4::new(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0)
     }
 

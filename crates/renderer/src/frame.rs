@@ -69,6 +69,9 @@ pub struct FrameUniforms {
     /// Stepping (0 safe, 1 paper), shadows (0/1), RGBA8 layouts (bit 0 shape map, bit 1 depth
     /// map), write misses (0/1).
     pub flags: [u32; 4],
+    /// The image's origin in the framebuffer (pixels; 0, 0 offscreen), linear colour output for
+    /// sRGB targets (0/1), unused.
+    pub viewport: [f32; 4],
 }
 
 /// Everything a frame needs besides the maps.
@@ -194,7 +197,15 @@ impl FrameUniforms {
                 maps.is_rgba8() as u32 | (maps.relief_is_rgba8() as u32) << 1,
                 write_misses as u32,
             ],
+            viewport: [0.0; 4],
         }
+    }
+
+    /// Places the image at `origin` (pixels) of a larger framebuffer, e.g. an egui panel, and
+    /// selects linear colour output for sRGB targets.
+    pub fn in_viewport(mut self, origin: [f32; 2], linear_output: bool) -> Self {
+        self.viewport = [origin[0], origin[1], if linear_output { 1.0 } else { 0.0 }, 0.0];
+        self
     }
 
     /// The eye, object space.

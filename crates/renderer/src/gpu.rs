@@ -186,6 +186,7 @@ pub fn depth_state() -> wgpu::DepthStencilState {
 /// GPU copies of a frame's maps, uniforms and box, bound together.
 pub struct FrameResources {
     bind_group: wgpu::BindGroup,
+    uniforms: wgpu::Buffer,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
 }
@@ -267,13 +268,13 @@ impl FrameResources {
         let uniforms = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("frame uniforms"),
             contents: bytemuck::bytes_of(frame),
-            usage: wgpu::BufferUsages::UNIFORM,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let corners = shape_box.corners().map(|c| c.to_array());
         let vertices = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("shape box vertices"),
             contents: bytemuck::cast_slice(&corners),
-            usage: wgpu::BufferUsages::VERTEX,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         });
         let indices = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("shape box indices"),
@@ -295,7 +296,15 @@ impl FrameResources {
                 },
             ],
         });
-        Ok(Self { bind_group, vertices, indices })
+        Ok(Self { bind_group, uniforms, vertices, indices })
+    }
+
+    /// Updates the uniforms and the box for a new frame of the same maps (the viewport does
+    /// this every frame; the maps are uploaded only when they change).
+    pub fn update(&self, queue: &wgpu::Queue, frame: &FrameUniforms, shape_box: &ShapeBox) {
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(frame));
+        let corners = shape_box.corners().map(|c| c.to_array());
+        queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&corners));
     }
 
     /// Records the box draw into a render pass whose pipeline is already set.
@@ -576,5 +585,56 @@ impl OffscreenRenderer {
             *aov = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
         }
         Ok(image)
+    }
+}
+
+/// The editor viewport's pipeline: `fs_viewport` (colour only, misses discarded) into one
+/// target of `format`, no depth, for drawing inside another render pass (egui's).
+pub struct ViewportPipeline {
+    /// The pipeline.
+    pub pipeline: wgpu::RenderPipeline,
+    /// Its bind group layout, for [`FrameResources::new`].
+    pub layout: wgpu::BindGroupLayout,
+}
+
+impl ViewportPipeline {
+    /// Compiles the pipeline for colour targets of `format`.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("revolution.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+        });
+        let layout = bind_group_layout(device);
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("revbump viewport"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("revbump viewport"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(box_vertex_layout())],
+            },
+            primitive: box_primitive(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_viewport"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { pipeline, layout }
     }
 }

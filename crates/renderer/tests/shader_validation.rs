@@ -31,5 +31,5 @@ fn revolution_shader_validates_and_matches_the_uniform_mirror() {
         offset += if offset == 0 { 64 } else { 16 };
     }
     let entry_points: Vec<_> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
-    assert_eq!(entry_points, ["vs_main", "fs_main", "fs_floor"]);
+    assert_eq!(entry_points, ["vs_main", "fs_main", "fs_floor", "fs_viewport"]);
 }

@@ -25,6 +25,7 @@ struct Frame {
     image: vec4<f32>,          // width, height, minimum step, minimum step per unit of t
     counts: vec4<u32>,         // nx, nz, iterations, refinement
     flags: vec4<u32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses
+    viewport: vec4<f32>,       // image origin in the framebuffer (pixels), linear output (0/1)
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -400,11 +401,17 @@ fn shade(n: vec3<f32>, dir: vec3<f32>, lit: f32) -> vec4<f32> {
         specular = SPECULAR * pow(max(dot(n, h), 0.0), SHININESS) * lit;
     }
     let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + vec3<f32>(specular);
+    if frame.viewport.z != 0.0 {
+        // An sRGB target encodes itself.
+        return vec4<f32>(clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+    }
     return vec4<f32>(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0);
 }
 
-// The unit ray direction through a pixel centre (row 0 at the top).
-fn ray_direction(pixel: vec2<f32>) -> vec3<f32> {
+// The unit ray direction through a pixel centre (framebuffer coordinates; the image starts at
+// frame.viewport.xy, row 0 at the top).
+fn ray_direction(fragment: vec2<f32>) -> vec3<f32> {
+    let pixel = fragment - frame.viewport.xy;
     let ndc_x = 2.0 * pixel.x / frame.image.x - 1.0;
     let ndc_y = 1.0 - 2.0 * pixel.y / frame.image.y;
     return normalize(frame.camera_forward.xyz + ndc_x * frame.camera_right.xyz + ndc_y * frame.camera_up.xyz);
@@ -463,4 +470,22 @@ fn fs_floor(@builtin(position) fragment: vec4<f32>) -> Shaded {
     out.normal_steps = vec4<f32>(0.0);
     out.depth = fragment.z;
     return out;
+}
+
+// The editor's viewport: colour only (inside egui's render pass, no depth buffer), misses
+// discarded so the panel behind shows through.
+@fragment
+fn fs_viewport(@builtin(position) fragment: vec4<f32>) -> @location(0) vec4<f32> {
+    let dir = ray_direction(fragment.xy);
+    let origin = frame.eye.xyz + box_interval(frame.eye.xyz, dir).x * dir;
+    let m = march(origin, dir);
+    if !m.hit {
+        discard;
+    }
+    let p = origin + m.t * dir;
+    let centre = cell_centre(p);
+    let local = p - vec3<f32>(centre.x, 0.0, centre.y);
+    let n = geometric_normal(local, dir);
+    let shading_normal = bumped_normal(local, n);
+    return shade(shading_normal, dir, shadow(p, shading_normal));
 }

@@ -1,0 +1,166 @@
+//! The 3-D viewport: an orbit camera and the renderer drawn inside egui's render pass through
+//! an `egui_wgpu` paint callback. Long-lived GPU state (pipeline, uploaded maps) lives in the
+//! callback resources; each frame's callback carries only the maps handle and the uniforms.
+
+use std::sync::Arc;
+
+use egui_wgpu::wgpu;
+use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
+use renderer::{Camera, FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
+
+/// An orbit camera around a target: drag to orbit, right-drag to pan, scroll to zoom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OrbitCamera {
+    /// Point orbited, object space.
+    pub target: [f32; 3],
+    /// Angle around +Y, radians.
+    pub yaw: f32,
+    /// Angle above the horizon, radians.
+    pub pitch: f32,
+    /// Distance from the target, object units.
+    pub distance: f32,
+    /// Vertical field of view, degrees.
+    pub fovy_degrees: f32,
+}
+
+impl OrbitCamera {
+    /// The orbit through a stored camera.
+    pub fn from_camera(camera: &Camera) -> Self {
+        let offset = [0, 1, 2].map(|i| camera.eye[i] - camera.target[i]);
+        let distance = offset.iter().map(|c| c * c).sum::<f32>().sqrt().max(1e-3);
+        Self {
+            target: camera.target,
+            yaw: offset[0].atan2(offset[2]),
+            pitch: (offset[1] / distance).clamp(-1.0, 1.0).asin(),
+            distance,
+            fovy_degrees: camera.fovy_degrees,
+        }
+    }
+
+    /// The camera it describes.
+    pub fn camera(&self) -> Camera {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        let eye = [
+            self.target[0] + self.distance * cp * sy,
+            self.target[1] + self.distance * sp,
+            self.target[2] + self.distance * cp * cy,
+        ];
+        Camera { eye, target: self.target, fovy_degrees: self.fovy_degrees }
+    }
+
+    /// Applies the pointer input of the viewport's response.
+    pub fn handle(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        if response.dragged_by(egui::PointerButton::Primary) {
+            let delta = response.drag_delta();
+            self.yaw -= delta.x * 0.01;
+            self.pitch = (self.pitch + delta.y * 0.01).clamp(-1.55, 1.55);
+        }
+        if response.dragged_by(egui::PointerButton::Secondary) {
+            let delta = response.drag_delta();
+            let camera = renderer::CameraBasis::of(&self.camera());
+            let scale = self.distance * 0.002;
+            for i in 0..3 {
+                self.target[i] += (-delta.x * camera.right[i] + delta.y * camera.up[i]) * scale;
+            }
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.distance = (self.distance * (-scroll * 0.002).exp()).clamp(0.05, 500.0);
+            }
+        }
+    }
+}
+
+/// GPU state kept across frames in egui's callback resources.
+pub struct ViewportResources {
+    context: GpuContext,
+    pipeline: ViewportPipeline,
+    uploaded: Option<(u64, FrameResources)>,
+}
+
+impl ViewportResources {
+    /// Creates the pipeline for egui's target format and registers it.
+    pub fn install(render_state: &egui_wgpu::RenderState) {
+        let context = GpuContext {
+            device: render_state.device.clone(),
+            queue: render_state.queue.clone(),
+            adapter_info: render_state.adapter.get_info(),
+        };
+        let pipeline = ViewportPipeline::new(&context.device, render_state.target_format);
+        render_state.renderer.write().callback_resources.insert(Self { context, pipeline, uploaded: None });
+    }
+}
+
+/// One frame's draw: which maps (by generation) and the uniforms.
+pub struct ViewportCallback {
+    /// Bake generation of `maps`.
+    pub generation: u64,
+    /// The maps to draw.
+    pub maps: Arc<RenderMaps>,
+    /// This frame's uniforms.
+    pub frame: FrameUniforms,
+    /// This frame's shape box.
+    pub shape_box: ShapeBox,
+}
+
+impl ViewportCallback {
+    /// The callback for a viewport occupying `rect` (points) of a window.
+    pub fn new(
+        generation: u64,
+        maps: Arc<RenderMaps>,
+        settings: &FrameSettings,
+        rect: egui::Rect,
+        pixels_per_point: f32,
+        srgb_target: bool,
+    ) -> Self {
+        let shape_box = maps.shape_box(&settings.params);
+        let origin = [(rect.min.x * pixels_per_point).round(), (rect.min.y * pixels_per_point).round()];
+        let frame = FrameUniforms::new(&maps, &shape_box, settings).in_viewport(origin, srgb_target);
+        Self { generation, maps, frame, shape_box }
+    }
+}
+
+impl egui_wgpu::CallbackTrait for ViewportCallback {
+    fn prepare(
+        &self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen_descriptor: &egui_wgpu::ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(state) = resources.get_mut::<ViewportResources>() else { return Vec::new() };
+        match &state.uploaded {
+            Some((generation, frame)) if *generation == self.generation => {
+                frame.update(queue, &self.frame, &self.shape_box);
+            }
+            _ => {
+                state.uploaded = FrameResources::new(
+                    &state.context,
+                    &state.pipeline.layout,
+                    &self.maps,
+                    &self.frame,
+                    &self.shape_box,
+                )
+                .ok()
+                .map(|frame| (self.generation, frame));
+            }
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        let Some(state) = resources.get::<ViewportResources>() else { return };
+        if let Some((_, frame)) = &state.uploaded {
+            render_pass.set_pipeline(&state.pipeline.pipeline);
+            frame.draw(render_pass);
+        }
+    }
+}

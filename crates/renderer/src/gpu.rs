@@ -365,41 +365,14 @@ impl OffscreenRenderer {
     }
 
     fn with_fragment(context: &GpuContext, fragment_entry: &str) -> Self {
-        let device = &context.device;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("revolution.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
-        });
-        let layout = bind_group_layout(device);
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("revbump offscreen"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let targets = [COLOUR_FORMAT, AOV_FORMAT, AOV_FORMAT].map(|format| {
-            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("revbump offscreen"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(box_vertex_layout())],
-            },
-            primitive: box_primitive(),
-            depth_stencil: Some(depth_state()),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(fragment_entry),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let targets = [COLOUR_FORMAT, AOV_FORMAT, AOV_FORMAT];
+        let (pipeline, layout) = build_pipeline(
+            &context.device,
+            "revbump offscreen",
+            fragment_entry,
+            &targets,
+            Some(depth_state()),
+        );
         Self { pipeline, layout }
     }
 
@@ -600,41 +573,56 @@ pub struct ViewportPipeline {
 impl ViewportPipeline {
     /// Compiles the pipeline for colour targets of `format`.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("revolution.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
-        });
-        let layout = bind_group_layout(device);
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("revbump viewport"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("revbump viewport"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(box_vertex_layout())],
-            },
-            primitive: box_primitive(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_viewport"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let (pipeline, layout) = build_pipeline(device, "revbump viewport", "fs_viewport", &[format], None);
         Self { pipeline, layout }
     }
+}
+
+/// The shape-box pipeline of `revolution.wgsl` with fragment entry `fragment_entry`, one colour
+/// target per format (no blending), and an optional depth state; with its bind group layout.
+fn build_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    fragment_entry: &str,
+    formats: &[wgpu::TextureFormat],
+    depth_stencil: Option<wgpu::DepthStencilState>,
+) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("revolution.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+    });
+    let layout = bind_group_layout(device);
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let targets: Vec<_> = formats
+        .iter()
+        .map(|&format| {
+            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+        })
+        .collect();
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(&pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(box_vertex_layout())],
+        },
+        primitive: box_primitive(),
+        depth_stencil,
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some(fragment_entry),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    (pipeline, layout)
 }

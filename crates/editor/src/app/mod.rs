@@ -30,19 +30,13 @@ pub fn run(project: Project, path: Option<PathBuf>) -> anyhow::Result<()> {
     eframe::run_native(
         "revbump",
         options,
-        Box::new(move |creation| {
-            let render_state =
-                creation.wgpu_render_state.as_ref().context("the editor needs the wgpu renderer")?;
-            ViewportResources::install(render_state);
-            let srgb = render_state.target_format.is_srgb();
-            Ok(Box::new(EditorApp::new(project, path, &creation.egui_ctx, srgb)))
-        }),
+        Box::new(move |creation| Ok(Box::new(EditorApp::from_creation(creation, project, path)?))),
     )
     .map_err(|error| anyhow::anyhow!("the editor window could not open: {error}"))
 }
 
 /// The editor's state.
-struct EditorApp {
+pub struct EditorApp {
     project: Project,
     path: Option<PathBuf>,
     canvas: Canvas,
@@ -58,9 +52,43 @@ struct EditorApp {
     profile_dirty: bool,
     srgb_target: bool,
     status: String,
+    canvas_rect: Option<egui::Rect>,
 }
 
 impl EditorApp {
+    /// The app inside an eframe (or egui_kittest) creation context with the wgpu renderer.
+    pub fn from_creation(
+        creation: &eframe::CreationContext<'_>,
+        project: Project,
+        path: Option<PathBuf>,
+    ) -> anyhow::Result<Self> {
+        let render_state =
+            creation.wgpu_render_state.as_ref().context("the editor needs the wgpu renderer")?;
+        ViewportResources::install(render_state);
+        let srgb = render_state.target_format.is_srgb();
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb))
+    }
+
+    /// The profile being painted.
+    pub fn profile(&self) -> &profile_painter::Profile {
+        self.canvas.profile()
+    }
+
+    /// The generation of the newest finished bake (0 before the first).
+    pub fn baked_generation(&self) -> u64 {
+        self.maps.as_ref().map_or(0, |(generation, _)| *generation)
+    }
+
+    /// The generation of the newest requested bake.
+    pub fn requested_generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Where the profile canvas was last drawn (points), for driving it with pointer events.
+    pub fn canvas_rect(&self) -> Option<egui::Rect> {
+        self.canvas_rect
+    }
+
     fn new(project: Project, path: Option<PathBuf>, ctx: &egui::Context, srgb_target: bool) -> Self {
         let repaint = ctx.clone();
         let worker = BakeWorker::start(move || repaint.request_repaint());
@@ -81,6 +109,7 @@ impl EditorApp {
             profile_dirty: true,
             srgb_target,
             status: String::new(),
+            canvas_rect: None,
         };
         app.request_bake();
         app
@@ -240,6 +269,7 @@ impl EditorApp {
         let available = ui.available_size();
         let scale = (available.x / w).min(available.y / h);
         let (rect, response) = ui.allocate_exact_size(egui::vec2(w * scale, h * scale), egui::Sense::drag());
+        self.canvas_rect = Some(rect);
         if let Some(texture) = &self.profile_texture {
             ui.painter().image(
                 texture.id(),

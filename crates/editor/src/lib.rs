@@ -1,0 +1,7 @@
+//! The `revbump` binary's library: the command line (CONTRACT §3) and the editor window, as a
+//! library so the integration tests can drive the editor with egui_kittest.
+
+pub mod app;
+pub mod bench_cmd;
+pub mod cli;
+pub mod render_cmd;

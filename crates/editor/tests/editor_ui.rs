@@ -107,3 +107,36 @@ fn a_stroke_changes_the_profile_and_the_bake_follows_and_undo_redo_restore_it() 
     harness.step();
     assert_eq!(harness.state().profile(), &after);
 }
+
+#[test]
+fn ctrl_s_saves_and_the_file_reopens_as_the_same_project() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("saved.revbump");
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), Some(path.clone())).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    // Paint something so the saved profile differs from the example's.
+    let rect = harness.state().canvas_rect().unwrap();
+    let at = rect.lerp_inside(egui::vec2(0.85, 0.2));
+    pointer(&mut harness, egui::Event::PointerMoved(at));
+    for pressed in [true, false] {
+        pointer(
+            &mut harness,
+            egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            },
+        );
+    }
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    harness.step();
+    let saved = projects::load(&path).expect("Ctrl+S wrote a loadable project");
+    assert_eq!(&saved.profile, harness.state().profile());
+    assert_ne!(saved.profile, projects::Project::example().profile, "the dab was saved");
+    assert_eq!(saved.params, projects::Project::example().params);
+    assert_eq!(saved.height_map, projects::Project::example().height_map);
+}

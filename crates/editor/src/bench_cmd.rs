@@ -100,16 +100,12 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
         let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
         let options = ShapeBakeOptions::default();
         baker.bake_into(canvas.profile(), options, &mut map);
-        let texture = context.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shape map"),
-            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba32Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        });
+        let texture = context.device.create_texture(&renderer::gpu::texture_2d(
+            "shape map",
+            [side, side],
+            wgpu::TextureFormat::Rgba32Float,
+            wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        ));
         let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
         let scale = side as f32;
         canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);

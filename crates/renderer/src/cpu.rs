@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
 use crate::image::RenderImage;
-use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
+use crate::maps::{ReliefTexels, RenderMaps};
 
 const SHADOW_ITERATIONS: u32 = 48;
 const SHADOW_SOFTNESS: f32 = 8.0;
@@ -52,10 +52,6 @@ pub struct CpuShader<'a> {
     box_max: Vec4,
 }
 
-fn lerp4(a: Vec4, b: Vec4, t: f32) -> Vec4 {
-    a * (1.0 - t) + b * t
-}
-
 fn lerp2(a: Vec2, b: Vec2, t: f32) -> Vec2 {
     a * (1.0 - t) + b * t
 }
@@ -94,46 +90,8 @@ impl<'a> CpuShader<'a> {
 
     // ------------------------------------------------------------ sampling
 
-    fn shape_texel(&self, i: i32, j: i32) -> Vec4 {
-        let index = j as usize * self.maps.shape_domain.width as usize + i as usize;
-        match &self.maps.shape {
-            ShapeTexels::Float(texels) => Vec4::from(texels[index]),
-            ShapeTexels::Rgba8(texels) => {
-                let raw = Vec4::from(texels[index].map(|c| c as f32 / 255.0));
-                Vec4::new(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0, self.decode.x + self.decode.y * raw.z, raw.w)
-            }
-        }
-    }
-
     fn shape_bilinear(&self, s: f32, t: f32) -> Vec4 {
-        let w = self.domain.z;
-        let h = self.domain.w;
-        let sc = (s - 0.5).clamp(0.0, w - 1.0);
-        let tc = (t - 0.5).clamp(0.0, h - 1.0);
-        let i0 = sc.floor();
-        let j0 = tc.floor();
-        let fs = sc - i0;
-        let ft = tc - j0;
-        let i = i0 as i32;
-        let j = j0 as i32;
-        let i1 = (i + 1).min(w as i32 - 1);
-        let j1 = (j + 1).min(h as i32 - 1);
-        let top = lerp4(
-            self.planar(self.shape_texel(i, j), sc - i as f32, tc - j as f32),
-            self.planar(self.shape_texel(i1, j), sc - i1 as f32, tc - j as f32),
-            fs,
-        );
-        let bottom = lerp4(
-            self.planar(self.shape_texel(i, j1), sc - i as f32, tc - j1 as f32),
-            self.planar(self.shape_texel(i1, j1), sc - i1 as f32, tc - j1 as f32),
-            fs,
-        );
-        lerp4(top, bottom, ft)
-    }
-
-    /// A texel's distance carried `(ds, dt)` texels along its own gradient; see the shader.
-    fn planar(&self, texel: Vec4, ds: f32, dt: f32) -> Vec4 {
-        Vec4::new(texel.x, texel.y, texel.z + (texel.x * ds - texel.y * dt) / self.domain.x, texel.w)
+        self.maps.shape_sample(s, t)
     }
 
     /// (d, ∂/∂r, ∂/∂y) at (r, y) of the meridian half-plane; see the shader.
@@ -235,6 +193,10 @@ impl<'a> CpuShader<'a> {
         if self.frame.flags[0] == 1 {
             return v.z.max(v.y);
         }
+        self.safe_bound(v, dir)
+    }
+
+    fn safe_bound(&self, v: Vec3, dir: Vec3) -> f32 {
         let lipschitz = 1.0 + self.variant.y * dir.y.abs();
         (v.x / lipschitz).max(v.y)
     }
@@ -384,9 +346,7 @@ impl<'a> CpuShader<'a> {
             }
             let q = origin + t * dir;
             let centre = self.cell_centre(q);
-            let v = self.field(Self::local(q, centre));
-            let lipschitz = 1.0 + self.variant.y * dir.y.abs();
-            let bound = (v.x / lipschitz).max(v.y);
+            let bound = self.safe_bound(self.field(Self::local(q, centre)), dir);
             if bound < epsilon {
                 return 0.0;
             }

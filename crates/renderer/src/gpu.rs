@@ -191,6 +191,25 @@ pub struct FrameResources {
     indices: wgpu::Buffer,
 }
 
+/// A single-level, single-sample 2-D texture of `size` texels.
+pub fn texture_2d<'a>(
+    label: &'a str,
+    size: [u32; 2],
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::TextureDescriptor<'a> {
+    wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    }
+}
+
 fn upload_texture(
     context: &GpuContext,
     label: &str,
@@ -207,16 +226,7 @@ fn upload_texture(
     }
     Ok(context.device.create_texture_with_data(
         &context.queue,
-        &wgpu::TextureDescriptor {
-            label: Some(label),
-            size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        },
+        &texture_2d(label, size, format, wgpu::TextureUsages::TEXTURE_BINDING),
         TextureDataOrder::LayerMajor,
         bytes,
     ))
@@ -327,16 +337,12 @@ struct Targets {
 impl Targets {
     fn new(device: &wgpu::Device, size: [u32; 2]) -> Self {
         let texture = |label, format| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
+            device.create_texture(&texture_2d(
+                label,
+                size,
                 format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            ))
         };
         Self {
             colour: texture("colour", COLOUR_FORMAT),

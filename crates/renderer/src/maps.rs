@@ -7,6 +7,8 @@ use profile_painter::bake::{
 use profile_painter::{HeightMap, Profile};
 
 use crate::scene::{MapPrecision, Params};
+use glam::Vec4;
+
 use crate::solid::{ShapeBox, SolidExtent};
 
 /// Largest side of a baked shape map: padding for very large extensions or bevels is capped so
@@ -126,38 +128,57 @@ impl RenderMaps {
         })
     }
 
-    /// Shape-map texel (column, row) decoded as the shader decodes it: (∂d/∂r, ∂d/∂y, d, shape).
-    fn texel_decoded(&self, column: usize, row: usize) -> [f32; 4] {
-        let index = row * self.shape_domain.width as usize + column;
+    /// Shape-map texel (column, row) decoded as the shader's `shape_texel` decodes it:
+    /// (∂d/∂r, ∂d/∂y, d, shape).
+    pub fn shape_texel(&self, column: i32, row: i32) -> Vec4 {
+        let index = row as usize * self.shape_domain.width as usize + column as usize;
         match &self.shape {
-            ShapeTexels::Float(texels) => texels[index],
+            ShapeTexels::Float(texels) => Vec4::from(texels[index]),
             ShapeTexels::Rgba8(texels) => {
-                let [r, g, b, a] = texels[index].map(|c| c as f32 / 255.0);
-                [r * 2.0 - 1.0, g * 2.0 - 1.0, self.distance_offset + self.distance_scale * b, a]
+                let raw = Vec4::from(texels[index].map(|c| c as f32 / 255.0));
+                Vec4::new(
+                    raw.x * 2.0 - 1.0,
+                    raw.y * 2.0 - 1.0,
+                    self.distance_offset + self.distance_scale * raw.z,
+                    raw.w,
+                )
             }
         }
     }
 
-    /// The distance d the renderer reconstructs at (r, y) inside the map's domain, object units:
-    /// the shader's `shape_bilinear` (bilinear weights over the four nearest texels' tangent
-    /// planes), in the same f32 arithmetic.
-    pub fn reconstructed_distance(&self, r: f32, y: f32) -> f32 {
-        let domain = self.shape_domain;
-        let tpu = domain.texels_per_unit;
-        let (w, h) = (domain.width as f32, domain.height as f32);
-        let sc = (r * tpu - 0.5).clamp(0.0, w - 1.0);
-        let tc = ((domain.y_max - y) * tpu - 0.5).clamp(0.0, h - 1.0);
-        let (i0, j0) = (sc.floor(), tc.floor());
-        let (fs, ft) = (sc - i0, tc - j0);
-        let (i, j) = (i0 as usize, j0 as usize);
-        let (i1, j1) = ((i + 1).min(w as usize - 1), (j + 1).min(h as usize - 1));
-        let planar = |column: usize, row: usize| {
-            let t = self.texel_decoded(column, row);
-            t[2] + (t[0] * (sc - column as f32) - t[1] * (tc - row as f32)) / tpu
+    /// The shader's `shape_bilinear` in the same f32 arithmetic: the shape map at continuous
+    /// texel coordinates (s, t) (centres at +0.5, clamped to the edge), d blended from the four
+    /// nearest texels' tangent planes, the gradient and shape bilinearly.
+    pub fn shape_sample(&self, s: f32, t: f32) -> Vec4 {
+        let w = self.shape_domain.width as f32;
+        let h = self.shape_domain.height as f32;
+        let sc = (s - 0.5).clamp(0.0, w - 1.0);
+        let tc = (t - 0.5).clamp(0.0, h - 1.0);
+        let i0 = sc.floor();
+        let j0 = tc.floor();
+        let fs = sc - i0;
+        let ft = tc - j0;
+        let i = i0 as i32;
+        let j = j0 as i32;
+        let i1 = (i + 1).min(w as i32 - 1);
+        let j1 = (j + 1).min(h as i32 - 1);
+        let planar = |column: i32, row: i32| {
+            let texel = self.shape_texel(column, row);
+            let (ds, dt) = (sc - column as f32, tc - row as f32);
+            let d = texel.z + (texel.x * ds - texel.y * dt) / self.shape_domain.texels_per_unit;
+            Vec4::new(texel.x, texel.y, d, texel.w)
         };
-        let top = planar(i, j) * (1.0 - fs) + planar(i1, j) * fs;
-        let bottom = planar(i, j1) * (1.0 - fs) + planar(i1, j1) * fs;
-        top * (1.0 - ft) + bottom * ft
+        let lerp = |a: Vec4, b: Vec4, f: f32| a * (1.0 - f) + b * f;
+        let top = lerp(planar(i, j), planar(i1, j), fs);
+        let bottom = lerp(planar(i, j1), planar(i1, j1), fs);
+        lerp(top, bottom, ft)
+    }
+
+    /// The distance d the renderer reconstructs at (r, y) inside the map's domain, object units
+    /// ([`Self::shape_sample`] at the point's texel coordinates).
+    pub fn reconstructed_distance(&self, r: f32, y: f32) -> f32 {
+        let tpu = self.shape_domain.texels_per_unit;
+        self.shape_sample(r * tpu, (self.shape_domain.y_max - y) * tpu).z
     }
 
     /// The largest radius R_max of one copy of the variant's solid as the renderer reconstructs

@@ -198,6 +198,10 @@ fn step_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
     if frame.flags.x == 1u {
         return max(v.z, v.y);
     }
+    return safe_bound(v, dir);
+}
+
+fn safe_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
     let lipschitz = 1.0 + frame.variant.y * abs(dir.y);
     return max(v.x / lipschitz, v.y);
 }
@@ -370,9 +374,7 @@ fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
         let q = origin + t * dir;
         let centre = cell_centre(q);
         let local = q - vec3<f32>(centre.x, 0.0, centre.y);
-        let v = field(local);
-        let lipschitz = 1.0 + frame.variant.y * abs(dir.y);
-        let bound = max(v.x / lipschitz, v.y);
+        let bound = safe_bound(field(local), dir);
         if bound < epsilon {
             return 0.0;
         }

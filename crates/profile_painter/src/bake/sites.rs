@@ -35,8 +35,8 @@ const CORNER_COS: f32 = 0.5;
 /// own coverage, the site becomes the corner: its foot is the crossing and its edge two arms
 /// back to those sites' feet, so the distance field keeps the corner sharp. The coverage test
 /// keeps curves (and unrelated pieces of edge) as they were.
-/// A crossing is only taken when the corner model predicts the site pixel's own coverage to
-/// within this (so two unrelated pieces of edge never make a corner).
+/// A crossing is only taken when the corner model predicts the coverage of the site's pixel
+/// and its 8 neighbours to within this (so two unrelated pieces of edge never make a corner).
 const CORNER_COVERAGE_TOLERANCE: f32 = 0.06;
 
 /// Area of the unit pixel with lower corner `origin` inside every half-plane `n·x ≤ c`.
@@ -138,15 +138,24 @@ impl DomainCoverage<'_> {
                 // Convex when B's foot lies inside A's half-plane: the solid is the intersection
                 // of the two half-planes; concave: their union.
                 let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
-                let origin = [site.pixel.0 as f32, site.pixel.1 as f32];
-                let predicted = if convex {
-                    clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
-                } else {
-                    1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
+                // The corner model must predict the coverage of the site's pixel and of its 8
+                // neighbours: a true corner between straight edges does, a chance crossing of
+                // two unrelated pieces of edge (curved or soft blobs) does not.
+                let predicted = |x: i64, y: i64| {
+                    let origin = [x as f32, y as f32];
+                    if convex {
+                        clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
+                    } else {
+                        1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
+                    }
                 };
-                let coverage = self.at(site.pixel.0 as i64, site.pixel.1 as i64);
-                if (predicted - coverage).abs() > CORNER_COVERAGE_TOLERANCE {
-                    return *site;
+                let (px, py) = (site.pixel.0 as i64, site.pixel.1 as i64);
+                for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
+                    if (predicted(px + dx, py + dy) - self.at(px + dx, py + dy)).abs()
+                        > CORNER_COVERAGE_TOLERANCE
+                    {
+                        return *site;
+                    }
                 }
                 let bisector = [na[0] + nb[0], na[1] + nb[1]];
                 let length = bisector[0].hypot(bisector[1]);

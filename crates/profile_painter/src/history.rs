@@ -185,6 +185,25 @@ impl Canvas {
         rect
     }
 
+    /// Replaces the whole profile (an import, a resample). With the same size it is one undo
+    /// step; a new size starts a new history, since tiles of another size cannot be restored.
+    pub fn replace(&mut self, profile: Profile) -> DirtyRect {
+        self.end_stroke();
+        let rect = DirtyRect::full(profile.width(), profile.height());
+        if profile.width() != self.profile.width() || profile.height() != self.profile.height() {
+            let budget = self.history.budget_bytes;
+            *self = Self::with_history_budget(profile, budget);
+            return rect;
+        }
+        let mut open = OpenStep::new(&self.profile);
+        open.snapshot(&self.profile, rect);
+        self.profile = profile;
+        if let Some(step) = open.finish(&self.profile) {
+            self.history.push(step);
+        }
+        rect
+    }
+
     /// Starts a brush stroke with a dab at `at` (texels); the stroke is one undo step.
     pub fn begin_stroke(&mut self, brush: Brush, mode: PaintMode, at: [f32; 2]) -> DirtyRect {
         self.end_stroke();

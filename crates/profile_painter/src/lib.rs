@@ -5,6 +5,7 @@
 //! No egui, eframe or wgpu here: the editor and renderer build on this crate.
 
 pub mod bake;
+pub mod contour;
 pub mod demo;
 pub mod height_map;
 pub mod history;
@@ -12,6 +13,7 @@ pub mod image_io;
 pub mod paint;
 pub mod profile;
 pub mod rect;
+pub mod resample;
 
 pub use height_map::HeightMap;
 pub use history::Canvas;

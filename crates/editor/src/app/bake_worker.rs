@@ -5,8 +5,15 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Instant;
 
+use profile_painter::contour::{LatheEstimate, lathe_estimate};
 use profile_painter::{HeightMap, Profile};
 use renderer::{MapPrecision, Params, RenderMaps};
+
+use super::canvas_panel::Overlay;
+use super::overlay::overlay_image;
+
+/// Silhouette tolerance of the lathe mesh the status bar compares with, texels.
+pub const LATHE_TOLERANCE_TEXELS: f32 = 0.5;
 
 /// One bake request: a snapshot of what the maps depend on.
 pub struct BakeJob {
@@ -20,6 +27,11 @@ pub struct BakeJob {
     pub params: Params,
     /// Map layout.
     pub precision: MapPrecision,
+    /// The canvas overlay to make from the maps.
+    pub overlay: Overlay,
+    /// Whether to estimate the equivalent lathe mesh (skipped while a stroke is open: it
+    /// traces the whole outline).
+    pub lathe: bool,
 }
 
 /// A finished bake.
@@ -28,8 +40,12 @@ pub struct BakeResult {
     pub generation: u64,
     /// The maps (`None` for an empty profile).
     pub maps: Option<Arc<RenderMaps>>,
-    /// Wall-clock bake time, milliseconds.
+    /// Wall-clock bake time, milliseconds (maps only, not the overlay or the lathe estimate).
     pub bake_ms: f64,
+    /// The overlay image, when one was asked for.
+    pub overlay: Option<egui::ColorImage>,
+    /// The lathe mesh equivalent, when asked for (`None` inside also for an empty profile).
+    pub lathe: Option<Option<LatheEstimate>>,
 }
 
 /// The background bake thread and its channels.
@@ -56,7 +72,11 @@ impl BakeWorker {
                         RenderMaps::bake(&job.profile, job.height_map.as_deref(), &job.params, job.precision)
                             .map(Arc::new);
                     let bake_ms = started.elapsed().as_secs_f64() * 1e3;
-                    if result_sender.send(BakeResult { generation: job.generation, maps, bake_ms }).is_err() {
+                    let (width, height) = (job.profile.width(), job.profile.height());
+                    let overlay = maps.as_ref().and_then(|maps| overlay_image(maps, job.overlay, width, height));
+                    let lathe = job.lathe.then(|| lathe_estimate(&job.profile, LATHE_TOLERANCE_TEXELS));
+                    let result = BakeResult { generation: job.generation, maps, bake_ms, overlay, lathe };
+                    if result_sender.send(result).is_err() {
                         break;
                     }
                     on_done();

@@ -1,22 +1,35 @@
-//! The editor window (first slice): the profile canvas with brush and eraser and undo, the live
-//! 3-D viewport, the parameter panel and a status bar. Bakes run on a background thread; the
+//! The editor window: a menu bar, the profile canvas with its tools, the live 3-D viewport, the
+//! parameter panel and a status bar. Bakes run on a background thread (latest edit wins); the
 //! viewport shows the newest finished bake while a stroke is still being drawn.
 
 mod bake_worker;
+mod canvas_panel;
+mod files;
+mod measure;
+mod overlay;
+mod parameters;
 mod viewport;
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::Context as _;
-use profile_painter::{Brush, Canvas, HeightMap, PaintMode};
+use profile_painter::contour::LatheEstimate;
+use profile_painter::{Canvas, DirtyRect, HeightMap, PaintOp};
 use projects::Project;
-use renderer::{FrameSettings, Params, RenderMaps};
+use renderer::gpu::GpuContext;
+use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
+use serde::{Deserialize, Serialize};
 
 use bake_worker::{BakeJob, BakeWorker};
+pub use canvas_panel::{Overlay, Tool};
+use canvas_panel::CanvasPanel;
+pub use files::FileAction;
+use files::PendingDialog;
+use measure::FrameMeter;
 use viewport::{OrbitCamera, ViewportCallback, ViewportResources};
 
-/// Opens the editor window on `project` (saved to `path` with Ctrl+S, if given).
+/// Opens the editor window on `project` (saved to `path`, if given).
 pub fn run(project: Project, path: Option<PathBuf>) -> anyhow::Result<()> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         anyhow::bail!(
@@ -24,7 +37,10 @@ pub fn run(project: Project, path: Option<PathBuf>) -> anyhow::Result<()> {
         );
     }
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_title("revbump"),
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1280.0, 800.0])
+            .with_title("revbump")
+            .with_drag_and_drop(true),
         ..Default::default()
     };
     eframe::run_native(
@@ -35,24 +51,67 @@ pub fn run(project: Project, path: Option<PathBuf>) -> anyhow::Result<()> {
     .map_err(|error| anyhow::anyhow!("the editor window could not open: {error}"))
 }
 
+/// What the editor remembers between sessions (eframe's storage; the window size and position
+/// are kept by eframe itself).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Prefs {
+    /// Recently opened or saved projects, newest first.
+    pub recent: Vec<PathBuf>,
+    /// The last tool.
+    pub tool: Tool,
+    /// The last overlay.
+    pub overlay: Overlay,
+    /// Brush radius, texels.
+    pub brush_radius: f32,
+    /// Brush hardness in [0, 1].
+    pub brush_hardness: f32,
+}
+
+impl Default for Prefs {
+    fn default() -> Self {
+        let brush = profile_painter::Brush::default();
+        Self {
+            recent: Vec::new(),
+            tool: Tool::Brush,
+            overlay: Overlay::None,
+            brush_radius: brush.radius,
+            brush_hardness: brush.hardness,
+        }
+    }
+}
+
 /// The editor's state.
 pub struct EditorApp {
     project: Project,
     path: Option<PathBuf>,
     canvas: Canvas,
     height_map: Option<Arc<HeightMap>>,
-    brush: Brush,
-    mode: PaintMode,
+    panel: CanvasPanel,
     orbit: OrbitCamera,
     worker: BakeWorker,
+    meter: FrameMeter,
     generation: u64,
     maps: Option<(u64, Arc<RenderMaps>)>,
     bake_ms: f64,
+    lathe: Option<LatheEstimate>,
     profile_texture: Option<egui::TextureHandle>,
-    profile_dirty: bool,
+    overlay_texture: Option<egui::TextureHandle>,
+    /// Pixels of the profile texture that are out of date.
+    profile_dirty: DirtyRect,
     srgb_target: bool,
     status: String,
-    canvas_rect: Option<egui::Rect>,
+    prefs: Prefs,
+    /// Profile or height-map edits since the last save (undo counts as an edit).
+    edits_since_save: u64,
+    saved_settings: (Params, Light, Quality),
+    guarded: Option<FileAction>,
+    dropped_png: Option<PathBuf>,
+    new_size: Option<[u32; 2]>,
+    dialog: Option<PendingDialog>,
+    quit_confirmed: bool,
+    resample_side: u32,
+    title: String,
 }
 
 impl EditorApp {
@@ -65,13 +124,30 @@ impl EditorApp {
         let render_state =
             creation.wgpu_render_state.as_ref().context("the editor needs the wgpu renderer")?;
         ViewportResources::install(render_state);
+        let context = GpuContext {
+            device: render_state.device.clone(),
+            queue: render_state.queue.clone(),
+            adapter_info: render_state.adapter.get_info(),
+        };
         let srgb = render_state.target_format.is_srgb();
-        Ok(Self::new(project, path, &creation.egui_ctx, srgb))
+        let prefs: Prefs =
+            creation.storage.and_then(|storage| eframe::get_value(storage, eframe::APP_KEY)).unwrap_or_default();
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb, context, prefs))
     }
 
     /// The profile being painted.
     pub fn profile(&self) -> &profile_painter::Profile {
         self.canvas.profile()
+    }
+
+    /// The project as it would be saved now.
+    pub fn current_project(&self) -> Project {
+        Project {
+            profile: self.canvas.profile().clone(),
+            height_map: self.height_map.as_deref().cloned(),
+            camera: self.orbit.camera(),
+            ..self.project.clone()
+        }
     }
 
     /// The generation of the newest finished bake (0 before the first).
@@ -84,35 +160,108 @@ impl EditorApp {
         self.generation
     }
 
-    /// Where the profile canvas was last drawn (points), for driving it with pointer events.
+    /// Where the whole profile was last drawn (points), for driving it with pointer events.
     pub fn canvas_rect(&self) -> Option<egui::Rect> {
-        self.canvas_rect
+        self.panel.profile_rect()
     }
 
-    fn new(project: Project, path: Option<PathBuf>, ctx: &egui::Context, srgb_target: bool) -> Self {
+    /// The file the project is saved to.
+    pub fn path(&self) -> Option<&std::path::Path> {
+        self.path.as_deref()
+    }
+
+    /// The remembered preferences.
+    pub fn prefs(&self) -> &Prefs {
+        &self.prefs
+    }
+
+    /// The status line's message (the result of the last file action).
+    pub fn status(&self) -> &str {
+        &self.status
+    }
+
+    /// Whether a modal question (unsaved changes, dropped PNG, new size) is open.
+    pub fn asks(&self) -> bool {
+        self.guarded.is_some() || self.dropped_png.is_some() || self.new_size.is_some()
+    }
+
+    /// The newest measured frame cost.
+    pub fn frame_cost(&self) -> Option<measure::FrameCost> {
+        self.meter.latest.as_ref().and_then(|r| r.as_ref().ok()).copied()
+    }
+
+    /// Selects a tool (as its shortcut does).
+    pub fn select_tool(&mut self, tool: Tool) {
+        self.panel.tool = tool;
+    }
+
+    fn new(
+        project: Project,
+        path: Option<PathBuf>,
+        ctx: &egui::Context,
+        srgb_target: bool,
+        context: GpuContext,
+        prefs: Prefs,
+    ) -> Self {
         let repaint = ctx.clone();
         let worker = BakeWorker::start(move || repaint.request_repaint());
-        let orbit = OrbitCamera::from_camera(&project.camera);
+        let repaint = ctx.clone();
+        let meter = FrameMeter::start(context, move || repaint.request_repaint());
+        let mut panel = CanvasPanel::default();
+        panel.tool = prefs.tool;
+        panel.overlay = prefs.overlay;
+        panel.brush.radius = prefs.brush_radius;
+        panel.brush.hardness = prefs.brush_hardness;
         let mut app = Self {
+            orbit: OrbitCamera::from_camera(&project.camera),
             canvas: Canvas::new(project.profile.clone()),
             height_map: project.height_map.clone().map(Arc::new),
+            saved_settings: (project.params, project.light, project.quality),
+            resample_side: project.profile.width(),
             project,
             path,
-            brush: Brush::default(),
-            mode: PaintMode::Paint,
-            orbit,
+            panel,
             worker,
+            meter,
             generation: 0,
             maps: None,
             bake_ms: 0.0,
+            lathe: None,
             profile_texture: None,
-            profile_dirty: true,
+            overlay_texture: None,
+            profile_dirty: DirtyRect::EMPTY,
             srgb_target,
             status: String::new(),
-            canvas_rect: None,
+            prefs,
+            edits_since_save: 0,
+            guarded: None,
+            dropped_png: None,
+            new_size: None,
+            dialog: None,
+            quit_confirmed: false,
+            title: String::new(),
         };
         app.request_bake();
         app
+    }
+
+    /// Starts over on `project` (New, Open).
+    fn replace_project(&mut self, project: Project, path: Option<PathBuf>) {
+        self.orbit = OrbitCamera::from_camera(&project.camera);
+        self.canvas = Canvas::new(project.profile.clone());
+        self.height_map = project.height_map.clone().map(Arc::new);
+        self.saved_settings = (project.params, project.light, project.quality);
+        self.resample_side = project.profile.width();
+        if let Some(path) = &path {
+            files::remember(&mut self.prefs.recent, path);
+        }
+        self.project = project;
+        self.path = path;
+        self.edits_since_save = 0;
+        self.profile_texture = None;
+        self.overlay_texture = None;
+        self.maps = None;
+        self.request_bake();
     }
 
     fn request_bake(&mut self) {
@@ -123,183 +272,235 @@ impl EditorApp {
             height_map: self.height_map.clone(),
             params: self.project.params,
             precision: self.project.quality.precision,
+            overlay: self.panel.overlay,
+            lathe: !self.canvas.stroke_in_progress(),
         });
     }
 
-    fn profile_image(&self) -> egui::ColorImage {
-        let profile = self.canvas.profile();
-        let grey: Vec<u8> = profile.coverage().iter().map(|&c| 255 - (c >> 8) as u8).collect();
-        egui::ColorImage::from_gray([profile.width() as usize, profile.height() as usize], &grey)
+    /// After any change of the profile: the texture, the bake, the modified flag.
+    fn profile_changed(&mut self, rect: DirtyRect) {
+        if rect.is_empty() {
+            return;
+        }
+        self.profile_dirty = self.profile_dirty.union(rect);
+        self.edits_since_save += 1;
+        self.request_bake();
     }
 
-    fn save(&mut self) {
-        let Some(path) = self.path.clone() else {
-            self.status = "no file to save to: open the editor with `revbump edit FILE`".into();
-            return;
-        };
-        self.project.profile = self.canvas.profile().clone();
-        self.project.camera = self.orbit.camera();
-        self.status = match projects::save(&self.project, &path) {
-            Ok(()) => format!("saved {}", path.display()),
-            Err(error) => format!("could not save: {error}"),
-        };
+    fn undo(&mut self) {
+        if let Some(rect) = self.canvas.undo() {
+            self.profile_changed(rect);
+        }
+    }
+
+    fn redo(&mut self) {
+        if let Some(rect) = self.canvas.redo() {
+            self.profile_changed(rect);
+        }
+    }
+
+    fn apply(&mut self, op: &PaintOp) {
+        let rect = self.canvas.apply(op);
+        self.profile_changed(rect);
+    }
+
+    fn resample(&mut self, width: u32) {
+        let profile = self.canvas.profile();
+        let height = ((profile.height() as u64 * width as u64) as f64 / profile.width() as f64).round().max(1.0);
+        match profile_painter::resample::resample(profile, width, height as u32) {
+            Ok(resampled) => {
+                let (w, h) = (resampled.width(), resampled.height());
+                let same = w == profile.width() && h == profile.height();
+                let rect = self.canvas.replace(resampled);
+                self.profile_texture = None;
+                self.profile_changed(rect);
+                self.status = if same {
+                    format!("profile kept at {w} × {h}")
+                } else {
+                    format!("profile resampled to {w} × {h} (the undo history starts anew at a new size)")
+                };
+            }
+            Err(error) => self.status = format!("cannot resample: {error}"),
+        }
+    }
+
+    /// The profile as a grey image (ink dark on white), the `rect` part of it.
+    fn profile_image(&self, rect: DirtyRect) -> egui::ColorImage {
+        let profile = self.canvas.profile();
+        let mut grey = Vec::with_capacity((rect.width() * rect.height()) as usize);
+        for row in rect.y0..rect.y1 {
+            let start = profile.index(rect.x0, row);
+            let line = &profile.coverage()[start..start + rect.width() as usize];
+            grey.extend(line.iter().map(|&c| 255 - (c >> 8) as u8));
+        }
+        egui::ColorImage::from_gray([rect.width() as usize, rect.height() as usize], &grey)
+    }
+
+    /// Brings the profile texture up to date, uploading only the changed pixels.
+    fn update_profile_texture(&mut self, ctx: &egui::Context) -> egui::TextureHandle {
+        let profile = self.canvas.profile();
+        let full = DirtyRect::full(profile.width(), profile.height());
+        let size_matches =
+            self.profile_texture.as_ref().is_some_and(|t| t.size() == [full.width() as usize, full.height() as usize]);
+        if !size_matches {
+            let image = self.profile_image(full);
+            self.profile_texture = Some(ctx.load_texture("profile", image, egui::TextureOptions::NEAREST));
+        } else if !self.profile_dirty.is_empty() {
+            let rect = self.profile_dirty;
+            let image = self.profile_image(rect);
+            if let Some(texture) = &mut self.profile_texture {
+                texture.set_partial([rect.x0 as usize, rect.y0 as usize], image, egui::TextureOptions::NEAREST);
+            }
+        }
+        self.profile_dirty = DirtyRect::EMPTY;
+        self.profile_texture.clone().expect("made above")
     }
 
     fn shortcuts(&mut self, ui: &egui::Ui) {
-        let (undo, redo, save, brush, eraser) = ui.input(|i| {
-            let command = i.modifiers.command;
-            (
-                command && !i.modifiers.shift && i.key_pressed(egui::Key::Z),
-                command
-                    && (i.key_pressed(egui::Key::Y) || (i.modifiers.shift && i.key_pressed(egui::Key::Z))),
-                command && i.key_pressed(egui::Key::S),
-                !command && i.key_pressed(egui::Key::B),
-                !command && i.key_pressed(egui::Key::E),
-            )
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let pressed = |modifiers: Modifiers, key: Key| {
+            ui.ctx().input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(modifiers, key)))
+        };
+        let shift_command = Modifiers::COMMAND | Modifiers::SHIFT;
+        if pressed(shift_command, Key::Z) || pressed(Modifiers::COMMAND, Key::Y) {
+            self.redo();
+        }
+        if pressed(Modifiers::COMMAND, Key::Z) {
+            self.undo();
+        }
+        if pressed(shift_command, Key::S) {
+            let directory = self.path.as_deref().and_then(std::path::Path::parent);
+            self.dialog = Some(files::open_dialog(files::DialogKind::SaveAs, directory));
+        }
+        if pressed(Modifiers::COMMAND, Key::S) {
+            self.request(FileAction::Save);
+        }
+        if pressed(Modifiers::COMMAND, Key::O) {
+            let directory = self.path.as_deref().and_then(std::path::Path::parent);
+            self.dialog = Some(files::open_dialog(files::DialogKind::Open, directory));
+        }
+        if pressed(Modifiers::COMMAND, Key::N) {
+            let profile = self.canvas.profile();
+            self.new_size = Some([profile.width(), profile.height()]);
+        }
+        if pressed(Modifiers::COMMAND, Key::Q) {
+            self.request(FileAction::Quit);
+        }
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
+        let keys = ui.input(|i| {
+            if i.modifiers.command {
+                return Vec::new();
+            }
+            i.keys_down.iter().copied().filter(|key| i.key_pressed(*key)).collect::<Vec<_>>()
         });
-        if undo && self.canvas.undo().is_some() || redo && self.canvas.redo().is_some() {
-            self.profile_dirty = true;
-            self.request_bake();
-        }
-        if save {
-            self.save();
-        }
-        if brush {
-            self.mode = PaintMode::Paint;
-        }
-        if eraser {
-            self.mode = PaintMode::Erase;
+        for key in keys {
+            if let Some((tool, _, _)) = Tool::ALL.iter().find(|(_, _, k)| *k == key) {
+                self.panel.tool = *tool;
+            }
+            match key {
+                Key::OpenBracket => self.panel.brush.radius = (self.panel.brush.radius / 1.25).max(0.5),
+                Key::CloseBracket => self.panel.brush.radius = (self.panel.brush.radius * 1.25).min(512.0),
+                Key::Home => self.panel.fit(),
+                _ => {}
+            }
         }
     }
 
-    fn parameters_ui(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Variant");
-        let before = self.project.params;
+    fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| self.file_menu(ui));
+            ui.menu_button("Edit", |ui| {
+                if ui.add_enabled(self.canvas.undo_len() > 0, egui::Button::new("Undo (Ctrl+Z)")).clicked() {
+                    self.undo();
+                }
+                if ui.add_enabled(self.canvas.redo_len() > 0, egui::Button::new("Redo (Ctrl+Shift+Z)")).clicked() {
+                    self.redo();
+                }
+                ui.separator();
+                if ui.button("Invert profile").clicked() {
+                    self.apply(&PaintOp::Invert);
+                }
+                if ui.button("Clear profile").clicked() {
+                    self.apply(&PaintOp::Clear);
+                }
+            });
+            ui.menu_button("Profile", |ui| {
+                ui.label("Map size (profile width, texels)");
+                ui.horizontal(|ui| {
+                    for side in parameters::MAP_SIDES {
+                        ui.selectable_value(&mut self.resample_side, side, side.to_string());
+                    }
+                });
+                if ui.button("Resample").clicked() {
+                    self.resample(self.resample_side);
+                }
+            });
+            ui.menu_button("View", |ui| {
+                if ui.button("Fit canvas (Home)").clicked() {
+                    self.panel.fit();
+                }
+                if ui.button("Reset 3-D view").clicked() {
+                    self.orbit = OrbitCamera::from_camera(&self.project.camera);
+                }
+            });
+        });
+    }
+
+    fn canvas_toolbar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
-            let keep = |p: &Params| Params {
-                bump: p.bump,
-                repeat: p.repeat,
-                relief_tiles: p.relief_tiles,
-                ..Params::default()
-            };
-            let params = &mut self.project.params;
-            if ui.button("Revolution").clicked() {
-                *params = keep(params);
-            }
-            if ui.button("Extended").clicked() {
-                *params = Params { extension: 0.05, ..keep(params) };
-            }
-            if ui.button("Beveled").clicked() {
-                *params = Params { bevel: 0.3, ..keep(params) };
-            }
-            if ui.button("Chamfered").clicked() {
-                *params = Params { bevel: 0.6, chamfer: Some(0.1), ..keep(params) };
+            for (tool, label, _) in Tool::ALL {
+                ui.selectable_value(&mut self.panel.tool, tool, label);
             }
         });
-        let params = &mut self.project.params;
-        ui.add(
-            egui::Slider::new(&mut params.extension, 0.0..=renderer::scene::MAX_EXTENSION)
-                .text("extension e"),
-        );
-        ui.add(egui::Slider::new(&mut params.bevel, 0.0..=4.0).text("bevel slope b"));
-        let mut limited = params.chamfer.is_some();
-        ui.checkbox(&mut limited, "chamfer limit");
-        if limited {
-            let mut c = params.chamfer.unwrap_or(0.1);
-            ui.add(egui::Slider::new(&mut c, 0.0..=2.0).text("chamfer depth c"));
-            params.chamfer = Some(c);
-        } else {
-            params.chamfer = None;
-        }
-        ui.add(egui::Slider::new(&mut params.bump, -0.05..=0.05).text("bump scale a"));
-        ui.add(egui::Slider::new(&mut params.repeat[0], 1..=8).text("copies along X"));
-        ui.add(egui::Slider::new(&mut params.repeat[1], 1..=8).text("copies along Z"));
-        let padding_changed = params.extension != before.extension
-            || params.bevel != before.bevel
-            || params.chamfer != before.chamfer
-            || params.repeat != before.repeat;
-        if padding_changed && params.validate().is_ok() {
-            self.request_bake();
-        }
-        ui.separator();
-        ui.heading("Quality");
-        let quality = &mut self.project.quality;
-        ui.add(egui::Slider::new(&mut quality.iterations, 8..=512).text("iterations"));
-        ui.add(egui::Slider::new(&mut quality.refinement, 0..=32).text("bisection steps"));
-        ui.checkbox(&mut self.project.light.shadows, "soft shadows");
-        ui.separator();
-        ui.heading("Brush");
-        ui.horizontal(|ui| {
-            ui.selectable_value(&mut self.mode, PaintMode::Paint, "Brush (B)");
-            ui.selectable_value(&mut self.mode, PaintMode::Erase, "Eraser (E)");
+        ui.horizontal_wrapped(|ui| {
+            let brush = &mut self.panel.brush;
+            ui.add(egui::Slider::new(&mut brush.radius, 0.5..=256.0).logarithmic(true).text("size"))
+                .on_hover_text("Brush radius in texels ([ and ] change it)");
+            ui.add(egui::Slider::new(&mut brush.hardness, 0.0..=1.0).text("hardness"));
+            ui.checkbox(&mut self.panel.shapes_erase, "shapes erase")
+                .on_hover_text("Line, rectangle, ellipse and fill remove instead of add (Alt inverts)");
         });
-        ui.add(
-            egui::Slider::new(&mut self.brush.radius, 0.5..=128.0).logarithmic(true).text("size (texels)"),
-        );
-        ui.add(egui::Slider::new(&mut self.brush.hardness, 0.0..=1.0).text("hardness"));
         ui.horizontal(|ui| {
-            if ui.button("Undo").clicked() && self.canvas.undo().is_some() {
-                self.profile_dirty = true;
+            let before = self.panel.overlay;
+            egui::ComboBox::from_label("overlay")
+                .selected_text(format!("{:?}", self.panel.overlay))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::None, "None");
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::Distance, "Distance");
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::Gradient, "Gradient");
+                });
+            if self.panel.overlay != before && self.panel.overlay != Overlay::None {
+                self.overlay_texture = None;
                 self.request_bake();
             }
-            if ui.button("Redo").clicked() && self.canvas.redo().is_some() {
-                self.profile_dirty = true;
-                self.request_bake();
+            if ui.button("Undo").clicked() {
+                self.undo();
             }
-            if ui.button("Reset view").clicked() {
-                self.orbit = OrbitCamera::from_camera(&self.project.camera);
+            if ui.button("Redo").clicked() {
+                self.redo();
+            }
+            if ui.button("Fit").clicked() {
+                self.panel.fit();
+            }
+            if let Some(zoom) = self.panel.zoom() {
+                ui.label(format!("{:.0} %", zoom * 100.0));
             }
         });
     }
 
     fn canvas_ui(&mut self, ui: &mut egui::Ui) {
-        if self.profile_dirty || self.profile_texture.is_none() {
-            let image = self.profile_image();
-            match &mut self.profile_texture {
-                Some(texture) => texture.set(image, egui::TextureOptions::NEAREST),
-                None => {
-                    self.profile_texture =
-                        Some(ui.ctx().load_texture("profile", image, egui::TextureOptions::NEAREST))
-                }
-            }
-            self.profile_dirty = false;
-        }
-        let profile = self.canvas.profile();
-        let (w, h) = (profile.width() as f32, profile.height() as f32);
-        let available = ui.available_size();
-        let scale = (available.x / w).min(available.y / h);
-        let (rect, response) = ui.allocate_exact_size(egui::vec2(w * scale, h * scale), egui::Sense::drag());
-        self.canvas_rect = Some(rect);
-        if let Some(texture) = &self.profile_texture {
-            ui.painter().image(
-                texture.id(),
-                rect,
-                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                egui::Color32::WHITE,
-            );
-        }
-        let to_texel = |pos: egui::Pos2| [(pos.x - rect.min.x) / scale, (pos.y - rect.min.y) / scale];
-        if let Some(pos) = response.interact_pointer_pos() {
-            let at = to_texel(pos);
-            if response.drag_started() {
-                self.canvas.begin_stroke(self.brush, self.mode, at);
-                self.profile_dirty = true;
-                self.request_bake();
-            } else if response.dragged() && self.canvas.stroke_in_progress() {
-                self.canvas.stroke_to(at);
-                self.profile_dirty = true;
-                self.request_bake();
-            }
-        }
-        if response.drag_stopped() && self.canvas.stroke_in_progress() {
-            self.canvas.end_stroke();
-        }
-        if let Some(pos) = response.hover_pos() {
-            ui.painter().circle_stroke(
-                pos,
-                self.brush.radius * scale,
-                egui::Stroke::new(1.0, egui::Color32::from_rgb(255, 140, 0)),
-            );
+        self.canvas_toolbar(ui);
+        let texture = self.update_profile_texture(ui.ctx());
+        let was_stroking = self.canvas.stroke_in_progress();
+        let overlay = self.overlay_texture.clone();
+        let edit = self.panel.ui(ui, &mut self.canvas, &texture, overlay.as_ref());
+        if !edit.changed.is_empty() {
+            self.profile_changed(edit.changed);
+        } else if was_stroking && !edit.stroking {
+            // The stroke ended: one more bake with the lathe estimate.
+            self.request_bake();
         }
     }
 
@@ -323,8 +524,65 @@ impl EditorApp {
             size,
             write_misses: false,
         };
+        if self.meter.watch(generation, &maps, &settings) {
+            ui.ctx().request_repaint_after(measure::SETTLE);
+        }
         let callback = ViewportCallback::new(generation, maps, &settings, rect, ppp, self.srgb_target);
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    }
+
+    fn status_ui(&self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let profile = self.canvas.profile();
+            ui.label(format!("profile {} × {}", profile.width(), profile.height()));
+            ui.separator();
+            ui.label(format!("bake {:.0} ms", self.bake_ms));
+            ui.separator();
+            match &self.meter.latest {
+                Some(Ok(cost)) => {
+                    ui.label(format!(
+                        "frame {:.1} ms · {:.1} steps/px (at {} × {})",
+                        cost.frame_ms, cost.steps_per_pixel, cost.size[0], cost.size[1]
+                    ));
+                }
+                Some(Err(error)) => {
+                    ui.label(format!("frame not measured: {error}"));
+                }
+                None => {
+                    ui.label("frame: measuring…");
+                }
+            }
+            ui.separator();
+            let copies = self.project.params.repeat[0] as u64 * self.project.params.repeat[1] as u64;
+            let boxes = format!("{} triangles", 12 * copies);
+            match self.lathe {
+                Some(lathe) => ui.label(format!(
+                    "{boxes} vs a lathe mesh of ½-texel silhouette error: {} ({} around × {} profile segments)",
+                    lathe.triangles * copies,
+                    lathe.segments_around,
+                    lathe.profile_segments
+                )),
+                None => ui.label(boxes),
+            };
+            ui.separator();
+            ui.label(format!("undo {}", self.canvas.undo_len()));
+            if self.is_modified() {
+                ui.label("modified (unsaved)");
+            }
+            if !self.status.is_empty() {
+                ui.separator();
+                ui.label(&self.status);
+            }
+        });
+    }
+
+    fn title(&self) -> String {
+        let name = self
+            .path
+            .as_deref()
+            .and_then(|p| p.file_name())
+            .map_or("untitled".into(), |n| n.to_string_lossy().into_owned());
+        format!("{}{name} — revbump", if self.is_modified() { "* " } else { "" })
     }
 }
 
@@ -333,23 +591,60 @@ impl eframe::App for EditorApp {
         if let Some(result) = self.worker.latest() {
             self.bake_ms = result.bake_ms;
             self.maps = result.maps.map(|maps| (result.generation, maps));
+            if let Some(lathe) = result.lathe {
+                self.lathe = lathe;
+            }
+            if let Some(image) = result.overlay {
+                match &mut self.overlay_texture {
+                    Some(texture) if texture.size() == image.size => texture.set(image, egui::TextureOptions::NEAREST),
+                    _ => {
+                        self.overlay_texture =
+                            Some(ui.ctx().load_texture("overlay", image, egui::TextureOptions::NEAREST))
+                    }
+                }
+            }
         }
-        self.shortcuts(ui);
-        egui::Panel::bottom("status").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                let profile = self.canvas.profile();
-                ui.label(format!(
-                    "profile {} × {}   bake {:.0} ms   12 triangles   undo {}",
-                    profile.width(),
-                    profile.height(),
-                    self.bake_ms,
-                    self.canvas.undo_len()
-                ));
-                ui.label(&self.status);
+        self.poll_dialog();
+        self.handle_dropped_files(ui);
+        if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quit_confirmed {
+            if self.is_modified() {
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::CancelClose);
+                self.guarded = Some(FileAction::Quit);
+            } else {
+                self.quit_confirmed = true;
+            }
+        }
+        if self.quit_confirmed {
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        let title = self.title();
+        if title != self.title {
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+        if !self.asks() {
+            self.shortcuts(ui);
+        }
+        egui::Panel::top("menu").show(ui, |ui| self.menu_bar(ui));
+        egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
+        egui::Panel::left("parameters").show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                let change = parameters::parameters_ui(ui, &mut self.project);
+                if change.rebake {
+                    self.request_bake();
+                }
             });
         });
-        egui::Panel::left("parameters").show(ui, |ui| self.parameters_ui(ui));
-        egui::Panel::left("canvas").default_size(420.0).show(ui, |ui| self.canvas_ui(ui));
+        egui::Panel::left("canvas").default_size(440.0).show(ui, |ui| self.canvas_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.viewport_ui(ui));
+        self.file_modals(ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.prefs.tool = self.panel.tool;
+        self.prefs.overlay = self.panel.overlay;
+        self.prefs.brush_radius = self.panel.brush.radius;
+        self.prefs.brush_hardness = self.panel.brush.hardness;
+        eframe::set_value(storage, eframe::APP_KEY, &self.prefs);
     }
 }

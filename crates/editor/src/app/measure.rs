@@ -1,0 +1,114 @@
+//! The status bar's frame cost, measured rather than guessed: once the view has held still for a
+//! moment, a background thread renders the same frame offscreen on the same GPU device at the
+//! viewport's size, times it (median of 3 frames after a warm-up) and counts the ray-march steps
+//! per pixel from the steps AOV.
+
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::time::{Duration, Instant};
+
+use renderer::gpu::{GpuContext, OffscreenRenderer};
+use renderer::{FrameSettings, FrameUniforms, RenderMaps};
+
+/// How long the view must stay unchanged before it is measured.
+pub const SETTLE: Duration = Duration::from_millis(400);
+
+/// What was measured of one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameCost {
+    /// GPU frame time of the ray march at the viewport's size, milliseconds (median of 3).
+    pub frame_ms: f64,
+    /// Mean ray-march steps (march iterations + bisection) per pixel the shape box covers.
+    pub steps_per_pixel: f64,
+    /// The measured image size, pixels.
+    pub size: [u32; 2],
+}
+
+struct Job {
+    maps: Arc<RenderMaps>,
+    settings: FrameSettings,
+}
+
+/// The measuring thread, and which frame it last measured.
+pub struct FrameMeter {
+    jobs: Sender<Job>,
+    results: Receiver<Result<FrameCost, String>>,
+    /// The frame seen last, and since when it has not changed.
+    watching: Option<(FrameUniforms, u64, Instant)>,
+    measured: Option<(FrameUniforms, u64)>,
+    /// The newest measurement.
+    pub latest: Option<Result<FrameCost, String>>,
+}
+
+impl FrameMeter {
+    /// Starts the thread on `context` (egui's own device and queue).
+    pub fn start(context: GpuContext, on_done: impl Fn() + Send + 'static) -> Self {
+        let (jobs, queue) = channel::<Job>();
+        let (send, results) = channel();
+        std::thread::Builder::new()
+            .name("revbump frame meter".into())
+            .spawn(move || {
+                let renderer = OffscreenRenderer::new(&context);
+                while let Ok(mut job) = queue.recv() {
+                    while let Ok(newer) = queue.try_recv() {
+                        job = newer;
+                    }
+                    let cost = match &renderer {
+                        Ok(renderer) => measure(&context, renderer, &job).map_err(|e| e.to_string()),
+                        Err(error) => Err(error.to_string()),
+                    };
+                    if send.send(cost).is_err() {
+                        break;
+                    }
+                    on_done();
+                }
+            })
+            .expect("the frame meter thread starts");
+        Self { jobs, results, watching: None, measured: None, latest: None }
+    }
+
+    /// Called every frame with what the viewport draws; measures it once it has settled.
+    /// Returns whether the caller should ask for a repaint later (a measurement is due).
+    pub fn watch(&mut self, generation: u64, maps: &Arc<RenderMaps>, settings: &FrameSettings) -> bool {
+        if let Some(result) = self.results.try_iter().last() {
+            self.latest = Some(result);
+        }
+        let shape_box = maps.shape_box(&settings.params);
+        let frame = FrameUniforms::new(maps, &shape_box, settings);
+        let now = Instant::now();
+        match self.watching {
+            Some((seen, seen_generation, _)) if seen == frame && seen_generation == generation => {}
+            _ => self.watching = Some((frame, generation, now)),
+        }
+        let Some((_, _, since)) = self.watching else { return false };
+        if self.measured == Some((frame, generation)) {
+            return false;
+        }
+        if now - since >= SETTLE {
+            self.measured = Some((frame, generation));
+            let _ = self.jobs.send(Job { maps: maps.clone(), settings: *settings });
+            return false;
+        }
+        true
+    }
+}
+
+fn measure(context: &GpuContext, renderer: &OffscreenRenderer, job: &Job) -> anyhow::Result<FrameCost> {
+    let shape_box = job.maps.shape_box(&job.settings.params);
+    let timed = FrameUniforms::new(&job.maps, &shape_box, &job.settings);
+    let mut times = renderer.time_frames(context, &job.maps, &timed, &shape_box, 3)?;
+    times.sort_by(f64::total_cmp);
+    let counted =
+        FrameUniforms::new(&job.maps, &shape_box, &FrameSettings { write_misses: true, ..job.settings });
+    let image = renderer.render(context, &job.maps, &counted, &shape_box)?;
+    let (sum, covered) = image
+        .aov
+        .iter()
+        .filter(|a| a[7] >= 1.0)
+        .fold((0.0f64, 0usize), |(sum, n), a| (sum + a[7] as f64, n + 1));
+    Ok(FrameCost {
+        frame_ms: times[times.len() / 2],
+        steps_per_pixel: sum / covered.max(1) as f64,
+        size: job.settings.size,
+    })
+}

@@ -1,0 +1,121 @@
+//! The parameter panel: variant presets and the e, b, c, a sliders, repetition, quality, light.
+//! Every slider's range is what the renderer accepts (`renderer::scene`'s limits), so no value
+//! the panel produces is refused.
+
+use projects::Project;
+use renderer::scene::{MAX_ITERATIONS, MAX_REFINEMENT};
+use renderer::{MapPrecision, Params, Stepping};
+
+/// What a change in the panel needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ParameterChange {
+    /// A value the frame depends on changed (redraw).
+    pub render: bool,
+    /// A value the maps depend on changed (re-bake: padding or precision).
+    pub rebake: bool,
+}
+
+/// Sides offered for resampling the profile (the map size), texels.
+pub const MAP_SIDES: [u32; 6] = [128, 256, 512, 1024, 2048, 4096];
+
+/// The variant presets: (name, e, b, c).
+pub const PRESETS: [(&str, f32, f32, Option<f32>); 4] = [
+    ("Revolution", 0.0, 0.0, None),
+    ("Extended", 0.05, 0.0, None),
+    ("Beveled", 0.0, 0.3, None),
+    ("Chamfered", 0.0, 0.6, Some(0.1)),
+];
+
+/// The variant and its sliders.
+pub fn variant_ui(ui: &mut egui::Ui, params: &mut Params) {
+    ui.horizontal_wrapped(|ui| {
+        for (name, extension, bevel, chamfer) in PRESETS {
+            let selected =
+                params.extension == extension && params.bevel == bevel && params.chamfer == chamfer;
+            if ui.selectable_label(selected, name).clicked() {
+                *params = Params { extension, bevel, chamfer, ..*params };
+            }
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut params.extension, 0.0..=renderer::scene::MAX_EXTENSION.min(0.5))
+            .text("extension e")
+            .clamping(egui::SliderClamping::Always),
+    )
+    .on_hover_text("Distance the solid is grown by, object units (profile width = 1)");
+    ui.add(egui::Slider::new(&mut params.bevel, 0.0..=4.0).text("bevel slope b"))
+        .on_hover_text("Slope of the bevel: radius lost per unit of height below the top");
+    let mut limited = params.chamfer.is_some();
+    ui.checkbox(&mut limited, "chamfer limit");
+    params.chamfer = if limited {
+        let mut c = params.chamfer.unwrap_or(0.1);
+        ui.add(egui::Slider::new(&mut c, 0.0..=1.0).text("chamfer depth c"))
+            .on_hover_text("Depth below which the bevel stops, object units");
+        Some(c)
+    } else {
+        None
+    };
+    ui.add(egui::Slider::new(&mut params.bump, -0.05..=0.05).text("bump scale a"))
+        .on_hover_text("Height of the micro-relief, object units per unit of height map");
+    ui.add(egui::Slider::new(&mut params.repeat[0], 1..=16).text("copies along X"));
+    ui.add(egui::Slider::new(&mut params.repeat[1], 1..=16).text("copies along Z"));
+}
+
+/// The whole panel; returns what the change needs.
+pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChange {
+    let before = (project.params, project.light, project.quality);
+    ui.heading("Variant");
+    variant_ui(ui, &mut project.params);
+    ui.separator();
+    ui.heading("Quality");
+    let quality = &mut project.quality;
+    ui.add(egui::Slider::new(&mut quality.iterations, 4..=MAX_ITERATIONS.min(1024)).logarithmic(true).text("iterations"))
+        .on_hover_text("Ray-march steps per pixel, at most");
+    ui.add(egui::Slider::new(&mut quality.refinement, 0..=MAX_REFINEMENT.min(32)).text("bisection steps"));
+    egui::ComboBox::from_label("stepping")
+        .selected_text(format!("{:?}", quality.stepping))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut quality.stepping, Stepping::Safe, "Safe (never tunnels)");
+            ui.selectable_value(&mut quality.stepping, Stepping::Paper, "Paper (max(d - e, slab))");
+        });
+    egui::ComboBox::from_label("map precision")
+        .selected_text(match quality.precision {
+            MapPrecision::Float => "float 32",
+            MapPrecision::Rgba8 => "RGBA8 (paper)",
+        })
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut quality.precision, MapPrecision::Float, "float 32");
+            ui.selectable_value(&mut quality.precision, MapPrecision::Rgba8, "RGBA8 (paper)");
+        });
+    ui.separator();
+    ui.heading("Light");
+    light_ui(ui, &mut project.light);
+
+    let after = (project.params, project.light, project.quality);
+    let params_ok = project.params.validate().is_ok();
+    let padding_changed = project.params.extension != before.0.extension
+        || project.params.bevel != before.0.bevel
+        || project.params.chamfer != before.0.chamfer
+        || project.params.repeat != before.0.repeat;
+    ParameterChange {
+        render: after != before,
+        rebake: params_ok && (padding_changed || project.quality.precision != before.2.precision),
+    }
+}
+
+/// Light direction as azimuth and elevation, ambient, shadows.
+fn light_ui(ui: &mut egui::Ui, light: &mut renderer::Light) {
+    let [x, y, z] = light.direction;
+    let length = (x * x + y * y + z * z).sqrt().max(1e-6);
+    let mut azimuth = x.atan2(z).to_degrees();
+    let mut elevation = (y / length).clamp(-1.0, 1.0).asin().to_degrees();
+    let changed = ui.add(egui::Slider::new(&mut azimuth, -180.0..=180.0).text("light azimuth °")).changed()
+        | ui.add(egui::Slider::new(&mut elevation, -89.0..=89.0).text("light elevation °")).changed();
+    if changed {
+        let (sa, ca) = azimuth.to_radians().sin_cos();
+        let (se, ce) = elevation.to_radians().sin_cos();
+        light.direction = [ce * sa, se, ce * ca];
+    }
+    ui.add(egui::Slider::new(&mut light.ambient, 0.0..=1.0).text("ambient"));
+    ui.checkbox(&mut light.shadows, "soft shadows");
+}

@@ -7,6 +7,7 @@ use std::time::{Duration, Instant};
 
 use editor::app::EditorApp;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
 
 fn harness() -> Harness<'static, EditorApp> {
     Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(|creation| {
@@ -139,4 +140,194 @@ fn ctrl_s_saves_and_the_file_reopens_as_the_same_project() {
     assert_ne!(saved.profile, projects::Project::example().profile, "the dab was saved");
     assert_eq!(saved.params, projects::Project::example().params);
     assert_eq!(saved.height_map, projects::Project::example().height_map);
+}
+
+fn drag(harness: &mut Harness<'_, EditorApp>, from: egui::Pos2, to: egui::Pos2, steps: u32) {
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    pointer(harness, egui::Event::PointerMoved(from));
+    pointer(harness, button(from, true));
+    for k in 1..=steps {
+        pointer(harness, egui::Event::PointerMoved(from.lerp(to, k as f32 / steps as f32)));
+    }
+    pointer(harness, button(to, false));
+}
+
+/// The part of a rendered window inside `rect` (points; the harness renders at 1 pixel/point).
+fn crop(image: &image::RgbaImage, rect: egui::Rect) -> image::RgbaImage {
+    let (x, y) = (rect.min.x.max(0.0) as u32, rect.min.y.max(0.0) as u32);
+    let w = (rect.width() as u32).min(image.width() - x);
+    let h = (rect.height() as u32).min(image.height() - y);
+    image::imageops::crop_imm(image, x, y, w, h).to_image()
+}
+
+#[test]
+fn moving_a_parameter_slider_changes_the_render() {
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let before = viewport_pixels(&mut harness);
+    assert_eq!(harness.state().params().bevel, 0.0);
+    let slider = harness.get_by_role_and_label(egui::accesskit::Role::Slider, "bevel slope b").rect();
+    drag(&mut harness, slider.left_center() + egui::vec2(2.0, 0.0), slider.center(), 5);
+    let bevel = harness.state().params().bevel;
+    assert!(bevel > 0.5, "the slider did not move b ({bevel})");
+    wait_for_bake(&mut harness);
+    harness.step();
+    let after = viewport_pixels(&mut harness);
+    let changed = before.chunks_exact(4).zip(after.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "the render did not change with b ({changed} pixels)");
+}
+
+#[test]
+fn the_viewport_and_canvas_match_their_snapshots() {
+    let mut harness = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|creation| {
+        EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+    });
+    wait_for_bake(&mut harness);
+    harness.step();
+    let image = harness.render().expect("the wgpu test renderer renders");
+    let viewport = harness.state().viewport_rect().unwrap();
+    let canvas = harness.state().canvas_rect().unwrap();
+    egui_kittest::image_snapshot(&crop(&image, viewport), "viewport_example");
+    egui_kittest::image_snapshot(&crop(&image, canvas), "canvas_example");
+}
+
+#[test]
+fn rectangle_fill_and_zoom_tools_edit_as_drawn_and_undo() {
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let original = harness.state().profile().clone();
+    let (w, h) = (original.width() as f32, original.height() as f32);
+    let screen = |harness: &Harness<'_, EditorApp>, u: f32, v: f32| {
+        let rect = harness.state().canvas_rect().unwrap();
+        rect.min + egui::vec2(u * rect.width(), v * rect.height())
+    };
+
+    // Rectangle: the dragged box becomes solid, nothing outside it changes.
+    harness.state_mut().select_tool(editor::app::Tool::Rectangle);
+    harness.step();
+    let (from, to) = (screen(&harness, 0.70, 0.10), screen(&harness, 0.90, 0.20));
+    drag(&mut harness, from, to, 4);
+    let painted = harness.state().profile().clone();
+    let (x0, x1, y0, y1) = ((0.70 * w) as u32, (0.90 * w) as u32, (0.10 * h) as u32, (0.20 * h) as u32);
+    for row in 0..original.height() {
+        for column in 0..original.width() {
+            let inside = column > x0 + 1 && column + 1 < x1 && row > y0 + 1 && row + 1 < y1;
+            let outside = column + 1 < x0 || column > x1 + 1 || row + 1 < y0 || row > y1 + 1;
+            if inside {
+                assert!(painted.is_solid(column, row), "({column}, {row}) inside the rectangle is empty");
+            } else if outside {
+                let i = original.index(column, row);
+                assert_eq!(painted.coverage()[i], original.coverage()[i], "({column}, {row}) changed");
+            }
+        }
+    }
+
+    // Fill: a click in the empty space by the right border fills the empty region it is in
+    // (the right border column is part of it); undo takes it back.
+    harness.state_mut().select_tool(editor::app::Tool::Fill);
+    harness.step();
+    let row = original.height() / 2;
+    assert!(!painted.is_solid(original.width() - 1, row), "the test needs empty space there");
+    let at = screen(&harness, (original.width() as f32 - 1.5) / w, (row as f32 + 0.5) / h);
+    pointer(&mut harness, egui::Event::PointerMoved(at));
+    for pressed in [true, false] {
+        pointer(
+            &mut harness,
+            egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            },
+        );
+    }
+    let filled = harness.state().profile();
+    let border = original.width() - 1;
+    assert!((0..filled.height()).all(|row| filled.is_solid(border, row)), "the fill left the border empty");
+    let solid = |p: &profile_painter::Profile| p.coverage().iter().filter(|&&c| c >= u16::MAX / 2).count();
+    assert!(solid(filled) > solid(&painted) + 1000);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.step();
+    assert_eq!(harness.state().profile(), &painted);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.step();
+    assert_eq!(harness.state().profile(), &original);
+
+    // Zoom: scrolling over the canvas zooms in about the pointer, keeping the texel under it.
+    assert_eq!(harness.state().canvas_zoom(), None);
+    let rect = harness.state().canvas_rect().unwrap();
+    let at = rect.lerp_inside(egui::vec2(0.5, 0.5));
+    pointer(&mut harness, egui::Event::PointerMoved(at));
+    for _ in 0..5 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, 200.0),
+            modifiers: egui::Modifiers::NONE,
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+        });
+        harness.step();
+    }
+    for _ in 0..20 {
+        harness.step();
+    }
+    let zoomed = harness.state().canvas_rect().unwrap();
+    assert!(zoomed.width() > rect.width() * 1.5, "no zoom: {} → {}", rect.width(), zoomed.width());
+    let texel_before = (at - rect.min) / rect.width();
+    let texel_after = (at - zoomed.min) / zoomed.width();
+    assert!((texel_before - texel_after).length() < 0.01, "{:.4?} → {:.4?}", texel_before, texel_after);
+}
+
+#[test]
+fn new_asks_about_unsaved_changes_and_save_as_then_open_round_trips() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("round trip.revbump");
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    assert!(!harness.state().is_modified());
+    let rect = harness.state().canvas_rect().unwrap();
+    drag(&mut harness, rect.lerp_inside(egui::vec2(0.8, 0.3)), rect.lerp_inside(egui::vec2(0.9, 0.4)), 3);
+    assert!(harness.state().is_modified());
+    let painted = harness.state().profile().clone();
+
+    // New with unsaved changes asks first; Cancel keeps everything.
+    harness.state_mut().request(editor::app::FileAction::New([64, 32]));
+    harness.step();
+    harness.step();
+    assert!(harness.state().asks());
+    harness.get_by_label("Cancel").click();
+    harness.step();
+    harness.step();
+    assert!(!harness.state().asks());
+    assert_eq!(harness.state().profile(), &painted);
+
+    // Save As writes the file, remembers it, and clears the modified flag.
+    harness.state_mut().request(editor::app::FileAction::SaveAs(path.clone()));
+    harness.step();
+    assert!(!harness.state().is_modified(), "{}", harness.state().status());
+    assert_eq!(harness.state().path(), Some(path.as_path()));
+    assert_eq!(harness.state().prefs().recent.first(), Some(&path));
+
+    // Now New goes through without asking; then Discard is needed after another edit.
+    harness.state_mut().request(editor::app::FileAction::New([64, 32]));
+    harness.step();
+    assert!(!harness.state().asks());
+    assert_eq!((harness.state().profile().width(), harness.state().profile().height()), (64, 32));
+    let rect = harness.state().canvas_rect().unwrap();
+    drag(&mut harness, rect.lerp_inside(egui::vec2(0.2, 0.2)), rect.lerp_inside(egui::vec2(0.3, 0.3)), 2);
+    harness.state_mut().request(editor::app::FileAction::Open(path.clone()));
+    harness.step();
+    harness.step();
+    assert!(harness.state().asks());
+    harness.get_by_label("Discard changes").click();
+    harness.step();
+    harness.step();
+    assert_eq!(harness.state().profile(), &painted, "{}", harness.state().status());
+    assert!(!harness.state().is_modified());
+    wait_for_bake(&mut harness);
 }

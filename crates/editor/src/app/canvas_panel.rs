@@ -221,14 +221,17 @@ impl CanvasPanel {
             || response.clicked();
         let mode = self.mode(ui);
         let at = response.interact_pointer_pos().map(|pos| view.to_texel(pos));
+        let press_origin = ui.input(|i| i.pointer.press_origin()).map(|pos| view.to_texel(pos));
         match self.tool {
             Tool::Brush | Tool::Eraser => {
                 if let Some(at) = at.filter(|_| primary) {
                     if !canvas.stroke_in_progress() {
-                        edit.changed = canvas.begin_stroke(self.brush, mode, at);
-                    } else {
-                        edit.changed = canvas.stroke_to(at);
+                        // The stroke starts where the button went down, not where the drag
+                        // was recognised.
+                        let origin = press_origin.unwrap_or(at);
+                        edit.changed = canvas.begin_stroke(self.brush, mode, origin);
                     }
+                    edit.changed = edit.changed.union(canvas.stroke_to(at));
                 }
                 let released = response.drag_stopped() || response.clicked();
                 if released && canvas.stroke_in_progress() {
@@ -247,7 +250,7 @@ impl CanvasPanel {
             }
             Tool::Line | Tool::Rectangle | Tool::Ellipse => {
                 if response.drag_started_by(egui::PointerButton::Primary) {
-                    self.drag_from = at;
+                    self.drag_from = press_origin.or(at);
                 }
                 if response.drag_stopped()
                     && let (Some(from), Some(to)) = (self.drag_from.take(), at)

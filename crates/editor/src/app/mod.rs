@@ -112,6 +112,7 @@ pub struct EditorApp {
     quit_confirmed: bool,
     resample_side: u32,
     title: String,
+    viewport_rect: Option<egui::Rect>,
 }
 
 impl EditorApp {
@@ -190,6 +191,26 @@ impl EditorApp {
         self.meter.latest.as_ref().and_then(|r| r.as_ref().ok()).copied()
     }
 
+    /// The variant parameters now.
+    pub fn params(&self) -> Params {
+        self.project.params
+    }
+
+    /// Where the 3-D viewport was last drawn (points).
+    pub fn viewport_rect(&self) -> Option<egui::Rect> {
+        self.viewport_rect
+    }
+
+    /// The canvas zoom, screen points per texel (`None` while the profile is fitted).
+    pub fn canvas_zoom(&self) -> Option<f32> {
+        self.panel.zoom()
+    }
+
+    /// Whether an overlay image of the newest bake is ready to draw.
+    pub fn has_overlay(&self) -> bool {
+        self.overlay_texture.is_some()
+    }
+
     /// Selects a tool (as its shortcut does).
     pub fn select_tool(&mut self, tool: Tool) {
         self.panel.tool = tool;
@@ -240,6 +261,7 @@ impl EditorApp {
             dialog: None,
             quit_confirmed: false,
             title: String::new(),
+            viewport_rect: None,
         };
         app.request_bake();
         app
@@ -506,6 +528,7 @@ impl EditorApp {
 
     fn viewport_ui(&mut self, ui: &mut egui::Ui) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
+        self.viewport_rect = Some(rect);
         self.orbit.handle(ui, &response);
         ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(38, 40, 46));
         let Some((generation, maps)) = self.maps.clone() else { return };
@@ -532,7 +555,9 @@ impl EditorApp {
     }
 
     fn status_ui(&self, ui: &mut egui::Ui) {
-        ui.horizontal_wrapped(|ui| {
+        // One line that never wraps, so the panels above do not jump as numbers arrive.
+        ui.horizontal(|ui| {
+            ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Truncate);
             let profile = self.canvas.profile();
             ui.label(format!("profile {} × {}", profile.width(), profile.height()));
             ui.separator();
@@ -557,7 +582,7 @@ impl EditorApp {
             let boxes = format!("{} triangles", 12 * copies);
             match self.lathe {
                 Some(lathe) => ui.label(format!(
-                    "{boxes} vs a lathe mesh of ½-texel silhouette error: {} ({} around × {} profile segments)",
+                    "{boxes} (lathe mesh at ½-texel error: {}, {} × {})",
                     lathe.triangles * copies,
                     lathe.segments_around,
                     lathe.profile_segments

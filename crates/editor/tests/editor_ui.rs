@@ -180,6 +180,18 @@ fn moving_a_parameter_slider_changes_the_render() {
     let after = viewport_pixels(&mut harness);
     let changed = before.chunks_exact(4).zip(after.chunks_exact(4)).filter(|(a, b)| a != b).count();
     assert!(changed > 500, "the render did not change with b ({changed} pixels)");
+
+    // Once the view holds still, the status bar's frame cost is measured on the same device.
+    let started = Instant::now();
+    let cost = loop {
+        harness.step();
+        if let Some(cost) = harness.state().frame_cost() {
+            break cost.expect("the frame is measured");
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "no frame measurement arrived");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(cost.frame_ms > 0.0 && cost.steps_per_pixel >= 1.0, "{cost:?}");
 }
 
 #[test]

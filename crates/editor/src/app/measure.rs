@@ -1,7 +1,9 @@
 //! The status bar's frame cost, measured rather than guessed: once the view has held still for a
-//! moment, a background thread renders the same frame offscreen on the same GPU device at the
-//! viewport's size, times it (median of 3 frames after a warm-up) and counts the ray-march steps
-//! per pixel from the steps AOV.
+//! moment, a background thread renders the same frame offscreen on the default adapter (the one
+//! the window uses) at the viewport's size, times it (median of 3 frames after a warm-up) and
+//! counts the ray-march steps per pixel from the steps AOV. It has a device of its own: the
+//! offscreen targets with AOVs need more colour-attachment bytes per sample than the window's
+//! default device limits allow.
 
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
@@ -41,21 +43,26 @@ pub struct FrameMeter {
 }
 
 impl FrameMeter {
-    /// Starts the thread on `context` (egui's own device and queue).
-    pub fn start(context: GpuContext, on_done: impl Fn() + Send + 'static) -> Self {
+    /// Starts the thread (it opens its device when first asked to measure).
+    pub fn start(on_done: impl Fn() + Send + 'static) -> Self {
         let (jobs, queue) = channel::<Job>();
         let (send, results) = channel();
         std::thread::Builder::new()
             .name("revbump frame meter".into())
             .spawn(move || {
-                let renderer = OffscreenRenderer::new(&context);
+                let mut gpu: Option<Result<(GpuContext, OffscreenRenderer), String>> = None;
                 while let Ok(mut job) = queue.recv() {
                     while let Ok(newer) = queue.try_recv() {
                         job = newer;
                     }
-                    let cost = match &renderer {
-                        Ok(renderer) => measure(&context, renderer, &job).map_err(|e| e.to_string()),
-                        Err(error) => Err(error.to_string()),
+                    let opened = gpu.get_or_insert_with(|| {
+                        let context = GpuContext::new().map_err(|e| e.to_string())?;
+                        let renderer = OffscreenRenderer::new(&context).map_err(|e| e.to_string())?;
+                        Ok((context, renderer))
+                    });
+                    let cost = match opened {
+                        Ok((context, renderer)) => measure(context, renderer, &job).map_err(|e| e.to_string()),
+                        Err(error) => Err(error.clone()),
                     };
                     if send.send(cost).is_err() {
                         break;

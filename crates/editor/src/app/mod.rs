@@ -5,7 +5,7 @@
 mod bake_worker;
 mod canvas_panel;
 mod files;
-mod measure;
+pub mod measure;
 mod overlay;
 mod parameters;
 mod viewport;
@@ -17,7 +17,6 @@ use anyhow::Context as _;
 use profile_painter::contour::LatheEstimate;
 use profile_painter::{Canvas, DirtyRect, HeightMap, PaintOp};
 use projects::Project;
-use renderer::gpu::GpuContext;
 use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
 use serde::{Deserialize, Serialize};
 
@@ -125,15 +124,10 @@ impl EditorApp {
         let render_state =
             creation.wgpu_render_state.as_ref().context("the editor needs the wgpu renderer")?;
         ViewportResources::install(render_state);
-        let context = GpuContext {
-            device: render_state.device.clone(),
-            queue: render_state.queue.clone(),
-            adapter_info: render_state.adapter.get_info(),
-        };
         let srgb = render_state.target_format.is_srgb();
         let prefs: Prefs =
             creation.storage.and_then(|storage| eframe::get_value(storage, eframe::APP_KEY)).unwrap_or_default();
-        Ok(Self::new(project, path, &creation.egui_ctx, srgb, context, prefs))
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs))
     }
 
     /// The profile being painted.
@@ -186,9 +180,9 @@ impl EditorApp {
         self.guarded.is_some() || self.dropped_png.is_some() || self.new_size.is_some()
     }
 
-    /// The newest measured frame cost.
-    pub fn frame_cost(&self) -> Option<measure::FrameCost> {
-        self.meter.latest.as_ref().and_then(|r| r.as_ref().ok()).copied()
+    /// The newest frame-cost measurement (an error says why the frame could not be measured).
+    pub fn frame_cost(&self) -> Option<Result<measure::FrameCost, String>> {
+        self.meter.latest.clone()
     }
 
     /// The variant parameters now.
@@ -221,13 +215,12 @@ impl EditorApp {
         path: Option<PathBuf>,
         ctx: &egui::Context,
         srgb_target: bool,
-        context: GpuContext,
         prefs: Prefs,
     ) -> Self {
         let repaint = ctx.clone();
         let worker = BakeWorker::start(move || repaint.request_repaint());
         let repaint = ctx.clone();
-        let meter = FrameMeter::start(context, move || repaint.request_repaint());
+        let meter = FrameMeter::start(move || repaint.request_repaint());
         let mut panel = CanvasPanel::default();
         panel.tool = prefs.tool;
         panel.overlay = prefs.overlay;

@@ -77,7 +77,15 @@ fn a_stroke_changes_the_profile_and_the_bake_follows_and_undo_redo_restore_it() 
     );
     for k in 1..=10 {
         pointer(&mut harness, egui::Event::PointerMoved(from.lerp(to, k as f32 / 10.0)));
+        // Draw every step, so the GPU copy follows patch by patch.
+        wait_for_bake(&mut harness);
+        harness.render().expect("the wgpu test renderer renders");
     }
+    // Mid-stroke the viewport shows the patched, band-clamped maps; it must already look like
+    // the exact bake that follows the release.
+    wait_for_bake(&mut harness);
+    harness.step();
+    let viewport_live = viewport_pixels(&mut harness);
     pointer(
         &mut harness,
         egui::Event::PointerButton {
@@ -99,6 +107,10 @@ fn a_stroke_changes_the_profile_and_the_bake_follows_and_undo_redo_restore_it() 
     let changed =
         viewport_before.chunks_exact(4).zip(viewport_after.chunks_exact(4)).filter(|(a, b)| a != b).count();
     assert!(changed > 500, "the viewport did not change with the profile ({changed} pixels)");
+    let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).any(|(x, y)| x.abs_diff(*y) > 8);
+    let live_off =
+        viewport_live.chunks_exact(4).zip(viewport_after.chunks_exact(4)).filter(|(a, b)| differ(a, b)).count();
+    assert!(live_off * 50 < changed, "the live preview differs from the exact bake in {live_off} pixels");
 
     // Undo restores the exact profile, redo the painted one.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);

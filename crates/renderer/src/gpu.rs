@@ -3,6 +3,7 @@
 
 use std::sync::mpsc;
 
+use profile_painter::DirtyRect;
 use wgpu::util::{BufferInitDescriptor, DeviceExt as _, TextureDataOrder};
 
 use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
@@ -185,6 +186,7 @@ pub fn depth_state() -> wgpu::DepthStencilState {
 
 /// GPU copies of a frame's maps, uniforms and box, bound together.
 pub struct FrameResources {
+    shape: wgpu::Texture,
     bind_group: wgpu::BindGroup,
     uniforms: wgpu::Buffer,
     vertices: wgpu::Buffer,
@@ -306,7 +308,7 @@ impl FrameResources {
                 },
             ],
         });
-        Ok(Self { bind_group, uniforms, vertices, indices })
+        Ok(Self { shape, bind_group, uniforms, vertices, indices })
     }
 
     /// Updates the uniforms and the box for a new frame of the same maps (the viewport does
@@ -315,6 +317,37 @@ impl FrameResources {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(frame));
         let corners = shape_box.corners().map(|c| c.to_array());
         queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&corners));
+    }
+
+    /// Uploads the shape-map texels of `rect` (domain coordinates) from `maps` again: after
+    /// [`RenderMaps::apply_patch`], only the patched texels travel to the GPU. `maps` must have
+    /// the size and layout these resources were made with.
+    pub fn write_shape_region(&self, queue: &wgpu::Queue, maps: &RenderMaps, rect: DirtyRect) {
+        if rect.is_empty() {
+            return;
+        }
+        let width = maps.shape_domain.width as usize;
+        let start = rect.y0 as usize * width + rect.x0 as usize;
+        let end = (rect.y1 as usize - 1) * width + rect.x1 as usize;
+        let (bytes, texel_bytes): (&[u8], u32) = match &maps.shape {
+            ShapeTexels::Float(texels) => (bytemuck::cast_slice(&texels[start..end]), 16),
+            ShapeTexels::Rgba8(texels) => (texels[start..end].as_flattened(), 4),
+        };
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.shape,
+                mip_level: 0,
+                origin: wgpu::Origin3d { x: rect.x0, y: rect.y0, z: 0 },
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytes,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(width as u32 * texel_bytes),
+                rows_per_image: Some(rect.height()),
+            },
+            wgpu::Extent3d { width: rect.width(), height: rect.height(), depth_or_array_layers: 1 },
+        );
     }
 
     /// Records the box draw into a render pass whose pipeline is already set.

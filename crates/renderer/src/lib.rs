@@ -10,6 +10,7 @@ pub mod frame;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod image;
+pub mod live;
 pub mod maps;
 pub mod render;
 pub mod scene;

@@ -1,12 +1,16 @@
 //! Baking off the UI thread: the latest edit wins. The UI sends a job per edit; the worker
-//! skips to the newest queued job, bakes it, and hands back the maps with their generation.
+//! skips to the newest queued job (merging the changed rectangles of the jobs it skips) and
+//! answers with either whole maps or, while a stroke is open, a patch of the band-clamped shape
+//! map (`renderer::live`): the preview then costs what the brush touched, not the map size.
+//! When the stroke ends the UI asks for an exact full bake again.
 
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::Instant;
 
 use profile_painter::contour::{LatheEstimate, lathe_estimate};
-use profile_painter::{HeightMap, Profile};
+use profile_painter::{DirtyRect, HeightMap, Profile};
+use renderer::live::{LiveMaps, ShapePatch};
 use renderer::{MapPrecision, Params, RenderMaps};
 
 use super::canvas_panel::Overlay;
@@ -21,30 +25,39 @@ pub struct BakeJob {
     pub generation: u64,
     /// The profile as it is now.
     pub profile: Profile,
+    /// The profile pixels changed since the previous job.
+    pub changed: DirtyRect,
+    /// Whether a stroke is open: a patch of the band-clamped map will do.
+    pub live: bool,
     /// The micro-relief.
     pub height_map: Option<Arc<HeightMap>>,
     /// The variant (the map padding depends on e, b, c).
     pub params: Params,
     /// Map layout.
     pub precision: MapPrecision,
-    /// The canvas overlay to make from the maps.
+    /// The canvas overlay to make from the maps (full bakes only).
     pub overlay: Overlay,
-    /// Whether to estimate the equivalent lathe mesh (skipped while a stroke is open: it
-    /// traces the whole outline).
-    pub lathe: bool,
+}
+
+/// What a bake produced.
+pub enum Baked {
+    /// Whole maps (`None` for an empty profile).
+    Full(Option<Arc<RenderMaps>>),
+    /// A patch to apply to the maps of the previous result.
+    Patch(ShapePatch),
 }
 
 /// A finished bake.
 pub struct BakeResult {
     /// The job's generation.
     pub generation: u64,
-    /// The maps (`None` for an empty profile).
-    pub maps: Option<Arc<RenderMaps>>,
+    /// The maps or the patch.
+    pub baked: Baked,
     /// Wall-clock bake time, milliseconds (maps only, not the overlay or the lathe estimate).
     pub bake_ms: f64,
     /// The overlay image, when one was asked for.
     pub overlay: Option<egui::ColorImage>,
-    /// The lathe mesh equivalent, when asked for (`None` inside also for an empty profile).
+    /// The lathe mesh equivalent, after full bakes (`None` inside for an empty profile).
     pub lathe: Option<Option<LatheEstimate>>,
 }
 
@@ -52,6 +65,40 @@ pub struct BakeResult {
 pub struct BakeWorker {
     jobs: Sender<BakeJob>,
     results: Receiver<BakeResult>,
+}
+
+/// What the live maps were baked for: a patch applies only to the same inputs.
+#[derive(PartialEq)]
+struct LiveKey {
+    size: (u32, u32),
+    height_map: Option<usize>,
+    params: Params,
+    precision: MapPrecision,
+}
+
+fn key_of(job: &BakeJob) -> LiveKey {
+    LiveKey {
+        size: (job.profile.width(), job.profile.height()),
+        height_map: job.height_map.as_ref().map(|h| Arc::as_ptr(h) as usize),
+        params: job.params,
+        precision: job.precision,
+    }
+}
+
+fn bake(job: &BakeJob, live: &mut Option<(LiveKey, LiveMaps)>) -> Baked {
+    if job.live
+        && let Some((key, maps)) = live.as_mut()
+        && *key == key_of(job)
+        && let Some(patch) = maps.patch(&job.profile, job.changed, &job.params)
+    {
+        if patch.whole_map_clamped {
+            return Baked::Full(Some(Arc::new(maps.maps().clone())));
+        }
+        return Baked::Patch(patch);
+    }
+    *live = LiveMaps::bake(&job.profile, job.height_map.as_deref(), &job.params, job.precision)
+        .map(|maps| (key_of(job), maps));
+    Baked::Full(live.as_ref().map(|(_, maps)| Arc::new(maps.maps().clone())))
 }
 
 impl BakeWorker {
@@ -62,20 +109,25 @@ impl BakeWorker {
         std::thread::Builder::new()
             .name("revbump bake".into())
             .spawn(move || {
+                let mut live: Option<(LiveKey, LiveMaps)> = None;
                 while let Ok(mut job) = job_queue.recv() {
-                    // Latest edit wins: older queued jobs are dropped unbaked.
+                    // Latest edit wins: older queued jobs are dropped unbaked, their changes kept.
                     while let Ok(newer) = job_queue.try_recv() {
-                        job = newer;
+                        let changed = job.changed.union(newer.changed);
+                        job = BakeJob { changed, ..newer };
                     }
                     let started = Instant::now();
-                    let maps =
-                        RenderMaps::bake(&job.profile, job.height_map.as_deref(), &job.params, job.precision)
-                            .map(Arc::new);
+                    let baked = bake(&job, &mut live);
                     let bake_ms = started.elapsed().as_secs_f64() * 1e3;
-                    let (width, height) = (job.profile.width(), job.profile.height());
-                    let overlay = maps.as_ref().and_then(|maps| overlay_image(maps, job.overlay, width, height));
-                    let lathe = job.lathe.then(|| lathe_estimate(&job.profile, LATHE_TOLERANCE_TEXELS));
-                    let result = BakeResult { generation: job.generation, maps, bake_ms, overlay, lathe };
+                    let (overlay, lathe) = match &baked {
+                        Baked::Full(maps) if !job.live => {
+                            let (width, height) = (job.profile.width(), job.profile.height());
+                            let overlay = maps.as_ref().and_then(|m| overlay_image(m, job.overlay, width, height));
+                            (overlay, Some(lathe_estimate(&job.profile, LATHE_TOLERANCE_TEXELS)))
+                        }
+                        _ => (None, None),
+                    };
+                    let result = BakeResult { generation: job.generation, baked, bake_ms, overlay, lathe };
                     if result_sender.send(result).is_err() {
                         break;
                     }
@@ -92,8 +144,8 @@ impl BakeWorker {
         let _ = self.jobs.send(job);
     }
 
-    /// The newest finished bake, if any arrived since the last call.
-    pub fn latest(&self) -> Option<BakeResult> {
-        self.results.try_iter().last()
+    /// Every finished bake since the last call, oldest first (patches must all be applied).
+    pub fn finished(&self) -> Vec<BakeResult> {
+        self.results.try_iter().collect()
     }
 }

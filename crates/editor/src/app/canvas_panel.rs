@@ -72,6 +72,8 @@ pub struct CanvasPanel {
     /// The texel at the panel's centre when zoomed.
     center: Vec2,
     drag_from: Option<[f32; 2]>,
+    /// Where the open brush stroke last reached, texels.
+    stroke_at: Option<[f32; 2]>,
     rect: Option<Rect>,
 }
 
@@ -85,6 +87,7 @@ impl Default for CanvasPanel {
             zoom: None,
             center: Vec2::ZERO,
             drag_from: None,
+            stroke_at: None,
             rect: None,
         }
     }
@@ -230,8 +233,13 @@ impl CanvasPanel {
                         // was recognised.
                         let origin = press_origin.unwrap_or(at);
                         edit.changed = canvas.begin_stroke(self.brush, mode, origin);
+                        self.stroke_at = Some(origin);
                     }
-                    edit.changed = edit.changed.union(canvas.stroke_to(at));
+                    // A pointer held still adds nothing (and asks for no bake).
+                    if self.stroke_at != Some(at) {
+                        edit.changed = edit.changed.union(canvas.stroke_to(at));
+                        self.stroke_at = Some(at);
+                    }
                 }
                 let released = response.drag_stopped() || response.clicked();
                 if released && canvas.stroke_in_progress() {

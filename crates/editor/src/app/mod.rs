@@ -20,7 +20,7 @@ use projects::Project;
 use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
 use serde::{Deserialize, Serialize};
 
-use bake_worker::{BakeJob, BakeWorker};
+use bake_worker::{BakeJob, BakeWorker, Baked};
 pub use canvas_panel::{Overlay, Tool};
 use canvas_panel::CanvasPanel;
 pub use files::FileAction;
@@ -92,6 +92,10 @@ pub struct EditorApp {
     meter: FrameMeter,
     generation: u64,
     maps: Option<(u64, Arc<RenderMaps>)>,
+    /// The whole maps' generation and the patches applied since (for the GPU copy).
+    upload: viewport::Upload,
+    /// Profile pixels changed since the last bake request.
+    unbaked: DirtyRect,
     bake_ms: f64,
     lathe: Option<LatheEstimate>,
     profile_texture: Option<egui::TextureHandle>,
@@ -239,6 +243,8 @@ impl EditorApp {
             meter,
             generation: 0,
             maps: None,
+            upload: viewport::Upload::default(),
+            unbaked: DirtyRect::EMPTY,
             bake_ms: 0.0,
             lathe: None,
             profile_texture: None,
@@ -284,11 +290,12 @@ impl EditorApp {
         self.worker.request(BakeJob {
             generation: self.generation,
             profile: self.canvas.profile().clone(),
+            changed: std::mem::take(&mut self.unbaked),
+            live: self.canvas.stroke_in_progress(),
             height_map: self.height_map.clone(),
             params: self.project.params,
             precision: self.project.quality.precision,
             overlay: self.panel.overlay,
-            lathe: !self.canvas.stroke_in_progress(),
         });
     }
 
@@ -298,6 +305,7 @@ impl EditorApp {
             return;
         }
         self.profile_dirty = self.profile_dirty.union(rect);
+        self.unbaked = self.unbaked.union(rect);
         self.edits_since_save += 1;
         self.request_bake();
     }
@@ -543,7 +551,7 @@ impl EditorApp {
         if self.meter.watch(generation, &maps, &settings) {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
-        let callback = ViewportCallback::new(generation, maps, &settings, rect, ppp, self.srgb_target);
+        let callback = ViewportCallback::new(self.upload.clone(), maps, &settings, rect, ppp, self.srgb_target);
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 
@@ -594,6 +602,33 @@ impl EditorApp {
         });
     }
 
+    /// Takes in a finished bake: whole maps replace the old ones, a patch is applied to them.
+    fn receive(&mut self, ctx: &egui::Context, result: bake_worker::BakeResult) {
+        self.bake_ms = result.bake_ms;
+        match result.baked {
+            Baked::Full(maps) => {
+                self.maps = maps.map(|maps| (result.generation, maps));
+                self.upload = viewport::Upload { epoch: result.generation, patches: Vec::new() };
+            }
+            Baked::Patch(patch) => {
+                if let Some((generation, maps)) = &mut self.maps {
+                    Arc::make_mut(maps).apply_patch(&patch);
+                    *generation = result.generation;
+                    self.upload.patches.push((result.generation, patch.rect));
+                }
+            }
+        }
+        if let Some(lathe) = result.lathe {
+            self.lathe = lathe;
+        }
+        if let Some(image) = result.overlay {
+            match &mut self.overlay_texture {
+                Some(texture) if texture.size() == image.size => texture.set(image, egui::TextureOptions::NEAREST),
+                _ => self.overlay_texture = Some(ctx.load_texture("overlay", image, egui::TextureOptions::NEAREST)),
+            }
+        }
+    }
+
     fn title(&self) -> String {
         let name = self
             .path
@@ -606,21 +641,8 @@ impl EditorApp {
 
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        if let Some(result) = self.worker.latest() {
-            self.bake_ms = result.bake_ms;
-            self.maps = result.maps.map(|maps| (result.generation, maps));
-            if let Some(lathe) = result.lathe {
-                self.lathe = lathe;
-            }
-            if let Some(image) = result.overlay {
-                match &mut self.overlay_texture {
-                    Some(texture) if texture.size() == image.size => texture.set(image, egui::TextureOptions::NEAREST),
-                    _ => {
-                        self.overlay_texture =
-                            Some(ui.ctx().load_texture("overlay", image, egui::TextureOptions::NEAREST))
-                    }
-                }
-            }
+        for result in self.worker.finished() {
+            self.receive(ui.ctx(), result);
         }
         self.poll_dialog();
         self.handle_dropped_files(ui);

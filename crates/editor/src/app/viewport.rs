@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use egui_wgpu::wgpu;
 use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
+use profile_painter::DirtyRect;
 use renderer::{Camera, FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
 
 /// An orbit camera around a target: drag to orbit, right-drag to pan, scroll to zoom.
@@ -77,7 +78,20 @@ impl OrbitCamera {
 pub struct ViewportResources {
     context: GpuContext,
     pipeline: ViewportPipeline,
-    uploaded: Option<(u64, FrameResources)>,
+    /// The uploaded maps: the epoch (generation of the whole maps they were made from), the
+    /// generation of the newest patch written into them, and the GPU resources.
+    uploaded: Option<(u64, u64, FrameResources)>,
+}
+
+/// Which maps the GPU should hold: the whole maps of `epoch` with every patch since then
+/// (generation, patched shape-map texels in domain coordinates). A frame that was never painted
+/// loses nothing: the next one uploads every patch the GPU has not seen.
+#[derive(Clone, Debug, Default)]
+pub struct Upload {
+    /// Generation of the whole maps the patches apply to.
+    pub epoch: u64,
+    /// The patches since then, oldest first.
+    pub patches: Vec<(u64, DirtyRect)>,
 }
 
 impl ViewportResources {
@@ -95,8 +109,8 @@ impl ViewportResources {
 
 /// One frame's draw: which maps (by generation) and the uniforms.
 pub struct ViewportCallback {
-    /// Bake generation of `maps`.
-    pub generation: u64,
+    /// What to upload.
+    pub upload: Upload,
     /// The maps to draw.
     pub maps: Arc<RenderMaps>,
     /// This frame's uniforms.
@@ -108,7 +122,7 @@ pub struct ViewportCallback {
 impl ViewportCallback {
     /// The callback for a viewport occupying `rect` (points) of a window.
     pub fn new(
-        generation: u64,
+        upload: Upload,
         maps: Arc<RenderMaps>,
         settings: &FrameSettings,
         rect: egui::Rect,
@@ -118,7 +132,7 @@ impl ViewportCallback {
         let shape_box = maps.shape_box(&settings.params);
         let origin = [(rect.min.x * pixels_per_point).round(), (rect.min.y * pixels_per_point).round()];
         let frame = FrameUniforms::new(&maps, &shape_box, settings).in_viewport(origin, srgb_target);
-        Self { generation, maps, frame, shape_box }
+        Self { upload, maps, frame, shape_box }
     }
 }
 
@@ -132,9 +146,14 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(state) = resources.get_mut::<ViewportResources>() else { return Vec::new() };
-        match &state.uploaded {
-            Some((generation, frame)) if *generation == self.generation => {
+        let newest = self.upload.patches.last().map_or(self.upload.epoch, |(generation, _)| *generation);
+        match &mut state.uploaded {
+            Some((epoch, seen, frame)) if *epoch == self.upload.epoch => {
+                let unseen = self.upload.patches.iter().filter(|(generation, _)| *generation > *seen);
+                let dirty = unseen.fold(DirtyRect::EMPTY, |rect, (_, patch)| rect.union(*patch));
+                frame.write_shape_region(queue, &self.maps, dirty);
                 frame.update(queue, &self.frame, &self.shape_box);
+                *seen = newest;
             }
             _ => {
                 state.uploaded = FrameResources::new(
@@ -145,7 +164,7 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                     &self.shape_box,
                 )
                 .ok()
-                .map(|frame| (self.generation, frame));
+                .map(|frame| (self.upload.epoch, newest, frame));
             }
         }
         Vec::new()
@@ -158,7 +177,7 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         resources: &egui_wgpu::CallbackResources,
     ) {
         let Some(state) = resources.get::<ViewportResources>() else { return };
-        if let Some((_, frame)) = &state.uploaded {
+        if let Some((_, _, frame)) = &state.uploaded {
             render_pass.set_pipeline(&state.pipeline.pipeline);
             frame.draw(render_pass);
         }

@@ -32,7 +32,8 @@ enum BenchWhat {
         frames: u32,
     },
     /// Edit → preview latency: one brush-stroke step applied to the profile, the shape map
-    /// re-baked, and the map uploaded to the GPU, at 512², 1024² and 2048².
+    /// patched (the editor's live path) or re-baked whole (the baseline), and the change
+    /// uploaded to the GPU, at 512² to 4096².
     Edit {
         /// Stroke steps timed per size.
         #[arg(long, default_value_t = 40)]
@@ -77,78 +78,123 @@ fn percentile(sorted: &[f64], fraction: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * fraction).round() as usize]
 }
 
+/// One way of turning a stroke step into a preview.
+#[derive(Clone, Copy, PartialEq)]
+enum PreviewPath {
+    /// The editor's: a band-clamped patch around the step, uploaded as a sub-rectangle.
+    LivePatch,
+    /// The baseline: the whole exact shape map re-baked and uploaded.
+    FullBake,
+}
+
 /// Edit → preview latency, the editor's loop without the window: a stroke step on the canvas
-/// (with undo tiles), a full shape-map bake (reused baker and output), and the float map
-/// written into a GPU texture with the queue waited on.
+/// (with undo tiles), the snapshot the UI sends the bake thread, the bake (a live patch or a
+/// full re-bake), the patch applied to the UI's copy of the maps, and the changed texels
+/// written into the GPU texture with the queue waited on. Both paths run on the same stroke,
+/// side by side, in one run.
 fn bench_edit(steps: u32) -> anyhow::Result<()> {
-    use profile_painter::bake::{MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap};
     use profile_painter::{Brush, Canvas, PaintMode};
+    use renderer::gpu::{FrameResources, ViewportPipeline};
+    use crate::app::bake_worker::ProfileUpdate;
+    use renderer::live::LiveMaps;
+    use renderer::MapPrecision;
 
     let context = GpuContext::new().context("the edit benchmark needs a GPU adapter")?;
+    let pipeline = ViewportPipeline::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
     println!("adapter: {}", context.describe());
     println!(
-        "one step = stroke segment + full shape-map bake (float, no padding) + texture upload; {steps} steps per size\n"
+        "one step = stroke segment + changed pixels to the bake thread + bake + texture upload (queue waited on); {steps} steps per size; revolution variant, float maps\n"
     );
     println!(
-        "| size | stroke ms (median) | bake ms (median) | upload ms (median) | total p50 ms | total p95 ms | goal p95 ≤ 16 ms |"
+        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | total p50 ms | total p95 ms | total max ms | goal p95 ≤ 16 ms |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---|");
-    for side in [512u32, 1024, 2048] {
-        let profile = profile_painter::demo::vase(side, side).context("the demo profile")?;
-        let mut canvas = Canvas::new(profile);
-        let mut baker = ShapeBaker::default();
-        let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
-        let options = ShapeBakeOptions::default();
-        baker.bake_into(canvas.profile(), options, &mut map);
-        let texture = context.device.create_texture(&renderer::gpu::texture_2d(
-            "shape map",
-            [side, side],
-            wgpu::TextureFormat::Rgba32Float,
-            wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-        ));
-        let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
-        let scale = side as f32;
-        canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);
-        let (mut stroke, mut bake, mut upload, mut total) = (vec![], vec![], vec![], vec![]);
-        for step in 0..steps {
-            let t = step as f32 / steps as f32;
-            let started = Instant::now();
-            canvas.stroke_to([(0.55 + 0.2 * t) * scale, (0.2 + 0.6 * t) * scale]);
-            let stroked = Instant::now();
-            baker.bake_into(canvas.profile(), options, &mut map);
-            let baked = Instant::now();
-            context.queue.write_texture(
-                texture.as_image_copy(),
-                bytemuck::cast_slice(&map.texels),
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(side * 16),
-                    rows_per_image: Some(side),
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---|");
+    let params = Params::default();
+    for side in [512u32, 1024, 2048, 4096] {
+        for path in [PreviewPath::LivePatch, PreviewPath::FullBake] {
+            if path == PreviewPath::FullBake && side > 2048 {
+                continue; // the baseline at 4096² takes seconds per step
+            }
+            let profile = profile_painter::demo::vase(side, side).context("the demo profile")?;
+            let mut worker_profile = Some(profile.clone());
+            let mut canvas = Canvas::new(profile);
+            let mut live = LiveMaps::bake(canvas.profile(), None, &params, MapPrecision::Float)
+                .context("the demo profile is empty")?;
+            let mut ui_maps = live.maps().clone();
+            let shape_box = ui_maps.shape_box(&params);
+            let settings = FrameSettings {
+                params,
+                camera: renderer::Camera::framing(1.0, 0.0, 1.0),
+                light: Default::default(),
+                quality: Quality::default(),
+                size: [64, 64],
+                write_misses: false,
+            };
+            let frame = FrameUniforms::new(&ui_maps, &shape_box, &settings);
+            let mut gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?;
+            let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
+            let scale = side as f32;
+            canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);
+            let (mut stroke, mut bake, mut upload, mut total) = (vec![], vec![], vec![], vec![]);
+            for step in 0..steps {
+                let t = step as f32 / steps as f32;
+                let started = Instant::now();
+                let changed = canvas.stroke_to([(0.55 + 0.2 * t) * scale, (0.2 + 0.6 * t) * scale]);
+                // What the UI sends the bake thread: the changed pixels only.
+                ProfileUpdate::region(canvas.profile(), changed).apply(&mut worker_profile);
+                let snapshot = worker_profile.as_ref().expect("set above");
+                let stroked = Instant::now();
+                let dirty = match path {
+                    PreviewPath::LivePatch => match live.patch(snapshot, changed, &params) {
+                        Some(patch) if !patch.whole_map_clamped => {
+                            ui_maps.apply_patch(&patch);
+                            Some(patch.rect)
+                        }
+                        // The first step clamps the whole map: the UI takes all of it.
+                        _ => {
+                            ui_maps = live.maps().clone();
+                            None
+                        }
+                    },
+                    PreviewPath::FullBake => {
+                        ui_maps = RenderMaps::bake(snapshot, None, &params, MapPrecision::Float)
+                            .context("the profile is empty")?;
+                        None
+                    }
+                };
+                let baked = Instant::now();
+                match dirty {
+                    Some(rect) => gpu.write_shape_region(&context.queue, &ui_maps, rect),
+                    None => gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?,
+                }
+                context.queue.submit([]);
+                context
+                    .device
+                    .poll(wgpu::PollType::wait_indefinitely())
+                    .map_err(|e| anyhow::anyhow!("waiting for the GPU failed: {e}"))?;
+                let done = Instant::now();
+                stroke.push((stroked - started).as_secs_f64() * 1e3);
+                bake.push((baked - stroked).as_secs_f64() * 1e3);
+                upload.push((done - baked).as_secs_f64() * 1e3);
+                total.push((done - started).as_secs_f64() * 1e3);
+            }
+            canvas.end_stroke();
+            total.sort_by(f64::total_cmp);
+            let p95 = percentile(&total, 0.95);
+            println!(
+                "| {side}² | {} | {:.2} | {:.2} | {:.2} | {:.2} | {p95:.2} | {:.1} | {} |",
+                match path {
+                    PreviewPath::LivePatch => "live patch (editor)",
+                    PreviewPath::FullBake => "full re-bake (baseline)",
                 },
-                wgpu::Extent3d { width: side, height: side, depth_or_array_layers: 1 },
+                median(&mut stroke),
+                median(&mut bake),
+                median(&mut upload),
+                percentile(&total, 0.5),
+                total[total.len() - 1],
+                if p95 <= 16.0 { "met" } else { "not met" }
             );
-            context.queue.submit([]);
-            context
-                .device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|e| anyhow::anyhow!("waiting for the GPU failed: {e}"))?;
-            let done = Instant::now();
-            stroke.push((stroked - started).as_secs_f64() * 1e3);
-            bake.push((baked - stroked).as_secs_f64() * 1e3);
-            upload.push((done - baked).as_secs_f64() * 1e3);
-            total.push((done - started).as_secs_f64() * 1e3);
         }
-        canvas.end_stroke();
-        total.sort_by(f64::total_cmp);
-        let p95 = percentile(&total, 0.95);
-        println!(
-            "| {side}² | {:.2} | {:.1} | {:.1} | {:.1} | {p95:.1} | {} |",
-            median(&mut stroke),
-            median(&mut bake),
-            median(&mut upload),
-            percentile(&total, 0.5),
-            if p95 <= 16.0 { "met" } else { "not met" }
-        );
     }
     Ok(())
 }

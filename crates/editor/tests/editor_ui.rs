@@ -29,17 +29,11 @@ fn wait_for_bake(harness: &mut Harness<'_, EditorApp>) {
     }
 }
 
-/// The rendered window's right half (the viewport), as RGBA bytes.
+/// The rendered viewport (the ray-marched 3-D view, without the panels around it), as RGBA bytes.
 fn viewport_pixels(harness: &mut Harness<'_, EditorApp>) -> Vec<u8> {
     let image = harness.render().expect("the wgpu test renderer renders");
-    let (w, h) = image.dimensions();
-    let mut pixels = Vec::new();
-    for y in 0..h {
-        for x in w * 3 / 4..w {
-            pixels.extend_from_slice(&image.get_pixel(x, y).0);
-        }
-    }
-    pixels
+    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
+    crop(&image, rect).into_raw()
 }
 
 /// How many viewport pixels are lit surface rather than the dark background.

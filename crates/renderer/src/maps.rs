@@ -16,9 +16,11 @@ use crate::solid::{ShapeBox, SolidExtent};
 /// bound of the distance (safe, not exact).
 pub const MAX_MAP_SIDE: u32 = 8192;
 
-/// Largest number of shape-map texels (256 MiB in the float layout): padding is capped so
-/// extreme bevels cannot exhaust memory.
-pub const MAX_MAP_TEXELS: u64 = 1 << 24;
+/// Texels of padding a shape map may always have, beyond the profile's own (2^24, 256 MiB in
+/// the float layout; a quarter of the profile's texels when that is more): padding is capped so
+/// extreme bevels cannot exhaust memory, while a large profile still gets the few texels of
+/// padding every variant needs.
+pub const MAX_PAD_TEXELS_TOTAL: u64 = 1 << 24;
 
 /// Shape-map texels: `[∂d/∂r, ∂d/∂y, d, shape]` (d in object units) or the paper's RGBA8.
 #[derive(Clone, Debug)]
@@ -82,7 +84,9 @@ impl RenderMaps {
             .min(MAX_MAP_SIDE.saturating_sub(profile.height()) / 2);
         let mut pad_texels = wanted.min(room);
         let texels = |pad: u32| (profile.width() + pad) as u64 * (profile.height() + 2 * pad) as u64;
-        while pad_texels > 0 && texels(pad_texels) > MAX_MAP_TEXELS {
+        let own = texels(0);
+        let budget = own + MAX_PAD_TEXELS_TOTAL.max(own / 4);
+        while pad_texels > 0 && texels(pad_texels) > budget {
             pad_texels = pad_texels * 7 / 8;
         }
         let options = ShapeBakeOptions { pad_texels };

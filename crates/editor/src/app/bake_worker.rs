@@ -19,12 +19,54 @@ use super::overlay::overlay_image;
 /// Silhouette tolerance of the lathe mesh the status bar compares with, texels.
 pub const LATHE_TOLERANCE_TEXELS: f32 = 0.5;
 
-/// One bake request: a snapshot of what the maps depend on.
+/// How the bake thread's copy of the profile is brought up to date: only the changed pixels
+/// travel per stroke step, so a step costs the same at any profile size.
+pub enum ProfileUpdate {
+    /// A whole new profile (the first job, a new size).
+    Whole(Profile),
+    /// The coverage of `rect`, row-major, to copy into the thread's profile.
+    Region {
+        /// The pixels.
+        rect: DirtyRect,
+        /// Their coverage values.
+        coverage: Vec<u16>,
+    },
+}
+
+impl ProfileUpdate {
+    /// The `rect` part of `profile`.
+    pub fn region(profile: &Profile, rect: DirtyRect) -> Self {
+        let mut coverage = Vec::with_capacity((rect.width() * rect.height()) as usize);
+        for row in rect.y0..rect.y1 {
+            let start = profile.index(rect.x0, row);
+            coverage.extend_from_slice(&profile.coverage()[start..start + rect.width() as usize]);
+        }
+        Self::Region { rect, coverage }
+    }
+
+    /// Brings `profile` (the bake thread's copy) up to date.
+    pub fn apply(self, profile: &mut Option<Profile>) {
+        match self {
+            Self::Whole(whole) => *profile = Some(whole),
+            Self::Region { rect, coverage } => {
+                let Some(profile) = profile else { return };
+                let row_len = rect.width() as usize;
+                for (k, row) in (rect.y0..rect.y1).enumerate() {
+                    let start = profile.index(rect.x0, row);
+                    profile.coverage_mut()[start..start + row_len]
+                        .copy_from_slice(&coverage[k * row_len..(k + 1) * row_len]);
+                }
+            }
+        }
+    }
+}
+
+/// One bake request: what changed since the previous one, and what the maps depend on.
 pub struct BakeJob {
     /// Increases with every edit; results carry it back.
     pub generation: u64,
-    /// The profile as it is now.
-    pub profile: Profile,
+    /// What changed in the profile since the previous job.
+    pub profile: ProfileUpdate,
     /// The profile pixels changed since the previous job.
     pub changed: DirtyRect,
     /// Whether a stroke is open: a patch of the band-clamped map will do.
@@ -76,28 +118,28 @@ struct LiveKey {
     precision: MapPrecision,
 }
 
-fn key_of(job: &BakeJob) -> LiveKey {
+fn key_of(job: &BakeJob, profile: &Profile) -> LiveKey {
     LiveKey {
-        size: (job.profile.width(), job.profile.height()),
+        size: (profile.width(), profile.height()),
         height_map: job.height_map.as_ref().map(|h| Arc::as_ptr(h) as usize),
         params: job.params,
         precision: job.precision,
     }
 }
 
-fn bake(job: &BakeJob, live: &mut Option<(LiveKey, LiveMaps)>) -> Baked {
+fn bake(job: &BakeJob, profile: &Profile, live: &mut Option<(LiveKey, LiveMaps)>) -> Baked {
     if job.live
         && let Some((key, maps)) = live.as_mut()
-        && *key == key_of(job)
-        && let Some(patch) = maps.patch(&job.profile, job.changed, &job.params)
+        && *key == key_of(job, profile)
+        && let Some(patch) = maps.patch(profile, job.changed, &job.params)
     {
         if patch.whole_map_clamped {
             return Baked::Full(Some(Arc::new(maps.maps().clone())));
         }
         return Baked::Patch(patch);
     }
-    *live = LiveMaps::bake(&job.profile, job.height_map.as_deref(), &job.params, job.precision)
-        .map(|maps| (key_of(job), maps));
+    *live = LiveMaps::bake(profile, job.height_map.as_deref(), &job.params, job.precision)
+        .map(|maps| (key_of(job, profile), maps));
     Baked::Full(live.as_ref().map(|(_, maps)| Arc::new(maps.maps().clone())))
 }
 
@@ -110,20 +152,34 @@ impl BakeWorker {
             .name("revbump bake".into())
             .spawn(move || {
                 let mut live: Option<(LiveKey, LiveMaps)> = None;
-                while let Ok(mut job) = job_queue.recv() {
-                    // Latest edit wins: older queued jobs are dropped unbaked, their changes kept.
-                    while let Ok(newer) = job_queue.try_recv() {
+                let mut profile: Option<Profile> = None;
+                while let Ok(job) = job_queue.recv() {
+                    // Latest edit wins: older queued jobs are not baked, but their changes are
+                    // applied and kept.
+                    let mut job = job;
+                    let mut update = std::mem::replace(&mut job.profile, ProfileUpdate::Region {
+                        rect: DirtyRect::EMPTY,
+                        coverage: Vec::new(),
+                    });
+                    update.apply(&mut profile);
+                    while let Ok(mut newer) = job_queue.try_recv() {
+                        update = std::mem::replace(&mut newer.profile, ProfileUpdate::Region {
+                            rect: DirtyRect::EMPTY,
+                            coverage: Vec::new(),
+                        });
+                        update.apply(&mut profile);
                         let changed = job.changed.union(newer.changed);
                         job = BakeJob { changed, ..newer };
                     }
+                    let Some(profile) = profile.as_ref() else { continue };
                     let started = Instant::now();
-                    let baked = bake(&job, &mut live);
+                    let baked = bake(&job, profile, &mut live);
                     let bake_ms = started.elapsed().as_secs_f64() * 1e3;
                     let (overlay, lathe) = match &baked {
                         Baked::Full(maps) if !job.live => {
-                            let (width, height) = (job.profile.width(), job.profile.height());
+                            let (width, height) = (profile.width(), profile.height());
                             let overlay = maps.as_ref().and_then(|m| overlay_image(m, job.overlay, width, height));
-                            (overlay, Some(lathe_estimate(&job.profile, LATHE_TOLERANCE_TEXELS)))
+                            (overlay, Some(lathe_estimate(profile, LATHE_TOLERANCE_TEXELS)))
                         }
                         _ => (None, None),
                     };

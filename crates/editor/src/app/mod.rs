@@ -2,7 +2,7 @@
 //! parameter panel and a status bar. Bakes run on a background thread (latest edit wins); the
 //! viewport shows the newest finished bake while a stroke is still being drawn.
 
-mod bake_worker;
+pub(crate) mod bake_worker;
 mod canvas_panel;
 mod files;
 pub mod measure;
@@ -20,7 +20,7 @@ use projects::Project;
 use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
 use serde::{Deserialize, Serialize};
 
-use bake_worker::{BakeJob, BakeWorker, Baked};
+use bake_worker::{BakeJob, BakeWorker, Baked, ProfileUpdate};
 pub use canvas_panel::{Overlay, Tool};
 use canvas_panel::CanvasPanel;
 pub use files::FileAction;
@@ -96,6 +96,8 @@ pub struct EditorApp {
     upload: viewport::Upload,
     /// Profile pixels changed since the last bake request.
     unbaked: DirtyRect,
+    /// The size of the bake thread's copy of the profile (`None`: it has none in step).
+    worker_profile_size: Option<(u32, u32)>,
     bake_ms: f64,
     lathe: Option<LatheEstimate>,
     profile_texture: Option<egui::TextureHandle>,
@@ -245,6 +247,7 @@ impl EditorApp {
             maps: None,
             upload: viewport::Upload::default(),
             unbaked: DirtyRect::EMPTY,
+            worker_profile_size: None,
             bake_ms: 0.0,
             lathe: None,
             profile_texture: None,
@@ -282,15 +285,25 @@ impl EditorApp {
         self.profile_texture = None;
         self.overlay_texture = None;
         self.maps = None;
+        self.worker_profile_size = None;
         self.request_bake();
     }
 
     fn request_bake(&mut self) {
         self.generation += 1;
+        let profile = self.canvas.profile();
+        let size = (profile.width(), profile.height());
+        let changed = std::mem::take(&mut self.unbaked);
+        let update = if self.worker_profile_size == Some(size) {
+            ProfileUpdate::region(profile, changed)
+        } else {
+            self.worker_profile_size = Some(size);
+            ProfileUpdate::Whole(profile.clone())
+        };
         self.worker.request(BakeJob {
             generation: self.generation,
-            profile: self.canvas.profile().clone(),
-            changed: std::mem::take(&mut self.unbaked),
+            profile: update,
+            changed,
             live: self.canvas.stroke_in_progress(),
             height_map: self.height_map.clone(),
             params: self.project.params,

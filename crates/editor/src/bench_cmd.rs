@@ -93,11 +93,11 @@ enum PreviewPath {
 /// written into the GPU texture with the queue waited on. Both paths run on the same stroke,
 /// side by side, in one run.
 fn bench_edit(steps: u32) -> anyhow::Result<()> {
-    use profile_painter::{Brush, Canvas, PaintMode};
-    use renderer::gpu::{FrameResources, ViewportPipeline};
     use crate::app::bake_worker::ProfileUpdate;
-    use renderer::live::LiveMaps;
+    use profile_painter::{Brush, Canvas, PaintMode};
     use renderer::MapPrecision;
+    use renderer::gpu::{FrameResources, ViewportPipeline};
+    use renderer::live::LiveMaps;
 
     let context = GpuContext::new().context("the edit benchmark needs a GPU adapter")?;
     let pipeline = ViewportPipeline::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
@@ -165,7 +165,9 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 let baked = Instant::now();
                 match dirty {
                     Some(rect) => gpu.write_shape_region(&context.queue, &ui_maps, rect),
-                    None => gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?,
+                    None => {
+                        gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?
+                    }
                 }
                 context.queue.submit([]);
                 context

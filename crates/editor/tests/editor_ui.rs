@@ -102,8 +102,11 @@ fn a_stroke_changes_the_profile_and_the_bake_follows_and_undo_redo_restore_it() 
         viewport_before.chunks_exact(4).zip(viewport_after.chunks_exact(4)).filter(|(a, b)| a != b).count();
     assert!(changed > 500, "the viewport did not change with the profile ({changed} pixels)");
     let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).any(|(x, y)| x.abs_diff(*y) > 8);
-    let live_off =
-        viewport_live.chunks_exact(4).zip(viewport_after.chunks_exact(4)).filter(|(a, b)| differ(a, b)).count();
+    let live_off = viewport_live
+        .chunks_exact(4)
+        .zip(viewport_after.chunks_exact(4))
+        .filter(|(a, b)| differ(a, b))
+        .count();
     assert!(live_off * 50 < changed, "the live preview differs from the exact bake in {live_off} pixels");
 
     // Undo restores the exact profile, redo the painted one.
@@ -202,9 +205,10 @@ fn moving_a_parameter_slider_changes_the_render() {
 
 #[test]
 fn the_viewport_and_canvas_match_their_snapshots() {
-    let mut harness = Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|creation| {
-        EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-    });
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+        });
     wait_for_bake(&mut harness);
     harness.step();
     let image = harness.render().expect("the wgpu test renderer renders");

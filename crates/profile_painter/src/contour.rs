@@ -40,7 +40,8 @@ pub fn outline(profile: &Profile) -> Vec<Polyline> {
     let mut next: HashMap<EdgeKey, EdgeKey> = HashMap::new();
     for y in -1..h {
         for x in -1..w {
-            let inside = [value(x, y), value(x + 1, y), value(x + 1, y + 1), value(x, y + 1)].map(|v| v >= 0.5);
+            let inside =
+                [value(x, y), value(x + 1, y), value(x + 1, y + 1), value(x, y + 1)].map(|v| v >= 0.5);
             let case = inside.iter().enumerate().fold(0, |c, (k, &i)| c | ((i as u8) << k));
             let top = (x, y, true);
             let right = (x + 1, y, false);
@@ -96,7 +97,8 @@ pub fn simplify(line: &Polyline, tolerance: f32) -> Polyline {
     let mut keep = vec![false; points.len()];
     if line.closed {
         // Split the loop at its first point and the point farthest from it.
-        let far = (1..points.len()).max_by(|&a, &b| dist(points[0], points[a]).total_cmp(&dist(points[0], points[b])));
+        let far = (1..points.len())
+            .max_by(|&a, &b| dist(points[0], points[a]).total_cmp(&dist(points[0], points[b])));
         let far = far.unwrap_or(points.len() / 2);
         keep[0] = true;
         keep[far] = true;
@@ -186,7 +188,8 @@ mod tests {
     #[test]
     fn a_rectangle_outlines_to_four_corners_and_a_cylinder_lathe() {
         // A 40 × 60 texel block touching the axis: a cylinder of radius 40 texels.
-        let profile = Profile::from_fn(100, 100, |i, j| ((i < 40) && (20..80).contains(&j)) as u8 as f32).unwrap();
+        let profile =
+            Profile::from_fn(100, 100, |i, j| ((i < 40) && (20..80).contains(&j)) as u8 as f32).unwrap();
         let lines = outline(&profile);
         assert_eq!(lines.len(), 1);
         assert!(lines[0].closed);
@@ -211,7 +214,9 @@ mod tests {
             let n = simple.points.len();
             for p in &line.points {
                 let nearest = (0..n)
-                    .map(|k| crate::paint::distance_to_segment(*p, simple.points[k], simple.points[(k + 1) % n]))
+                    .map(|k| {
+                        crate::paint::distance_to_segment(*p, simple.points[k], simple.points[(k + 1) % n])
+                    })
                     .fold(f32::INFINITY, f32::min);
                 assert!(nearest <= 0.5 + 1e-4, "{nearest}");
             }

@@ -128,7 +128,12 @@ impl LiveMaps {
         if changed.is_empty() {
             self.maps.extent = extent.clone();
             let whole_map_clamped = false;
-            return Some(ShapePatch { rect: DirtyRect::EMPTY, texels: Vec::new(), extent, whole_map_clamped });
+            return Some(ShapePatch {
+                rect: DirtyRect::EMPTY,
+                texels: Vec::new(),
+                extent,
+                whole_map_clamped,
+            });
         }
         let needed = band_texels(params, &extent);
         if !self.exact && needed > self.band {

@@ -32,10 +32,9 @@ fn stroke_and_compare(params: Params) {
     let mut canvas = Canvas::new(profile);
     let mut patches = 0;
     // Paint across the silhouette and back, then erase into it: sites appear, move and vanish.
-    for (mode, from, to) in [
-        (PaintMode::Paint, [150.0, 60.0], [60.0, 200.0]),
-        (PaintMode::Erase, [20.0, 250.0], [140.0, 120.0]),
-    ] {
+    for (mode, from, to) in
+        [(PaintMode::Paint, [150.0, 60.0], [60.0, 200.0]), (PaintMode::Erase, [20.0, 250.0], [140.0, 120.0])]
+    {
         let brush = Brush { radius: 6.0, hardness: 0.7, opacity: 1.0 };
         let mut changed = canvas.begin_stroke(brush, mode, from);
         for k in 1..=12 {

@@ -10,8 +10,9 @@ use std::time::Instant;
 
 use profile_painter::contour::{LatheEstimate, lathe_estimate};
 use profile_painter::{DirtyRect, HeightMap, Profile};
+use renderer::gpu::{FrameResources, GpuContext};
 use renderer::live::{LiveMaps, ShapePatch};
-use renderer::{MapPrecision, Params, RenderMaps};
+use renderer::{FrameUniforms, MapPrecision, Params, RenderMaps};
 
 use super::canvas_panel::Overlay;
 use super::overlay::overlay_image;
@@ -83,24 +84,51 @@ pub struct BakeJob {
 
 /// What a bake produced.
 pub enum Baked {
-    /// Whole maps (`None` for an empty profile).
-    Full(Option<Arc<RenderMaps>>),
+    /// Whole maps (`None` for an empty profile), with their GPU copy made on the bake thread
+    /// when it has the device (so the window never waits for a large upload).
+    Full {
+        /// The maps.
+        maps: Option<Arc<RenderMaps>>,
+        /// Their GPU resources, ready to bind.
+        gpu: Option<FrameResources>,
+    },
     /// A patch to apply to the maps of the previous result.
     Patch(ShapePatch),
+    /// What is derived from a full bake, made afterwards on a helper thread so the next bake
+    /// need not wait: the canvas overlay and the lathe-mesh comparison.
+    Extras {
+        /// The overlay image, when one was asked for.
+        overlay: Option<egui::ColorImage>,
+        /// The lathe mesh equivalent (`None` for an empty profile).
+        lathe: Option<LatheEstimate>,
+    },
 }
 
 /// A finished bake.
 pub struct BakeResult {
     /// The job's generation.
     pub generation: u64,
-    /// The maps or the patch.
+    /// The maps, the patch or the extras.
     pub baked: Baked,
-    /// Wall-clock bake time, milliseconds (maps only, not the overlay or the lathe estimate).
+    /// Wall-clock bake time, milliseconds (the maps only).
     pub bake_ms: f64,
-    /// The overlay image, when one was asked for.
-    pub overlay: Option<egui::ColorImage>,
-    /// The lathe mesh equivalent, after full bakes (`None` inside for an empty profile).
-    pub lathe: Option<Option<LatheEstimate>>,
+}
+
+/// The device and bind-group layout the bake thread uploads full maps with.
+pub struct Uploader {
+    /// The window's device and queue.
+    pub context: GpuContext,
+    /// The viewport pipeline's bind-group layout.
+    pub layout: wgpu::BindGroupLayout,
+}
+
+impl Uploader {
+    fn upload(&self, maps: &RenderMaps) -> Option<FrameResources> {
+        // Uniforms and box are placeholders: the viewport writes both every frame.
+        let frame: FrameUniforms = bytemuck::Zeroable::zeroed();
+        let shape_box = maps.extent.shape_box(&Params::default());
+        FrameResources::new(&self.context, &self.layout, maps, &frame, &shape_box).ok()
+    }
 }
 
 /// The background bake thread and its channels.
@@ -127,25 +155,39 @@ fn key_of(job: &BakeJob, profile: &Profile) -> LiveKey {
     }
 }
 
-fn bake(job: &BakeJob, profile: &Profile, live: &mut Option<(LiveKey, LiveMaps)>) -> Baked {
+fn bake(
+    job: &BakeJob,
+    profile: &Profile,
+    live: &mut Option<(LiveKey, LiveMaps)>,
+    uploader: Option<&Uploader>,
+) -> Baked {
+    let full = |maps: &RenderMaps| Baked::Full {
+        maps: Some(Arc::new(maps.clone())),
+        gpu: uploader.and_then(|uploader| uploader.upload(maps)),
+    };
     if job.live
         && let Some((key, maps)) = live.as_mut()
         && *key == key_of(job, profile)
         && let Some(patch) = maps.patch(profile, job.changed, &job.params)
     {
         if patch.whole_map_clamped {
-            return Baked::Full(Some(Arc::new(maps.maps().clone())));
+            return full(maps.maps());
         }
         return Baked::Patch(patch);
     }
     *live = LiveMaps::bake(profile, job.height_map.as_deref(), &job.params, job.precision)
         .map(|maps| (key_of(job, profile), maps));
-    Baked::Full(live.as_ref().map(|(_, maps)| Arc::new(maps.maps().clone())))
+    match live {
+        Some((_, maps)) => full(maps.maps()),
+        None => Baked::Full { maps: None, gpu: None },
+    }
 }
 
 impl BakeWorker {
     /// Starts the thread; `on_done` runs after every bake (the UI asks for a repaint there).
-    pub fn start(on_done: impl Fn() + Send + 'static) -> Self {
+    /// With an `uploader`, full maps arrive with their GPU copy already made.
+    pub fn start(on_done: impl Fn() + Send + Sync + 'static, uploader: Option<Uploader>) -> Self {
+        let on_done = Arc::new(on_done);
         let (jobs, job_queue) = channel::<BakeJob>();
         let (result_sender, results) = channel();
         std::thread::Builder::new()
@@ -157,37 +199,47 @@ impl BakeWorker {
                     // Latest edit wins: older queued jobs are not baked, but their changes are
                     // applied and kept.
                     let mut job = job;
-                    let mut update = std::mem::replace(&mut job.profile, ProfileUpdate::Region {
-                        rect: DirtyRect::EMPTY,
-                        coverage: Vec::new(),
-                    });
+                    let mut update = std::mem::replace(
+                        &mut job.profile,
+                        ProfileUpdate::Region { rect: DirtyRect::EMPTY, coverage: Vec::new() },
+                    );
                     update.apply(&mut profile);
                     while let Ok(mut newer) = job_queue.try_recv() {
-                        update = std::mem::replace(&mut newer.profile, ProfileUpdate::Region {
-                            rect: DirtyRect::EMPTY,
-                            coverage: Vec::new(),
-                        });
+                        update = std::mem::replace(
+                            &mut newer.profile,
+                            ProfileUpdate::Region { rect: DirtyRect::EMPTY, coverage: Vec::new() },
+                        );
                         update.apply(&mut profile);
                         let changed = job.changed.union(newer.changed);
                         job = BakeJob { changed, ..newer };
                     }
                     let Some(profile) = profile.as_ref() else { continue };
                     let started = Instant::now();
-                    let baked = bake(&job, profile, &mut live);
+                    let baked = bake(&job, profile, &mut live, uploader.as_ref());
                     let bake_ms = started.elapsed().as_secs_f64() * 1e3;
-                    let (overlay, lathe) = match &baked {
-                        Baked::Full(maps) if !job.live => {
-                            let (width, height) = (profile.width(), profile.height());
-                            let overlay = maps.as_ref().and_then(|m| overlay_image(m, job.overlay, width, height));
-                            (overlay, Some(lathe_estimate(profile, LATHE_TOLERANCE_TEXELS)))
-                        }
-                        _ => (None, None),
+                    let extras = match &baked {
+                        Baked::Full { maps, .. } if !job.live => Some(maps.clone()),
+                        _ => None,
                     };
-                    let result = BakeResult { generation: job.generation, baked, bake_ms, overlay, lathe };
-                    if result_sender.send(result).is_err() {
+                    if result_sender.send(BakeResult { generation: job.generation, baked, bake_ms }).is_err()
+                    {
                         break;
                     }
                     on_done();
+                    if let Some(maps) = extras {
+                        let (send, on_done) = (result_sender.clone(), on_done.clone());
+                        let (profile, overlay, generation) = (profile.clone(), job.overlay, job.generation);
+                        std::thread::spawn(move || {
+                            let (width, height) = (profile.width(), profile.height());
+                            let overlay =
+                                maps.as_ref().and_then(|m| overlay_image(m, overlay, width, height));
+                            let lathe = lathe_estimate(&profile, LATHE_TOLERANCE_TEXELS);
+                            let baked = Baked::Extras { overlay, lathe };
+                            if send.send(BakeResult { generation, baked, bake_ms: 0.0 }).is_ok() {
+                                on_done();
+                            }
+                        });
+                    }
                 }
             })
             .expect("the bake thread starts");

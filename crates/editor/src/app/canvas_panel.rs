@@ -194,7 +194,8 @@ impl CanvasPanel {
                 self.zoom = Some(zoom);
             }
         }
-        if response.dragged_by(egui::PointerButton::Middle) || response.dragged_by(egui::PointerButton::Secondary)
+        if response.dragged_by(egui::PointerButton::Middle)
+            || response.dragged_by(egui::PointerButton::Secondary)
         {
             self.center -= response.drag_delta() / zoom;
             self.zoom = Some(zoom);

@@ -146,23 +146,23 @@ impl EditorApp {
                 }
             },
             FileAction::SaveAs(path) => self.save_to(&path),
-            FileAction::ImportProfile(path) => read(&path)
-                .and_then(|bytes| Ok(Profile::from_image_bytes(&bytes)?))
-                .map(|profile| {
+            FileAction::ImportProfile(path) => {
+                read(&path).and_then(|bytes| Ok(Profile::from_image_bytes(&bytes)?)).map(|profile| {
                     let size = (profile.width(), profile.height());
                     self.canvas.replace(profile);
                     self.profile_changed(profile_painter::DirtyRect::full(size.0, size.1));
                     format!("imported the profile {} ({} × {})", path.display(), size.0, size.1)
-                }),
-            FileAction::LoadHeightMap(path) => read(&path)
-                .and_then(|bytes| Ok(HeightMap::from_image_bytes(&bytes)?))
-                .map(|height_map| {
+                })
+            }
+            FileAction::LoadHeightMap(path) => {
+                read(&path).and_then(|bytes| Ok(HeightMap::from_image_bytes(&bytes)?)).map(|height_map| {
                     let size = (height_map.width(), height_map.height());
                     self.height_map = Some(Arc::new(height_map));
                     self.edits_since_save += 1;
                     self.request_bake();
                     format!("height map {} ({} × {})", path.display(), size.0, size.1)
-                }),
+                })
+            }
             FileAction::Quit => {
                 self.quit_confirmed = true;
                 return;

@@ -61,7 +61,9 @@ impl FrameMeter {
                         Ok((context, renderer))
                     });
                     let cost = match opened {
-                        Ok((context, renderer)) => measure(context, renderer, &job).map_err(|e| e.to_string()),
+                        Ok((context, renderer)) => {
+                            measure(context, renderer, &job).map_err(|e| e.to_string())
+                        }
                         Err(error) => Err(error.clone()),
                     };
                     if send.send(cost).is_err() {

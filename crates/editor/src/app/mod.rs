@@ -21,8 +21,8 @@ use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
 use serde::{Deserialize, Serialize};
 
 use bake_worker::{BakeJob, BakeWorker, Baked, ProfileUpdate};
-pub use canvas_panel::{Overlay, Tool};
 use canvas_panel::CanvasPanel;
+pub use canvas_panel::{Overlay, Tool};
 pub use files::FileAction;
 use files::PendingDialog;
 use measure::FrameMeter;
@@ -94,6 +94,8 @@ pub struct EditorApp {
     maps: Option<(u64, Arc<RenderMaps>)>,
     /// The whole maps' generation and the patches applied since (for the GPU copy).
     upload: viewport::Upload,
+    /// GPU resources the bake thread made for the newest whole maps.
+    ready: viewport::ReadyResources,
     /// Profile pixels changed since the last bake request.
     unbaked: DirtyRect,
     /// The size of the bake thread's copy of the profile (`None`: it has none in step).
@@ -129,11 +131,14 @@ impl EditorApp {
     ) -> anyhow::Result<Self> {
         let render_state =
             creation.wgpu_render_state.as_ref().context("the editor needs the wgpu renderer")?;
-        ViewportResources::install(render_state);
+        let (context, layout) = ViewportResources::install(render_state);
+        let uploader = bake_worker::Uploader { context, layout };
         let srgb = render_state.target_format.is_srgb();
-        let prefs: Prefs =
-            creation.storage.and_then(|storage| eframe::get_value(storage, eframe::APP_KEY)).unwrap_or_default();
-        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs))
+        let prefs: Prefs = creation
+            .storage
+            .and_then(|storage| eframe::get_value(storage, eframe::APP_KEY))
+            .unwrap_or_default();
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs, uploader))
     }
 
     /// The profile being painted.
@@ -222,9 +227,10 @@ impl EditorApp {
         ctx: &egui::Context,
         srgb_target: bool,
         prefs: Prefs,
+        uploader: bake_worker::Uploader,
     ) -> Self {
         let repaint = ctx.clone();
-        let worker = BakeWorker::start(move || repaint.request_repaint());
+        let worker = BakeWorker::start(move || repaint.request_repaint(), Some(uploader));
         let repaint = ctx.clone();
         let meter = FrameMeter::start(move || repaint.request_repaint());
         let mut panel = CanvasPanel::default();
@@ -246,6 +252,7 @@ impl EditorApp {
             generation: 0,
             maps: None,
             upload: viewport::Upload::default(),
+            ready: Default::default(),
             unbaked: DirtyRect::EMPTY,
             worker_profile_size: None,
             bake_ms: 0.0,
@@ -342,7 +349,8 @@ impl EditorApp {
 
     fn resample(&mut self, width: u32) {
         let profile = self.canvas.profile();
-        let height = ((profile.height() as u64 * width as u64) as f64 / profile.width() as f64).round().max(1.0);
+        let height =
+            ((profile.height() as u64 * width as u64) as f64 / profile.width() as f64).round().max(1.0);
         match profile_painter::resample::resample(profile, width, height as u32) {
             Ok(resampled) => {
                 let (w, h) = (resampled.width(), resampled.height());
@@ -376,8 +384,10 @@ impl EditorApp {
     fn update_profile_texture(&mut self, ctx: &egui::Context) -> egui::TextureHandle {
         let profile = self.canvas.profile();
         let full = DirtyRect::full(profile.width(), profile.height());
-        let size_matches =
-            self.profile_texture.as_ref().is_some_and(|t| t.size() == [full.width() as usize, full.height() as usize]);
+        let size_matches = self
+            .profile_texture
+            .as_ref()
+            .is_some_and(|t| t.size() == [full.width() as usize, full.height() as usize]);
         if !size_matches {
             let image = self.profile_image(full);
             self.profile_texture = Some(ctx.load_texture("profile", image, egui::TextureOptions::NEAREST));
@@ -385,7 +395,11 @@ impl EditorApp {
             let rect = self.profile_dirty;
             let image = self.profile_image(rect);
             if let Some(texture) = &mut self.profile_texture {
-                texture.set_partial([rect.x0 as usize, rect.y0 as usize], image, egui::TextureOptions::NEAREST);
+                texture.set_partial(
+                    [rect.x0 as usize, rect.y0 as usize],
+                    image,
+                    egui::TextureOptions::NEAREST,
+                );
             }
         }
         self.profile_dirty = DirtyRect::EMPTY;
@@ -451,7 +465,10 @@ impl EditorApp {
                 if ui.add_enabled(self.canvas.undo_len() > 0, egui::Button::new("Undo (Ctrl+Z)")).clicked() {
                     self.undo();
                 }
-                if ui.add_enabled(self.canvas.redo_len() > 0, egui::Button::new("Redo (Ctrl+Shift+Z)")).clicked() {
+                if ui
+                    .add_enabled(self.canvas.redo_len() > 0, egui::Button::new("Redo (Ctrl+Shift+Z)"))
+                    .clicked()
+                {
                     self.redo();
                 }
                 ui.separator();
@@ -500,13 +517,14 @@ impl EditorApp {
         });
         ui.horizontal(|ui| {
             let before = self.panel.overlay;
-            egui::ComboBox::from_label("overlay")
-                .selected_text(format!("{:?}", self.panel.overlay))
-                .show_ui(ui, |ui| {
+            egui::ComboBox::from_label("overlay").selected_text(format!("{:?}", self.panel.overlay)).show_ui(
+                ui,
+                |ui| {
                     ui.selectable_value(&mut self.panel.overlay, Overlay::None, "None");
                     ui.selectable_value(&mut self.panel.overlay, Overlay::Distance, "Distance");
                     ui.selectable_value(&mut self.panel.overlay, Overlay::Gradient, "Gradient");
-                });
+                },
+            );
             if self.panel.overlay != before && self.panel.overlay != Overlay::None {
                 self.overlay_texture = None;
                 self.request_bake();
@@ -561,10 +579,19 @@ impl EditorApp {
             size,
             write_misses: false,
         };
-        if self.meter.watch(generation, &maps, &settings) {
+        // Not while painting: a measurement holds the maps, and a patch would then copy them.
+        if !self.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, &settings) {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
-        let callback = ViewportCallback::new(self.upload.clone(), maps, &settings, rect, ppp, self.srgb_target);
+        let callback = ViewportCallback::new(
+            self.ready.clone(),
+            self.upload.clone(),
+            maps,
+            &settings,
+            rect,
+            ppp,
+            self.srgb_target,
+        );
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 
@@ -617,27 +644,36 @@ impl EditorApp {
 
     /// Takes in a finished bake: whole maps replace the old ones, a patch is applied to them.
     fn receive(&mut self, ctx: &egui::Context, result: bake_worker::BakeResult) {
-        self.bake_ms = result.bake_ms;
         match result.baked {
-            Baked::Full(maps) => {
+            Baked::Full { maps, gpu } => {
+                self.bake_ms = result.bake_ms;
                 self.maps = maps.map(|maps| (result.generation, maps));
                 self.upload = viewport::Upload { epoch: result.generation, patches: Vec::new() };
+                if let (Some(gpu), Ok(mut slot)) = (gpu, self.ready.lock()) {
+                    *slot = Some((result.generation, gpu));
+                }
             }
             Baked::Patch(patch) => {
+                self.bake_ms = result.bake_ms;
                 if let Some((generation, maps)) = &mut self.maps {
                     Arc::make_mut(maps).apply_patch(&patch);
                     *generation = result.generation;
                     self.upload.patches.push((result.generation, patch.rect));
                 }
             }
-        }
-        if let Some(lathe) = result.lathe {
-            self.lathe = lathe;
-        }
-        if let Some(image) = result.overlay {
-            match &mut self.overlay_texture {
-                Some(texture) if texture.size() == image.size => texture.set(image, egui::TextureOptions::NEAREST),
-                _ => self.overlay_texture = Some(ctx.load_texture("overlay", image, egui::TextureOptions::NEAREST)),
+            Baked::Extras { overlay, lathe } => {
+                self.lathe = lathe;
+                if let Some(image) = overlay {
+                    match &mut self.overlay_texture {
+                        Some(texture) if texture.size() == image.size => {
+                            texture.set(image, egui::TextureOptions::NEAREST)
+                        }
+                        _ => {
+                            self.overlay_texture =
+                                Some(ctx.load_texture("overlay", image, egui::TextureOptions::NEAREST))
+                        }
+                    }
+                }
             }
         }
     }

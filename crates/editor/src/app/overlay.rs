@@ -10,7 +10,12 @@ pub const BAND_TEXELS: f32 = 8.0;
 
 /// The overlay image of the profile's area (profile width × height pixels; the map's padding
 /// is left out), or `None` for [`Overlay::None`].
-pub fn overlay_image(maps: &RenderMaps, overlay: Overlay, width: u32, height: u32) -> Option<egui::ColorImage> {
+pub fn overlay_image(
+    maps: &RenderMaps,
+    overlay: Overlay,
+    width: u32,
+    height: u32,
+) -> Option<egui::ColorImage> {
     if overlay == Overlay::None {
         return None;
     }

@@ -69,15 +69,20 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
     ui.separator();
     ui.heading("Quality");
     let quality = &mut project.quality;
-    ui.add(egui::Slider::new(&mut quality.iterations, 4..=MAX_ITERATIONS.min(1024)).logarithmic(true).text("iterations"))
-        .on_hover_text("Ray-march steps per pixel, at most");
+    ui.add(
+        egui::Slider::new(&mut quality.iterations, 4..=MAX_ITERATIONS.min(1024))
+            .logarithmic(true)
+            .text("iterations"),
+    )
+    .on_hover_text("Ray-march steps per pixel, at most");
     ui.add(egui::Slider::new(&mut quality.refinement, 0..=MAX_REFINEMENT.min(32)).text("bisection steps"));
-    egui::ComboBox::from_label("stepping")
-        .selected_text(format!("{:?}", quality.stepping))
-        .show_ui(ui, |ui| {
+    egui::ComboBox::from_label("stepping").selected_text(format!("{:?}", quality.stepping)).show_ui(
+        ui,
+        |ui| {
             ui.selectable_value(&mut quality.stepping, Stepping::Safe, "Safe (never tunnels)");
             ui.selectable_value(&mut quality.stepping, Stepping::Paper, "Paper (max(d - e, slab))");
-        });
+        },
+    );
     egui::ComboBox::from_label("map precision")
         .selected_text(match quality.precision {
             MapPrecision::Float => "float 32",

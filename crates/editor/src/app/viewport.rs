@@ -5,8 +5,8 @@
 use std::sync::Arc;
 
 use egui_wgpu::wgpu;
-use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
 use profile_painter::DirtyRect;
+use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
 use renderer::{Camera, FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
 
 /// An orbit camera around a target: drag to orbit, right-drag to pan, scroll to zoom.
@@ -96,19 +96,34 @@ pub struct Upload {
 
 impl ViewportResources {
     /// Creates the pipeline for egui's target format and registers it.
-    pub fn install(render_state: &egui_wgpu::RenderState) {
+    /// Returns the device and the bind-group layout, for uploads made on the bake thread.
+    pub fn install(render_state: &egui_wgpu::RenderState) -> (GpuContext, wgpu::BindGroupLayout) {
         let context = GpuContext {
             device: render_state.device.clone(),
             queue: render_state.queue.clone(),
             adapter_info: render_state.adapter.get_info(),
         };
         let pipeline = ViewportPipeline::new(&context.device, render_state.target_format);
+        let shared = (
+            GpuContext {
+                device: context.device.clone(),
+                queue: context.queue.clone(),
+                adapter_info: context.adapter_info.clone(),
+            },
+            pipeline.layout.clone(),
+        );
         render_state.renderer.write().callback_resources.insert(Self { context, pipeline, uploaded: None });
+        shared
     }
 }
 
+/// GPU resources of whole maps made on the bake thread, waiting for the viewport to take them.
+pub type ReadyResources = Arc<std::sync::Mutex<Option<(u64, FrameResources)>>>;
+
 /// One frame's draw: which maps (by generation) and the uniforms.
 pub struct ViewportCallback {
+    /// Resources of the newest whole maps, when the bake thread made them.
+    pub ready: ReadyResources,
     /// What to upload.
     pub upload: Upload,
     /// The maps to draw.
@@ -122,6 +137,7 @@ pub struct ViewportCallback {
 impl ViewportCallback {
     /// The callback for a viewport occupying `rect` (points) of a window.
     pub fn new(
+        ready: ReadyResources,
         upload: Upload,
         maps: Arc<RenderMaps>,
         settings: &FrameSettings,
@@ -132,7 +148,7 @@ impl ViewportCallback {
         let shape_box = maps.shape_box(&settings.params);
         let origin = [(rect.min.x * pixels_per_point).round(), (rect.min.y * pixels_per_point).round()];
         let frame = FrameUniforms::new(&maps, &shape_box, settings).in_viewport(origin, srgb_target);
-        Self { upload, maps, frame, shape_box }
+        Self { ready, upload, maps, frame, shape_box }
     }
 }
 
@@ -147,16 +163,17 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(state) = resources.get_mut::<ViewportResources>() else { return Vec::new() };
         let newest = self.upload.patches.last().map_or(self.upload.epoch, |(generation, _)| *generation);
-        match &mut state.uploaded {
-            Some((epoch, seen, frame)) if *epoch == self.upload.epoch => {
-                let unseen = self.upload.patches.iter().filter(|(generation, _)| *generation > *seen);
-                let dirty = unseen.fold(DirtyRect::EMPTY, |rect, (_, patch)| rect.union(*patch));
-                frame.write_shape_region(queue, &self.maps, dirty);
-                frame.update(queue, &self.frame, &self.shape_box);
-                *seen = newest;
-            }
-            _ => {
-                state.uploaded = FrameResources::new(
+        let current = matches!(&state.uploaded, Some((epoch, _, _)) if *epoch == self.upload.epoch);
+        if !current {
+            let ready = self
+                .ready
+                .lock()
+                .ok()
+                .and_then(|mut slot| slot.take_if(|(epoch, _)| *epoch == self.upload.epoch));
+            state.uploaded = match ready {
+                // Made from the whole maps: every patch since still has to travel.
+                Some((epoch, resources)) => Some((epoch, epoch, resources)),
+                None => FrameResources::new(
                     &state.context,
                     &state.pipeline.layout,
                     &self.maps,
@@ -164,8 +181,15 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
                     &self.shape_box,
                 )
                 .ok()
-                .map(|frame| (self.upload.epoch, newest, frame));
-            }
+                .map(|frame| (self.upload.epoch, newest, frame)),
+            };
+        }
+        if let Some((_, seen, frame)) = &mut state.uploaded {
+            let unseen = self.upload.patches.iter().filter(|(generation, _)| *generation > *seen);
+            let dirty = unseen.fold(DirtyRect::EMPTY, |rect, (_, patch)| rect.union(*patch));
+            frame.write_shape_region(queue, &self.maps, dirty);
+            frame.update(queue, &self.frame, &self.shape_box);
+            *seen = newest;
         }
         Vec::new()
     }

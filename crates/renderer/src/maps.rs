@@ -203,11 +203,25 @@ impl RenderMaps {
         let last = (row_of(slab_bottom).floor().max(0.0) as usize).min(height - 1);
         heights.extend((first..=last).map(|row| domain.y_max - (row as f32 + 0.5) / tpu));
         let mut largest: Option<f32> = None;
+        // Float maps hold the exact (1-Lipschitz) distance at texel centres, so the scan may
+        // leap over texels where f is large: no centre within f − 1 texels can have f ≤ 0.
+        let may_leap = !self.is_rgba8();
         for y in heights {
             let rho = e + params.bevel * (self.extent.y_top - y).clamp(0.0, params.chamfer_depth());
             let f = |r: f32| self.reconstructed_distance(r, y) - rho;
             let centre = |i: usize| (i as f32 + 0.5) / tpu;
-            let Some(inner) = (0..width).rev().find(|&i| f(centre(i)) <= 0.0) else { continue };
+            let mut inner = None;
+            let mut i = width;
+            while i > 0 {
+                let value = f(centre(i - 1));
+                if value <= 0.0 {
+                    inner = Some(i - 1);
+                    break;
+                }
+                let leap = if may_leap { (value * tpu - 1.0).floor().max(1.0) as usize } else { 1 };
+                i = i.saturating_sub(leap);
+            }
+            let Some(inner) = inner else { continue };
             if inner + 1 == width {
                 return None;
             }

@@ -48,7 +48,8 @@ pub enum Overlay {
     /// The profile alone.
     #[default]
     None,
-    /// The baked signed distance, banded every 8 texels (blue inside, orange outside).
+    /// The baked signed distance, banded (1/32 of the profile width apart; blue inside, orange
+    /// outside).
     Distance,
     /// The baked unit gradient as a colour wheel (hue = direction).
     Gradient,

@@ -10,7 +10,7 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
 
 use renderer::gpu::{GpuContext, OffscreenRenderer};
-use renderer::{FrameSettings, FrameUniforms, RenderMaps};
+use renderer::{FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
 
 /// How long the view must stay unchanged before it is measured.
 pub const SETTLE: Duration = Duration::from_millis(400);
@@ -28,6 +28,7 @@ pub struct FrameCost {
 
 struct Job {
     maps: Arc<RenderMaps>,
+    shape_box: ShapeBox,
     settings: FrameSettings,
 }
 
@@ -78,11 +79,16 @@ impl FrameMeter {
 
     /// Called every frame with what the viewport draws; measures it once it has settled.
     /// Returns whether the caller should ask for a repaint later (a measurement is due).
-    pub fn watch(&mut self, generation: u64, maps: &Arc<RenderMaps>, settings: &FrameSettings) -> bool {
+    pub fn watch(
+        &mut self,
+        generation: u64,
+        maps: &Arc<RenderMaps>,
+        shape_box: ShapeBox,
+        settings: &FrameSettings,
+    ) -> bool {
         if let Some(result) = self.results.try_iter().last() {
             self.latest = Some(result);
         }
-        let shape_box = maps.shape_box(&settings.params);
         let frame = FrameUniforms::new(maps, &shape_box, settings);
         let now = Instant::now();
         match self.watching {
@@ -95,7 +101,7 @@ impl FrameMeter {
         }
         if now - since >= SETTLE {
             self.measured = Some((frame, generation));
-            let _ = self.jobs.send(Job { maps: maps.clone(), settings: *settings });
+            let _ = self.jobs.send(Job { maps: maps.clone(), shape_box, settings: *settings });
             return false;
         }
         true
@@ -103,7 +109,7 @@ impl FrameMeter {
 }
 
 fn measure(context: &GpuContext, renderer: &OffscreenRenderer, job: &Job) -> anyhow::Result<FrameCost> {
-    let shape_box = job.maps.shape_box(&job.settings.params);
+    let shape_box = job.shape_box;
     let timed = FrameUniforms::new(&job.maps, &shape_box, &job.settings);
     let mut times = renderer.time_frames(context, &job.maps, &timed, &shape_box, 3)?;
     times.sort_by(f64::total_cmp);

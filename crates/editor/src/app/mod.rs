@@ -96,6 +96,8 @@ pub struct EditorApp {
     upload: viewport::Upload,
     /// GPU resources the bake thread made for the newest whole maps.
     ready: viewport::ReadyResources,
+    /// The shape box of a bake generation and parameters.
+    shape_box: Option<((u64, Params), renderer::ShapeBox)>,
     /// Profile pixels changed since the last bake request.
     unbaked: DirtyRect,
     /// The size of the bake thread's copy of the profile (`None`: it has none in step).
@@ -253,6 +255,7 @@ impl EditorApp {
             maps: None,
             upload: viewport::Upload::default(),
             ready: Default::default(),
+            shape_box: None,
             unbaked: DirtyRect::EMPTY,
             worker_profile_size: None,
             bake_ms: 0.0,
@@ -579,14 +582,24 @@ impl EditorApp {
             size,
             write_misses: false,
         };
+        // The box needs R_max measured on the field: once per bake and parameter change.
+        let shape_box = match self.shape_box {
+            Some((key, shape_box)) if key == (generation, self.project.params) => shape_box,
+            _ => {
+                let shape_box = maps.shape_box(&self.project.params);
+                self.shape_box = Some(((generation, self.project.params), shape_box));
+                shape_box
+            }
+        };
         // Not while painting: a measurement holds the maps, and a patch would then copy them.
-        if !self.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, &settings) {
+        if !self.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, shape_box, &settings) {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
         let callback = ViewportCallback::new(
             self.ready.clone(),
             self.upload.clone(),
             maps,
+            shape_box,
             &settings,
             rect,
             ppp,

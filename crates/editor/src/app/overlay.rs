@@ -5,8 +5,8 @@ use renderer::RenderMaps;
 
 use super::canvas_panel::Overlay;
 
-/// Distance between bands of the distance overlay, texels.
-pub const BAND_TEXELS: f32 = 8.0;
+/// Bands of the distance overlay per profile width (at least 4 texels apart).
+pub const BANDS_PER_WIDTH: f32 = 32.0;
 
 /// The overlay image of the profile's area (profile width × height pixels; the map's padding
 /// is left out), or `None` for [`Overlay::None`].
@@ -21,12 +21,13 @@ pub fn overlay_image(
     }
     let pad = maps.pad_texels as i32;
     let texels_per_unit = maps.shape_domain.texels_per_unit;
+    let band_texels = (width as f32 / BANDS_PER_WIDTH).max(4.0);
     let mut pixels = Vec::with_capacity(width as usize * height as usize);
     for row in 0..height as i32 {
         for column in 0..width as i32 {
             let texel = maps.shape_texel(column, row + pad);
             pixels.push(match overlay {
-                Overlay::Distance => distance_colour(texel.z * texels_per_unit),
+                Overlay::Distance => distance_colour(texel.z * texels_per_unit, band_texels),
                 _ => gradient_colour(texel.x, texel.y),
             });
         }
@@ -34,12 +35,12 @@ pub fn overlay_image(
     Some(egui::ColorImage::new([width as usize, height as usize], pixels))
 }
 
-/// Blue inside, orange outside, darker every [`BAND_TEXELS`], a white line on the edge.
-fn distance_colour(distance_texels: f32) -> egui::Color32 {
+/// Blue inside, orange outside, darker every `band_texels`, a white line on the edge.
+fn distance_colour(distance_texels: f32, band_texels: f32) -> egui::Color32 {
     if distance_texels.abs() < 0.5 {
         return egui::Color32::WHITE;
     }
-    let band = (distance_texels.abs() / BAND_TEXELS).fract();
+    let band = (distance_texels.abs() / band_texels).fract();
     let shade = 0.55 + 0.45 * band;
     let (r, g, b) = if distance_texels < 0.0 { (60.0, 120.0, 255.0) } else { (255.0, 150.0, 40.0) };
     egui::Color32::from_rgb((r * shade) as u8, (g * shade) as u8, (b * shade) as u8)

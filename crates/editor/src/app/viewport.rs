@@ -140,12 +140,12 @@ impl ViewportCallback {
         ready: ReadyResources,
         upload: Upload,
         maps: Arc<RenderMaps>,
+        shape_box: ShapeBox,
         settings: &FrameSettings,
         rect: egui::Rect,
         pixels_per_point: f32,
         srgb_target: bool,
     ) -> Self {
-        let shape_box = maps.shape_box(&settings.params);
         let origin = [(rect.min.x * pixels_per_point).round(), (rect.min.y * pixels_per_point).round()];
         let frame = FrameUniforms::new(&maps, &shape_box, settings).in_viewport(origin, srgb_target);
         Self { ready, upload, maps, frame, shape_box }

@@ -353,3 +353,50 @@ fn new_asks_about_unsaved_changes_and_save_as_then_open_round_trips() {
     assert!(!harness.state().is_modified());
     wait_for_bake(&mut harness);
 }
+
+#[test]
+fn importing_a_profile_and_a_height_map_rebakes_and_bad_files_change_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let before_profile = harness.state().profile().clone();
+    let before_view = viewport_pixels(&mut harness);
+
+    // A file that is not a PNG: a clear message, nothing lost.
+    let junk = dir.path().join("junk.png");
+    std::fs::write(&junk, b"not an image").unwrap();
+    harness.state_mut().request(editor::app::FileAction::ImportProfile(junk.clone()));
+    harness.step();
+    assert_eq!(harness.state().profile(), &before_profile);
+    assert!(!harness.state().status().is_empty(), "no message for a broken file");
+    harness.state_mut().request(editor::app::FileAction::LoadHeightMap(junk));
+    harness.step();
+    assert!(!harness.state().is_modified());
+
+    // A height map of strong rings changes the render; the profile stays.
+    let rings = profile_painter::HeightMap::from_fn(64, 64, |_, row| ((row / 4) % 2) as f32).unwrap();
+    let rings_path = dir.path().join("rings.png");
+    std::fs::write(&rings_path, rings.to_png_bytes().unwrap()).unwrap();
+    harness.state_mut().request(editor::app::FileAction::LoadHeightMap(rings_path));
+    wait_for_bake(&mut harness);
+    harness.step();
+    assert!(harness.state().is_modified());
+    assert_eq!(harness.state().current_project().height_map.as_ref(), Some(&rings));
+    let with_rings = viewport_pixels(&mut harness);
+    let changed = before_view.chunks_exact(4).zip(with_rings.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "the height map did not change the render ({changed} pixels)");
+
+    // A profile PNG of the same size replaces the profile as one undoable step.
+    let block = profile_painter::Profile::from_fn(before_profile.width(), before_profile.height(), |i, j| {
+        (i < 200 && (100..600).contains(&j)) as u8 as f32
+    })
+    .unwrap();
+    let block_path = dir.path().join("block.png");
+    std::fs::write(&block_path, block.to_png_bytes().unwrap()).unwrap();
+    harness.state_mut().request(editor::app::FileAction::ImportProfile(block_path));
+    wait_for_bake(&mut harness);
+    assert_eq!(harness.state().profile(), &block);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.step();
+    assert_eq!(harness.state().profile(), &before_profile);
+}

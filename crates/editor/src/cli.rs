@@ -7,6 +7,7 @@ use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
 use crate::bench_cmd::BenchArgs;
+use crate::export_cmd::ExportArgs;
 use crate::render_cmd::RenderArgs;
 use profile_painter::{HeightMap, Profile};
 use projects::Project;
@@ -43,6 +44,9 @@ enum Command {
     /// Render a project to a PNG (and optionally its AOVs to .npy); flags override the
     /// project's stored values for this run only.
     Render(RenderArgs),
+    /// Export maps (PNG, 16-bit PNG, EXR), the shape box (OBJ, glTF), shaders (WGSL, GLSL,
+    /// HLSL) and a manifest for engines.
+    Export(ExportArgs),
     /// Speed and accuracy measurements (`bench render`: frame cost against the fill-rate floor).
     Bench(BenchArgs),
 }
@@ -64,6 +68,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> anyhow::Result<()> {
         }
         Some(Command::New { profile, height_map, out }) => new_project(&profile, height_map.as_deref(), &out),
         Some(Command::Render(args)) => crate::render_cmd::render(&args),
+        Some(Command::Export(args)) => crate::export_cmd::export(&args),
         Some(Command::Bench(args)) => crate::bench_cmd::bench(&args),
     }
 }

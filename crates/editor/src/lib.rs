@@ -4,4 +4,5 @@
 pub mod app;
 pub mod bench_cmd;
 pub mod cli;
+pub mod export_cmd;
 pub mod render_cmd;

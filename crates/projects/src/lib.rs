@@ -1,9 +1,10 @@
 //! The revbump project as a file (CONTRACT §4): one zip holding `project.json` (format name,
 //! version, parameters, camera, light, quality) and 16-bit grey PNG layers (`profile.png`,
 //! optional `height.png`). Saving is atomic; loading validates everything and fails with a
-//! typed error, never a panic.
+//! typed error, never a panic. [`export`] turns a project into files for engines.
 
 mod error;
+pub mod export;
 mod file;
 mod manifest;
 mod project;

@@ -1,0 +1,199 @@
+//! `projects::export` read back with other people's readers: the OBJ with tobj, the glTF with
+//! the gltf crate, the maps with the image crate; the exported WGSL re-validated by naga; the
+//! manifest lists exactly the files written.
+
+use std::path::Path;
+
+use profile_painter::bake::{ShapeBakeOptions, bake_depth_map, bake_shape_map};
+use projects::Project;
+use projects::export::{ExportError, export_project};
+use renderer::{MapPrecision, RenderMaps};
+
+fn export_example(directory: &Path) -> (Project, Vec<projects::export::ExportedFile>) {
+    let project = Project::example();
+    let mut stages = Vec::new();
+    let files =
+        export_project(&project, "example", directory, &mut |stage| stages.push(stage.to_owned())).unwrap();
+    assert_eq!(stages, projects::export::STAGES.map(str::to_owned));
+    (project, files)
+}
+
+fn shape_box(project: &Project) -> renderer::ShapeBox {
+    let maps =
+        RenderMaps::bake(&project.profile, project.height_map.as_ref(), &project.params, MapPrecision::Float)
+            .unwrap();
+    maps.shape_box(&project.params)
+}
+
+#[test]
+fn obj_and_gltf_read_back_as_the_renderers_shape_box() {
+    let dir = tempfile::tempdir().unwrap();
+    let (project, _) = export_example(dir.path());
+    let expected = shape_box(&project);
+    let corners: Vec<[f32; 3]> = expected.corners().iter().map(|c| c.to_array()).collect();
+
+    // OBJ through tobj: 8 positions, 12 triangles, texture coordinates u v of each corner.
+    let (models, materials) = tobj::load_obj(
+        dir.path().join("shape_box.obj"),
+        &tobj::LoadOptions { single_index: true, ..Default::default() },
+    )
+    .unwrap();
+    assert_eq!(models.len(), 1);
+    assert_eq!(materials.unwrap().len(), 1);
+    let mesh = &models[0].mesh;
+    assert_eq!(mesh.indices.len(), 36);
+    let positions: Vec<[f32; 3]> = mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    for p in &positions {
+        assert!(corners.contains(p), "{p:?} is not a corner of the shape box");
+        for axis in 0..3 {
+            assert!(p[axis] >= expected.min[axis] && p[axis] <= expected.max[axis]);
+        }
+    }
+    for (p, uv) in positions.iter().zip(mesh.texcoords.chunks_exact(2)) {
+        assert_eq!([p[0], p[1]], [uv[0], uv[1]], "vt u v is the object-space x y");
+    }
+    // tobj keeps two texture components; the third (w = z) is read here directly.
+    let obj = std::fs::read_to_string(dir.path().join("shape_box.obj")).unwrap();
+    let vt: Vec<[f32; 3]> = obj
+        .lines()
+        .filter_map(|l| l.strip_prefix("vt "))
+        .map(|l| {
+            let v: Vec<f32> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    assert_eq!(vt, corners);
+
+    // glTF through the gltf crate: positions, the object-space attribute, indices, bounds, extras.
+    let (document, buffers, _) = gltf::import(dir.path().join("shape_box.gltf")).unwrap();
+    let mesh = document.meshes().next().unwrap();
+    let primitive = mesh.primitives().next().unwrap();
+    let reader = primitive.reader(|buffer| Some(&buffers[buffer.index()]));
+    let positions: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+    assert_eq!(positions, corners);
+    let indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
+    let expected_indices: Vec<u32> =
+        renderer::ShapeBox::TRIANGLES.iter().flatten().map(|&i| i as u32).collect();
+    assert_eq!(indices, expected_indices);
+    let bounds = primitive.bounding_box();
+    assert_eq!(bounds.min, expected.min.to_array());
+    assert_eq!(bounds.max, expected.max.to_array());
+    let (_, object) = primitive
+        .attributes()
+        .find(|(semantic, _)| *semantic == gltf::Semantic::Extras("REVBUMP_OBJECT".into()))
+        .expect("the _REVBUMP_OBJECT attribute");
+    let object: Vec<[f32; 3]> =
+        gltf::accessor::Iter::<[f32; 3]>::new(object, |buffer| Some(&buffers[buffer.index()][..]))
+            .unwrap()
+            .collect();
+    assert_eq!(object, corners);
+    let extras = mesh.extras().as_ref().expect("extras on the mesh").get();
+    let extras: serde_json::Value = serde_json::from_str(extras).unwrap();
+    assert_eq!(extras["revbump"]["params"]["bump"].as_f64().unwrap() as f32, project.params.bump);
+}
+
+#[test]
+fn maps_read_back_equal_the_bake_within_their_precision() {
+    let dir = tempfile::tempdir().unwrap();
+    let (project, _) = export_example(dir.path());
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+    let maps =
+        RenderMaps::bake(&project.profile, project.height_map.as_ref(), &project.params, MapPrecision::Float)
+            .unwrap();
+    let shape = bake_shape_map(&project.profile, ShapeBakeOptions { pad_texels: maps.pad_texels });
+    let offset = manifest["shape_map"]["distance_offset"].as_f64().unwrap() as f32;
+    let scale = manifest["shape_map"]["distance_scale"].as_f64().unwrap() as f32;
+    assert_eq!(manifest["shape_map"]["size"][0], shape.domain.width);
+
+    let exr = image::open(dir.path().join("shape.exr")).unwrap().into_rgba32f();
+    let png16 = image::open(dir.path().join("shape_rgba16.png")).unwrap().into_rgba16();
+    let png8 = image::open(dir.path().join("shape_rgba8.png")).unwrap().into_rgba8();
+    assert_eq!(exr.dimensions(), (shape.domain.width, shape.domain.height));
+    for (k, texel) in shape.texels.iter().enumerate() {
+        let (x, y) = ((k as u32) % shape.domain.width, (k as u32) / shape.domain.width);
+        assert_eq!(exr.get_pixel(x, y).0, *texel, "EXR texel ({x}, {y})");
+        let decode = |raw: [f32; 4], quantum: f32| {
+            let got = [raw[0] * 2.0 - 1.0, raw[1] * 2.0 - 1.0, offset + scale * raw[2], raw[3]];
+            let tolerance = [quantum, quantum, 0.5 * quantum * scale + 1e-6, 0.0];
+            for c in 0..4 {
+                assert!(
+                    (got[c] - texel[c]).abs() <= tolerance[c] + 1e-6,
+                    "({x}, {y}) channel {c}: {} vs {}",
+                    got[c],
+                    texel[c]
+                );
+            }
+        };
+        decode(png16.get_pixel(x, y).0.map(|v| v as f32 / 65535.0), 1.0 / 65535.0);
+        decode(png8.get_pixel(x, y).0.map(|v| v as f32 / 255.0), 1.0 / 255.0);
+    }
+
+    let height_map = project.height_map.as_ref().unwrap();
+    let depth = bake_depth_map(height_map);
+    let derivative_scale = manifest["depth_map"]["derivative_scale"].as_f64().unwrap() as f32;
+    let exr = image::open(dir.path().join("depth.exr")).unwrap().into_rgba32f();
+    let png16 = image::open(dir.path().join("depth_rgba16.png")).unwrap().into_rgba16();
+    for (k, texel) in depth.texels.iter().enumerate() {
+        let (x, y) = ((k as u32) % depth.width, (k as u32) / depth.width);
+        let e = exr.get_pixel(x, y).0;
+        assert_eq!([e[0], e[1]], *texel);
+        let p = png16.get_pixel(x, y).0;
+        for c in 0..2 {
+            let got = (p[c] as f32 - 32768.0) / 32767.0 * derivative_scale;
+            assert!((got - texel[c]).abs() <= derivative_scale / 32767.0, "depth ({x}, {y}) {c}");
+        }
+    }
+}
+
+#[test]
+fn shaders_validate_and_the_manifest_lists_every_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, files) = export_example(dir.path());
+    let wgsl = std::fs::read_to_string(dir.path().join("revolution.wgsl")).unwrap();
+    let module = naga::front::wgsl::parse_str(&wgsl).unwrap();
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .unwrap();
+    for (file, needles) in [
+        ("revolution.vert.glsl", &["#version 330 core", "void main()"][..]),
+        ("revolution.frag.glsl", &["#version 330 core", "gl_FragDepth"]),
+        ("revolution_es300.frag.glsl", &["#version 300 es", "gl_FragDepth"]),
+        ("revolution.hlsl", &["vs_main", "fs_main", "register(t1)"]),
+    ] {
+        let text = std::fs::read_to_string(dir.path().join(file)).unwrap();
+        for needle in needles {
+            assert!(text.contains(needle), "{file} lacks {needle}");
+        }
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+    let mut listed: Vec<String> = manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["file"].as_str().unwrap().to_owned())
+        .collect();
+    listed.push("manifest.json".into());
+    listed.sort();
+    let mut on_disk: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    on_disk.sort();
+    assert_eq!(listed, on_disk);
+    for file in &files {
+        assert_eq!(std::fs::metadata(dir.path().join(&file.name)).unwrap().len() as usize, file.bytes);
+    }
+    assert_eq!(manifest["uniforms"]["size_bytes"], 320);
+}
+
+#[test]
+fn an_empty_profile_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let project = Project::new(profile_painter::Profile::new(32, 32).unwrap(), None);
+    let error = export_project(&project, "empty", &out, &mut |_| {}).unwrap_err();
+    assert!(matches!(error, ExportError::EmptyProfile), "{error}");
+    assert!(!out.exists());
+}

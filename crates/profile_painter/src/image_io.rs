@@ -20,6 +20,18 @@ pub enum ImageError {
         /// Height from the header.
         height: u32,
     },
+    /// The file is too short to hold the pixels its header announces (damaged or hostile).
+    #[error(
+        "the file is {bytes} bytes, too short to hold the {width} × {height} pixels its header announces (a damaged file)"
+    )]
+    TooShort {
+        /// The file's length.
+        bytes: usize,
+        /// Width from the header.
+        width: u32,
+        /// Height from the header.
+        height: u32,
+    },
     /// The image could not be encoded.
     #[error("the image could not be encoded ({0})")]
     Encode(image::ImageError),
@@ -37,7 +49,31 @@ pub fn dimensions(bytes: &[u8]) -> Result<(u32, u32), ImageError> {
         .map_err(ImageError::Decode)
 }
 
-/// Decodes an image, refusing headers over [`MAX_SIDE`] per side before any pixel is allocated.
+/// Deflate's largest compression ratio (258-byte matches in 2-bit codes, rounded up): a PNG's
+/// compressed image data is never shorter than its raw rows divided by this.
+const MAX_DEFLATE_RATIO: u64 = 1032;
+
+/// The raw (filtered, uncompressed) bytes of a PNG's rows, from its IHDR bit depth and colour
+/// type; `None` for files that are not PNG or whose header is not one.
+fn png_raw_bytes(bytes: &[u8], width: u32, height: u32) -> Option<u64> {
+    const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+    if bytes.len() < 29 || bytes[..8] != SIGNATURE || &bytes[12..16] != b"IHDR" {
+        return None;
+    }
+    let (bit_depth, colour_type) = (bytes[24] as u64, bytes[25]);
+    let channels = match colour_type {
+        0 | 3 => 1,
+        4 => 2,
+        2 => 3,
+        6 => 4,
+        _ => return None,
+    };
+    let row_bits = width as u64 * channels * bit_depth;
+    Some((row_bits.div_ceil(8) + 1) * height as u64)
+}
+
+/// Decodes an image, refusing headers over [`MAX_SIDE`] per side, and PNG files too short for the
+/// pixels they announce, before any pixel is allocated.
 pub fn decode_limited(bytes: &[u8]) -> Result<DynamicImage, ImageError> {
     let reader = || {
         ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| ImageError::Decode(e.into()))
@@ -45,6 +81,11 @@ pub fn decode_limited(bytes: &[u8]) -> Result<DynamicImage, ImageError> {
     let (width, height) = reader()?.into_dimensions().map_err(ImageError::Decode)?;
     if width > MAX_SIDE || height > MAX_SIDE {
         return Err(ImageError::TooLarge { width, height });
+    }
+    if let Some(raw) = png_raw_bytes(bytes, width, height)
+        && (bytes.len() as u64).saturating_mul(MAX_DEFLATE_RATIO) < raw
+    {
+        return Err(ImageError::TooShort { bytes: bytes.len(), width, height });
     }
     let mut limits = Limits::default();
     limits.max_image_width = Some(MAX_SIDE);

@@ -400,3 +400,51 @@ fn importing_a_profile_and_a_height_map_rebakes_and_bad_files_change_nothing() {
     harness.step();
     assert_eq!(harness.state().profile(), &before_profile);
 }
+
+#[test]
+fn autosaved_work_is_offered_back_after_a_crash_and_a_save_clears_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let recovery = dir.path().join("recovery");
+    let path = dir.path().join("vase.revbump");
+    projects::save(&projects::Project::example(), &path).unwrap();
+    let open = |path: std::path::PathBuf, recovery: std::path::PathBuf| {
+        Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(move |creation| {
+            let project = projects::load(&path).unwrap();
+            EditorApp::from_creation(creation, project, Some(path.clone())).unwrap().with_recovery_dir(Some(recovery.clone()))
+        })
+    };
+
+    // Paint, autosave, and "crash" (drop the window without saving).
+    let painted = {
+        let mut harness = open(path.clone(), recovery.clone());
+        wait_for_bake(&mut harness);
+        assert!(!harness.state().asks());
+        let rect = harness.state().canvas_rect().unwrap();
+        drag(&mut harness, rect.lerp_inside(egui::vec2(0.8, 0.2)), rect.lerp_inside(egui::vec2(0.9, 0.5)), 4);
+        harness.state_mut().autosave_now();
+        harness.state().profile().clone()
+    };
+    assert_ne!(painted, projects::Project::example().profile);
+
+    // Reopening offers the work back; Recover restores it, still unsaved.
+    let mut harness = open(path.clone(), recovery.clone());
+    harness.step();
+    harness.step();
+    assert!(harness.state().asks(), "no recovery offer");
+    harness.get_by_label("Recover").click();
+    harness.step();
+    harness.step();
+    assert_eq!(harness.state().profile(), &painted);
+    assert!(harness.state().is_modified());
+    assert_eq!(projects::load(&path).unwrap().profile, projects::Project::example().profile, "the file is untouched");
+
+    // Saving clears the slot: the next session starts without an offer.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    harness.step();
+    assert_eq!(projects::load(&path).unwrap().profile, painted);
+    drop(harness);
+    let mut harness = open(path, recovery);
+    harness.step();
+    harness.step();
+    assert!(!harness.state().asks(), "an offer after a clean save");
+}

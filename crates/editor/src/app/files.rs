@@ -177,6 +177,9 @@ impl EditorApp {
     fn save_to(&mut self, path: &Path) -> anyhow::Result<String> {
         let project = self.current_project();
         projects::save(&project, path)?;
+        // The work is safe in the file now: its recovery slot (and the untitled one) go.
+        self.autosave.clear(self.path.as_deref());
+        self.autosave.clear(Some(path));
         self.path = Some(path.to_path_buf());
         self.edits_since_save = 0;
         self.saved_settings = (project.params, project.light, project.quality);
@@ -231,6 +234,7 @@ impl EditorApp {
                 }
                 Some(false) => {
                     self.guarded = None;
+                    self.autosave.clear(self.path.as_deref());
                     self.perform(action);
                 }
                 None => {}

@@ -8,6 +8,7 @@ mod files;
 pub mod measure;
 mod overlay;
 mod parameters;
+mod recovery;
 mod viewport;
 
 use std::path::PathBuf;
@@ -113,6 +114,10 @@ pub struct EditorApp {
     prefs: Prefs,
     /// Profile or height-map edits since the last save (undo counts as an edit).
     edits_since_save: u64,
+    /// Increases with every edit and parameter change (what an autosave has written).
+    revision: u64,
+    autosave: recovery::Autosave,
+    recovery_offer: Option<recovery::RecoveryOffer>,
     saved_settings: (Params, Light, Quality),
     guarded: Option<FileAction>,
     dropped_png: Option<PathBuf>,
@@ -140,7 +145,34 @@ impl EditorApp {
             .storage
             .and_then(|storage| eframe::get_value(storage, eframe::APP_KEY))
             .unwrap_or_default();
-        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs, uploader))
+        // Autosave lives beside eframe's own storage; without storage (tests) it is off unless
+        // asked for with `with_recovery_dir`.
+        let recovery_dir =
+            creation.storage.and_then(|_| eframe::storage_dir("revbump")).map(|dir| dir.join("recovery"));
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs, uploader).with_recovery_dir(recovery_dir))
+    }
+
+    /// Autosaves into `dir` (`None`: no autosave) and looks there for work a previous session
+    /// left unsaved, to offer it back.
+    pub fn with_recovery_dir(mut self, dir: Option<PathBuf>) -> Self {
+        self.autosave = recovery::Autosave::new(dir);
+        self.recovery_offer = self.autosave.offer(self.path.as_deref());
+        self
+    }
+
+    /// Writes the autosave now if there is unsaved work (instead of waiting for the interval),
+    /// and waits for it.
+    pub fn autosave_now(&mut self) {
+        self.autosave_tick(true);
+        self.autosave.finish();
+    }
+
+    fn autosave_tick(&mut self, force: bool) {
+        let revision = if self.is_modified() { self.revision.max(1) } else { 0 };
+        if self.autosave.due(revision, force) {
+            let project = self.current_project();
+            self.autosave.write(project, self.path.as_deref(), revision);
+        }
     }
 
     /// The profile being painted.
@@ -188,9 +220,56 @@ impl EditorApp {
         &self.status
     }
 
-    /// Whether a modal question (unsaved changes, dropped PNG, new size) is open.
+    /// Whether a modal question (unsaved changes, dropped PNG, new size, recovery) is open.
     pub fn asks(&self) -> bool {
-        self.guarded.is_some() || self.dropped_png.is_some() || self.new_size.is_some()
+        self.guarded.is_some() || self.dropped_png.is_some() || self.new_size.is_some() || self.recovery_offer.is_some()
+    }
+
+    /// The offer to recover unsaved work from a previous session, answered by the user.
+    fn recovery_modal(&mut self, ui: &egui::Ui) {
+        let Some(offer) = self.recovery_offer.clone() else { return };
+        let modal = egui::Modal::new(egui::Id::unique("recover")).show(ui.ctx(), |ui| {
+            ui.heading("Recover unsaved work?");
+            let name = offer.note.project.as_deref().map_or("an untitled project".into(), |p| p.display().to_string());
+            let age_s = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |now| now.as_secs().saturating_sub(offer.note.saved_at_unix_s));
+            ui.label(format!(
+                "The last session ended without saving {name}. Work autosaved {} minute(s) ago can be recovered.",
+                age_s / 60
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("Recover").clicked() {
+                    return Some(true);
+                }
+                if ui.button("Discard it").clicked() {
+                    return Some(false);
+                }
+                None
+            })
+            .inner
+        });
+        match modal.inner {
+            Some(true) => {
+                self.recovery_offer = None;
+                match projects::load(&offer.file) {
+                    Ok(project) => {
+                        let path = self.path.clone();
+                        self.replace_project(project, path);
+                        // The recovered work is not in the project file yet.
+                        self.edits_since_save = 1;
+                        self.revision += 1;
+                        self.status = "recovered the autosaved work; save it to keep it".into();
+                    }
+                    Err(error) => self.status = format!("could not recover the autosaved work: {error}"),
+                }
+            }
+            Some(false) => {
+                self.recovery_offer = None;
+                self.autosave.clear(self.path.as_deref());
+            }
+            None => {}
+        }
     }
 
     /// The newest frame-cost measurement (an error says why the frame could not be measured).
@@ -267,6 +346,9 @@ impl EditorApp {
             status: String::new(),
             prefs,
             edits_since_save: 0,
+            revision: 0,
+            autosave: recovery::Autosave::new(None),
+            recovery_offer: None,
             guarded: None,
             dropped_png: None,
             new_size: None,
@@ -330,6 +412,7 @@ impl EditorApp {
         self.profile_dirty = self.profile_dirty.union(rect);
         self.unbaked = self.unbaked.union(rect);
         self.edits_since_save += 1;
+        self.revision += 1;
         self.request_bake();
     }
 
@@ -725,6 +808,9 @@ impl eframe::App for EditorApp {
         egui::Panel::left("parameters").show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 let change = parameters::parameters_ui(ui, &mut self.project);
+                if change.render {
+                    self.revision += 1;
+                }
                 if change.rebake {
                     self.request_bake();
                 }
@@ -733,6 +819,8 @@ impl eframe::App for EditorApp {
         egui::Panel::left("canvas").default_size(440.0).show(ui, |ui| self.canvas_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.viewport_ui(ui));
         self.file_modals(ui);
+        self.recovery_modal(ui);
+        self.autosave_tick(false);
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

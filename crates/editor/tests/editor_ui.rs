@@ -410,7 +410,9 @@ fn autosaved_work_is_offered_back_after_a_crash_and_a_save_clears_it() {
     let open = |path: std::path::PathBuf, recovery: std::path::PathBuf| {
         Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(move |creation| {
             let project = projects::load(&path).unwrap();
-            EditorApp::from_creation(creation, project, Some(path.clone())).unwrap().with_recovery_dir(Some(recovery.clone()))
+            EditorApp::from_creation(creation, project, Some(path.clone()))
+                .unwrap()
+                .with_recovery_dir(Some(recovery.clone()))
         })
     };
 
@@ -436,7 +438,11 @@ fn autosaved_work_is_offered_back_after_a_crash_and_a_save_clears_it() {
     harness.step();
     assert_eq!(harness.state().profile(), &painted);
     assert!(harness.state().is_modified());
-    assert_eq!(projects::load(&path).unwrap().profile, projects::Project::example().profile, "the file is untouched");
+    assert_eq!(
+        projects::load(&path).unwrap().profile,
+        projects::Project::example().profile,
+        "the file is untouched"
+    );
 
     // Saving clears the slot: the next session starts without an offer.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
@@ -447,4 +453,32 @@ fn autosaved_work_is_offered_back_after_a_crash_and_a_save_clears_it() {
     harness.step();
     harness.step();
     assert!(!harness.state().asks(), "an offer after a clean save");
+}
+
+#[test]
+fn export_from_the_editor_writes_the_current_project() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("engine");
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let rect = harness.state().canvas_rect().unwrap();
+    drag(&mut harness, rect.lerp_inside(egui::vec2(0.8, 0.2)), rect.lerp_inside(egui::vec2(0.9, 0.5)), 3);
+    harness.state_mut().request(editor::app::FileAction::Export(out.clone()));
+    let started = Instant::now();
+    while harness.state().exporting() {
+        harness.step();
+        assert!(started.elapsed() < Duration::from_secs(120), "the export never finished");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(harness.state().status().starts_with("exported"), "{}", harness.state().status());
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    // The export holds the painted profile, not the file's: its map is that profile's bake.
+    let profile = harness.state().profile();
+    let maps =
+        renderer::RenderMaps::bake(profile, None, &harness.state().params(), Default::default()).unwrap();
+    assert_eq!(manifest["shape_map"]["size"][0], maps.shape_domain.width);
+    let exr = image::open(out.join("shape.exr")).unwrap().into_rgba32f();
+    let renderer::maps::ShapeTexels::Float(texels) = &maps.shape else { unreachable!() };
+    assert_eq!(exr.get_pixel(100, 100).0, texels[100 * maps.shape_domain.width as usize + 100]);
 }

@@ -36,6 +36,23 @@ const MANIFEST: &str = "project.json";
 const PROFILE: &str = "profile.png";
 const HEIGHT: &str = "height.png";
 
+/// The steps from each older format version to the next: `MIGRATIONS[k]` turns the
+/// `project.json` of version k + 1 into version k + 2. Version 1 is the first format, so there
+/// are none yet. A format change adds its step here, bumps [`CURRENT_VERSION`], and keeps a
+/// file of the old version under `tests/fixtures/` that must go on loading.
+const MIGRATIONS: [fn(serde_json::Value) -> Result<serde_json::Value, ProjectError>; 0] = [];
+
+/// `project.json` of format `version` brought to [`CURRENT_VERSION`].
+fn migrate(version: u32, mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
+    for step in MIGRATIONS.iter().skip(version.saturating_sub(1) as usize) {
+        value = step(value)?;
+    }
+    if let Some(object) = value.as_object_mut() {
+        object.insert("version".into(), CURRENT_VERSION.into());
+    }
+    Ok(value)
+}
+
 /// Serializes a project into the bytes of a `.revbump` file.
 pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
     project.validate()?;
@@ -207,9 +224,10 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
     if probe.version == 0 {
         return Err(ProjectError::UnknownVersion(probe.version));
     }
-    // Version 1 is the first and current format: no migration yet.
-    let manifest: Manifest =
+    let value: serde_json::Value =
         serde_json::from_slice(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
+    let manifest: Manifest = serde_json::from_value(migrate(probe.version, value)?)
+        .map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
     let profile = read_layer(&mut archive, "profile", PROFILE, &manifest.profile, Profile::from_image_bytes)?;
     let height_map = match &manifest.height_map {

@@ -31,6 +31,8 @@ pub enum FileAction {
     ImportProfile(PathBuf),
     /// Use this PNG as the micro-relief height map.
     LoadHeightMap(PathBuf),
+    /// Export maps, shape box, shaders and manifest into this folder (`revbump export`).
+    Export(PathBuf),
     /// Close the window.
     Quit,
 }
@@ -59,6 +61,8 @@ pub enum DialogKind {
     ImportProfile,
     /// Pick a PNG for the height map.
     LoadHeightMap,
+    /// Pick the export folder.
+    Export,
 }
 
 /// Opens a native dialog on its own thread.
@@ -70,6 +74,7 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
         DialogKind::SaveAs => FileAction::SaveAs,
         DialogKind::ImportProfile => FileAction::ImportProfile,
         DialogKind::LoadHeightMap => FileAction::LoadHeightMap,
+        DialogKind::Export => FileAction::Export,
     };
     std::thread::spawn(move || {
         let mut dialog = rfd::FileDialog::new();
@@ -86,6 +91,7 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
             DialogKind::ImportProfile | DialogKind::LoadHeightMap => {
                 dialog.add_filter("PNG image", &["png"]).pick_file()
             }
+            DialogKind::Export => dialog.set_title("Export for engines into…").pick_folder(),
         };
         let _ = send.send(path);
     });
@@ -162,6 +168,10 @@ impl EditorApp {
                     self.request_bake();
                     format!("height map {} ({} × {})", path.display(), size.0, size.1)
                 })
+            }
+            FileAction::Export(directory) => {
+                self.start_export(directory);
+                return;
             }
             FileAction::Quit => {
                 self.quit_confirmed = true;
@@ -337,6 +347,11 @@ impl EditorApp {
             self.request_bake();
         }
         ui.separator();
+        let exporting = self.export_job.is_some();
+        if ui.add_enabled(!exporting, egui::Button::new("Export for engines…")).clicked() {
+            self.dialog = Some(open_dialog(DialogKind::Export, directory.as_deref()));
+        }
+        ui.separator();
         if ui.button("Quit (Ctrl+Q)").clicked() {
             self.request(FileAction::Quit);
         }
@@ -350,6 +365,59 @@ impl EditorApp {
                 self.request(action);
             }
         }
+    }
+}
+
+/// An export running on its own thread: its stage messages, then its result.
+pub enum ExportMessage {
+    /// The stage it is in.
+    Stage(String),
+    /// Done: the summary, or the error.
+    Done(Result<String, String>),
+}
+
+impl EditorApp {
+    /// Exports the project as it is now into `directory`, on a thread; progress and the result
+    /// show in the status bar.
+    pub fn start_export(&mut self, directory: PathBuf) {
+        let project = self.current_project();
+        let name = self
+            .path
+            .as_deref()
+            .and_then(Path::file_name)
+            .map_or("untitled".into(), |n| n.to_string_lossy().into_owned());
+        let (send, receive) = channel();
+        self.export_job = Some(receive);
+        std::thread::spawn(move || {
+            let result = projects::export::export_project(&project, &name, &directory, &mut |stage| {
+                let _ = send.send(ExportMessage::Stage(stage.to_owned()));
+            })
+            .map(|files| {
+                let bytes: usize = files.iter().map(|f| f.bytes).sum();
+                format!("exported {} files ({bytes} bytes) into {}", files.len(), directory.display())
+            })
+            .map_err(|error| format!("export failed: {error}"));
+            let _ = send.send(ExportMessage::Done(result));
+        });
+    }
+
+    /// Picks up an export's progress; returns whether it is still running.
+    pub(super) fn poll_export(&mut self) -> bool {
+        let Some(job) = &self.export_job else { return false };
+        let mut finished = false;
+        for message in job.try_iter() {
+            match message {
+                ExportMessage::Stage(stage) => self.status = format!("exporting: {stage}…"),
+                ExportMessage::Done(result) => {
+                    self.status = result.unwrap_or_else(|error| error);
+                    finished = true;
+                }
+            }
+        }
+        if finished {
+            self.export_job = None;
+        }
+        !finished
     }
 }
 

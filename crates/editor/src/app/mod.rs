@@ -123,6 +123,7 @@ pub struct EditorApp {
     dropped_png: Option<PathBuf>,
     new_size: Option<[u32; 2]>,
     dialog: Option<PendingDialog>,
+    export_job: Option<std::sync::mpsc::Receiver<files::ExportMessage>>,
     quit_confirmed: bool,
     resample_side: u32,
     title: String,
@@ -149,7 +150,8 @@ impl EditorApp {
         // asked for with `with_recovery_dir`.
         let recovery_dir =
             creation.storage.and_then(|_| eframe::storage_dir("revbump")).map(|dir| dir.join("recovery"));
-        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs, uploader).with_recovery_dir(recovery_dir))
+        Ok(Self::new(project, path, &creation.egui_ctx, srgb, prefs, uploader)
+            .with_recovery_dir(recovery_dir))
     }
 
     /// Autosaves into `dir` (`None`: no autosave) and looks there for work a previous session
@@ -220,9 +222,17 @@ impl EditorApp {
         &self.status
     }
 
+    /// Whether an export started from the editor is still running.
+    pub fn exporting(&self) -> bool {
+        self.export_job.is_some()
+    }
+
     /// Whether a modal question (unsaved changes, dropped PNG, new size, recovery) is open.
     pub fn asks(&self) -> bool {
-        self.guarded.is_some() || self.dropped_png.is_some() || self.new_size.is_some() || self.recovery_offer.is_some()
+        self.guarded.is_some()
+            || self.dropped_png.is_some()
+            || self.new_size.is_some()
+            || self.recovery_offer.is_some()
     }
 
     /// The offer to recover unsaved work from a previous session, answered by the user.
@@ -353,6 +363,7 @@ impl EditorApp {
             dropped_png: None,
             new_size: None,
             dialog: None,
+            export_job: None,
             quit_confirmed: false,
             title: String::new(),
             viewport_rect: None,
@@ -783,6 +794,9 @@ impl eframe::App for EditorApp {
             self.receive(ui.ctx(), result);
         }
         self.poll_dialog();
+        if self.poll_export() {
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
+        }
         self.handle_dropped_files(ui);
         if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quit_confirmed {
             if self.is_modified() {

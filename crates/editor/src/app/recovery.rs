@@ -82,7 +82,11 @@ impl Autosave {
             self.error = writing.join().unwrap_or_else(|_| Err("the autosave thread failed".into())).err();
         }
         let interval_passed = force || self.last.elapsed() >= AUTOSAVE_INTERVAL;
-        self.dir.is_some() && edits != 0 && self.written_edits != Some(edits) && interval_passed && self.writing.is_none()
+        self.dir.is_some()
+            && edits != 0
+            && self.written_edits != Some(edits)
+            && interval_passed
+            && self.writing.is_none()
     }
 
     /// Writes `project` (revision `edits`, belonging to `path`) to its slot on a thread.
@@ -93,7 +97,9 @@ impl Autosave {
         let (file, note_file) = slot(&dir, path);
         let note = RecoveryNote {
             project: path.map(Path::to_path_buf),
-            saved_at_unix_s: SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).map_or(0, |d| d.as_secs()),
+            saved_at_unix_s: SystemTime::now()
+                .duration_since(SystemTime::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs()),
         };
         self.writing = Some(std::thread::spawn(move || {
             std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;

@@ -2,7 +2,7 @@
 //! version has a fixture here (`fixtures/vN_*.revbump`), written once by that version and never
 //! regenerated; version 1 is the first format.
 
-use projects::{CURRENT_VERSION, Project, load};
+use projects::{Project, load};
 use renderer::{Camera, Light, MapPrecision, Params, Quality, Stepping};
 
 /// The project `fixtures/v1_small.revbump` was saved from (by `revbump` 0.1.0, format 1).
@@ -26,7 +26,6 @@ fn v1_project() -> Project {
 #[test]
 fn version_1_files_load_unchanged() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v1_small.revbump");
-    assert!(CURRENT_VERSION >= 1);
     let loaded = load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(loaded, v1_project());
 }

@@ -31,6 +31,9 @@ enum BenchWhat {
         #[arg(long, default_value_t = 9)]
         frames: u32,
     },
+    /// Error against exact intersections and cost of every quality setting, with presets;
+    /// writes docs/accuracy.md and docs/accuracy.csv.
+    Accuracy(crate::bench_accuracy::AccuracyArgs),
     /// Edit → preview latency: one brush-stroke step applied to the profile, the shape map
     /// patched (the editor's live path) or re-baked whole (the baseline), and the change
     /// uploaded to the GPU, at 512² to 4096².
@@ -71,6 +74,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
     match &args.what {
         BenchWhat::Render { project, frames } => bench_render(project.as_deref(), *frames),
         BenchWhat::Edit { steps } => bench_edit((*steps).max(2)),
+        BenchWhat::Accuracy(args) => crate::bench_accuracy::bench_accuracy(args),
     }
 }
 

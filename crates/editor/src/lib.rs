@@ -2,6 +2,7 @@
 //! library so the integration tests can drive the editor with egui_kittest.
 
 pub mod app;
+pub mod bench_accuracy;
 pub mod bench_cmd;
 pub mod cli;
 pub mod export_cmd;

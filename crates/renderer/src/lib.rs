@@ -5,6 +5,7 @@
 //!
 //! Units follow the contract: object space, +Y up, the profile's width is 1.
 
+pub mod analytic;
 pub mod cpu;
 pub mod frame;
 #[cfg(feature = "gpu")]
@@ -12,6 +13,7 @@ pub mod gpu;
 pub mod image;
 pub mod live;
 pub mod maps;
+pub mod presets;
 pub mod render;
 pub mod scene;
 pub mod shader;

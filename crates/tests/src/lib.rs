@@ -1,4 +1,4 @@
-//! Cross-crate integration tests for revbump live in `tests/`; this library holds what they
-//! share: the analytic ground truth the renderer is measured against.
+//! Cross-crate integration tests for revbump live in `tests/`. The analytic ground truth they
+//! measure the renderer against is `renderer::analytic` (also used by `revbump bench accuracy`).
 
-pub mod analytic;
+pub use renderer::analytic;

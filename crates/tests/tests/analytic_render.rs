@@ -83,18 +83,7 @@ pub fn measure(
         write_misses: true,
     };
     let outcome = renderer.render(&maps, &settings, backend);
-    let (y_top, y_bot) = profile.y_extent().unwrap();
-    let mut solid = ExactSolid {
-        shape,
-        e: params.extension as f64,
-        b: params.bevel as f64,
-        c: params.chamfer.map_or(f64::INFINITY, f64::from),
-        y_top: y_top as f64,
-        y_bot: y_bot as f64,
-        repeat: params.repeat,
-        pitch: 0.0,
-    };
-    solid.pitch = 2.0 * solid.largest_radius();
+    let solid = ExactSolid::new(shape, &params, &profile).unwrap();
     let agreement = compare(&outcome.image.aov, &exact_camera(&camera), &solid, 1.0 / SIDE as f64, 100.0);
     (agreement, outcome.image)
 }

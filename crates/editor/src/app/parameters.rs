@@ -68,6 +68,7 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
     variant_ui(ui, &mut project.params);
     ui.separator();
     ui.heading("Quality");
+    presets_ui(ui, &mut project.quality);
     let quality = &mut project.quality;
     ui.add(
         egui::Slider::new(&mut quality.iterations, 4..=MAX_ITERATIONS.min(1024))
@@ -123,4 +124,63 @@ fn light_ui(ui: &mut egui::Ui, light: &mut renderer::Light) {
     }
     ui.add(egui::Slider::new(&mut light.ambient, 0.0..=1.0).text("ambient"));
     ui.checkbox(&mut light.shadows, "soft shadows");
+}
+
+/// The measured presets (`renderer::presets`): a button each with its measured error and cost,
+/// and a small chart of the trade.
+fn presets_ui(ui: &mut egui::Ui, quality: &mut renderer::Quality) {
+    let presets = renderer::presets::quality_presets();
+    if presets.is_empty() {
+        ui.label("(no measured presets: run `revbump bench accuracy`)");
+        return;
+    }
+    ui.horizontal(|ui| {
+        for preset in &presets {
+            let selected = *quality == preset.quality;
+            let response = ui.selectable_label(selected, &preset.name).on_hover_text(format!(
+                "{} iterations, {} bisection steps, {:?} stepping\nmeasured on analytic shapes at {}²: mismatch {:.2} %, position median {:.3} texel (p99 {:.2}), normal median {:.2}°\n{:.1} steps/px, {:.0} ms per 800 × 600 frame on the measuring machine",
+                preset.quality.iterations,
+                preset.quality.refinement,
+                preset.quality.stepping,
+                preset.map_side,
+                preset.mismatch_percent,
+                preset.position_median_texels,
+                preset.position_p99_texels,
+                preset.normal_median_degrees,
+                preset.steps_per_pixel,
+                preset.frame_ms
+            ));
+            if response.clicked() {
+                *quality = renderer::Quality { precision: quality.precision, ..preset.quality };
+            }
+        }
+    });
+    if let Some(preset) = presets.iter().find(|p| {
+        p.quality.iterations == quality.iterations
+            && p.quality.refinement == quality.refinement
+            && p.quality.stepping == quality.stepping
+    }) {
+        ui.label(format!(
+            "{}: {:.2} % mismatch, {:.3} texel, {:.1} steps/px, {:.0} ms",
+            preset.name,
+            preset.mismatch_percent,
+            preset.position_median_texels,
+            preset.steps_per_pixel,
+            preset.frame_ms
+        ));
+    }
+    egui_plot::Plot::new("quality presets")
+        .height(90.0)
+        .x_axis_label("ms / frame")
+        .y_axis_label("mismatch %")
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            for preset in &presets {
+                let at = [preset.frame_ms, preset.mismatch_percent];
+                plot.points(egui_plot::Points::new(preset.name.clone(), vec![at]).radius(4.0));
+                plot.text(egui_plot::Text::new(preset.name.clone(), at.into(), preset.name.clone()));
+            }
+        });
 }

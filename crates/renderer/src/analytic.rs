@@ -1,7 +1,8 @@
 //! Analytic ground truth for the renderer: profiles whose exact 2-D distance is known in closed
 //! form, rasterized with anti-aliasing, and exact ray intersections with the contract's solid
-//! (CONTRACT §2) computed in f64 from those closed forms — independent of the renderer's code
-//! (its own rays, its own distance, its own root finding).
+//! (CONTRACT §2) computed in f64 from those closed forms — independent of the rest of this
+//! crate (its own rays, its own distance, its own root finding). The accuracy tests and
+//! `revbump bench accuracy` measure the renderer against it.
 
 use profile_painter::Profile;
 use rayon::prelude::*;
@@ -140,6 +141,26 @@ pub struct ExactSolid {
     pub repeat: [u32; 2],
     /// The repetition pitch 2 R_max (see [`ExactSolid::largest_radius`]).
     pub pitch: f64,
+}
+
+impl ExactSolid {
+    /// The exact solid of `shape` with the variant `params`, for its rasterized `profile`
+    /// (whose ink extent gives y_top and y_bot); `None` for an empty profile.
+    pub fn new(shape: Shape, params: &crate::Params, profile: &Profile) -> Option<Self> {
+        let (y_top, y_bot) = profile.y_extent()?;
+        let mut solid = Self {
+            shape,
+            e: params.extension as f64,
+            b: params.bevel as f64,
+            c: params.chamfer.map_or(f64::INFINITY, f64::from),
+            y_top: y_top as f64,
+            y_bot: y_bot as f64,
+            repeat: params.repeat,
+            pitch: 0.0,
+        };
+        solid.pitch = 2.0 * solid.largest_radius();
+        Some(solid)
+    }
 }
 
 /// An exact hit.
@@ -338,6 +359,8 @@ pub struct Agreement {
     pub mask_mismatches: usize,
     /// Median distance between rendered and exact hit points, texels.
     pub position_median_texels: f64,
+    /// 99th percentile of that distance, texels.
+    pub position_p99_texels: f64,
     /// Largest such distance, texels.
     pub position_max_texels: f64,
     /// Median angle between rendered and exact normals, degrees.
@@ -371,6 +394,15 @@ fn percentile(values: &mut [f64], fraction: f64) -> f64 {
     values[((values.len() - 1) as f64 * fraction).round() as usize]
 }
 
+/// The exact hit of every pixel of `camera`'s image (row-major), rays cut at `t_max`.
+pub fn exact_hits(camera: &ExactCamera, solid: &ExactSolid, t_max: f64) -> Vec<Option<ExactHit>> {
+    let [width, height] = camera.size;
+    (0..width * height)
+        .into_par_iter()
+        .map(|index| solid.trace(camera.eye, camera.ray(index % width, index / width), t_max))
+        .collect()
+}
+
 /// Compares AOVs `(height, width, 8)` with the exact solid seen through `camera`.
 ///
 /// # Panics
@@ -384,14 +416,19 @@ pub fn compare(
 ) -> Agreement {
     let [width, height] = camera.size;
     assert_eq!(aov.len(), (width * height) as usize, "one AOV entry per pixel");
-    let exact: Vec<Option<ExactHit>> = (0..width * height)
-        .into_par_iter()
-        .map(|index| solid.trace(camera.eye, camera.ray(index % width, index / width), t_max))
-        .collect();
+    compare_hits(aov, &exact_hits(camera, solid, t_max), texel)
+}
+
+/// Compares AOVs with precomputed exact hits (one per pixel, as [`exact_hits`] gives).
+///
+/// # Panics
+/// If the lengths differ.
+pub fn compare_hits(aov: &[[f32; 8]], exact: &[Option<ExactHit>], texel: f64) -> Agreement {
+    assert_eq!(aov.len(), exact.len(), "one AOV entry per exact pixel");
     let mut agreement = Agreement::default();
     let mut positions = Vec::new();
     let mut angles = Vec::new();
-    for (rendered, exact) in aov.iter().zip(&exact) {
+    for (rendered, exact) in aov.iter().zip(exact) {
         if rendered.iter().any(|v| !v.is_finite()) {
             agreement.non_finite += 1;
         }
@@ -410,6 +447,7 @@ pub fn compare(
         }
     }
     agreement.position_max_texels = positions.iter().cloned().fold(0.0, f64::max);
+    agreement.position_p99_texels = percentile(&mut positions.clone(), 0.99);
     agreement.position_median_texels = median(&mut positions);
     agreement.normal_median_degrees = median(&mut angles.clone());
     agreement.normal_p99_degrees = percentile(&mut angles, 0.99);

@@ -31,6 +31,12 @@ enum BenchWhat {
         #[arg(long, default_value_t = 9)]
         frames: u32,
     },
+    /// The ray-marched shape box against the equivalent lathe mesh at 1, 100 and 10 000 copies.
+    Mesh {
+        /// Timed frames per measurement (the median is reported).
+        #[arg(long, default_value_t = 9)]
+        frames: u32,
+    },
     /// Error against exact intersections and cost of every quality setting, with presets;
     /// writes docs/accuracy.md and docs/accuracy.csv.
     Accuracy(crate::bench_accuracy::AccuracyArgs),
@@ -75,6 +81,7 @@ pub fn bench(args: &BenchArgs) -> anyhow::Result<()> {
         BenchWhat::Render { project, frames } => bench_render(project.as_deref(), *frames),
         BenchWhat::Edit { steps } => bench_edit((*steps).max(2)),
         BenchWhat::Accuracy(args) => crate::bench_accuracy::bench_accuracy(args),
+        BenchWhat::Mesh { frames } => crate::bench_mesh::bench_mesh((*frames).max(1)),
     }
 }
 

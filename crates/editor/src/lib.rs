@@ -4,6 +4,8 @@
 pub mod app;
 pub mod bench_accuracy;
 pub mod bench_cmd;
+pub mod bench_mesh;
+pub mod chart_png;
 pub mod cli;
 pub mod export_cmd;
 pub mod render_cmd;

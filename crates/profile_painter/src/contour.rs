@@ -4,7 +4,7 @@
 //!
 //! Points are in texels, x to the right from the axis (the profile's left edge), y down.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use crate::profile::{COVERAGE_ONE, Profile};
 
@@ -37,7 +37,8 @@ pub fn outline(profile: &Profile) -> Vec<Polyline> {
         let (p, q) = (centre(x, y), centre(x1, y1));
         [p[0] + (q[0] - p[0]) * t, p[1] + (q[1] - p[1]) * t]
     };
-    let mut next: HashMap<EdgeKey, EdgeKey> = HashMap::new();
+    // Ordered, so every run chains (and then simplifies) the outline from the same points.
+    let mut next: BTreeMap<EdgeKey, EdgeKey> = BTreeMap::new();
     for y in -1..h {
         for x in -1..w {
             let inside =
@@ -181,6 +182,68 @@ pub fn lathe_estimate(profile: &Profile, tolerance: f32) -> Option<LatheEstimate
     Some(LatheEstimate { segments_around, profile_segments, triangles })
 }
 
+/// A triangle mesh of the revolved profile, object space (profile width = 1, +Y up, the axis is
+/// the Y axis), with flat normals per profile segment: the lathe mesh a conventional renderer
+/// would draw for the same silhouette accuracy.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LatheMesh {
+    /// Vertex positions.
+    pub positions: Vec<[f32; 3]>,
+    /// Unit vertex normals (outward).
+    pub normals: Vec<[f32; 3]>,
+    /// Triangles, counter-clockwise seen from outside.
+    pub indices: Vec<u32>,
+}
+
+/// The lathe mesh of [`lathe_estimate`]: the outline simplified to `tolerance` texels, each
+/// segment revolved in `segments_around` steps (quads as two triangles, a fan where a segment
+/// ends on the axis, nothing for segments along it).
+pub fn lathe_mesh(profile: &Profile, tolerance: f32) -> Option<LatheMesh> {
+    let estimate = lathe_estimate(profile, tolerance)?;
+    let n = estimate.segments_around as usize;
+    let (w, h) = (profile.width() as f32, profile.height() as f32);
+    // Texel coordinates (x right from the axis, y down) to the meridian plane (r, y up).
+    let meridian = |p: [f32; 2]| [p[0] / w, (h - p[1]) / w];
+    let mut mesh = LatheMesh::default();
+    for line in outline(profile).iter().map(|line| simplify(line, tolerance)) {
+        let count = if line.closed { line.points.len() } else { line.points.len() - 1 };
+        for k in 0..count {
+            let (a, b) = (line.points[k], line.points[(k + 1) % line.points.len()]);
+            let on_axis = |p: [f32; 2]| p[0] <= tolerance;
+            if on_axis(a) && on_axis(b) {
+                continue;
+            }
+            let (ma, mb) = (meridian(a), meridian(b));
+            // Outlines keep the inside on their right in image coordinates (y down), so on
+            // the left in the meridian plane (y up): the outward normal is (dy, −dr).
+            let (dr, dy) = (mb[0] - ma[0], mb[1] - ma[1]);
+            let length = dr.hypot(dy).max(1e-12);
+            let normal_2d = [dy / length, -dr / length];
+            let base = mesh.positions.len() as u32;
+            for step in 0..=n {
+                let angle = std::f32::consts::TAU * step as f32 / n as f32;
+                let (sin, cos) = angle.sin_cos();
+                for m in [ma, mb] {
+                    mesh.positions.push([m[0] * cos, m[1], m[0] * sin]);
+                    mesh.normals.push([normal_2d[0] * cos, normal_2d[1], normal_2d[0] * sin]);
+                }
+            }
+            for step in 0..n as u32 {
+                let (a0, b0, a1, b1) =
+                    (base + 2 * step, base + 2 * step + 1, base + 2 * step + 2, base + 2 * step + 3);
+                // One triangle where an end sits on the axis (its ring has collapsed).
+                if !on_axis(a) {
+                    mesh.indices.extend([a0, a1, b0]);
+                }
+                if !on_axis(b) {
+                    mesh.indices.extend([b0, a1, b1]);
+                }
+            }
+        }
+    }
+    Some(mesh)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,6 +266,34 @@ mod tests {
         assert!(lathe.triangles >= 4 * n && lathe.triangles <= 8 * n, "{lathe:?}");
         // π / acos(1 − 0.5/40) ≈ 19.8.
         assert_eq!(lathe.segments_around, 20);
+    }
+
+    #[test]
+    fn the_lathe_mesh_has_the_estimated_triangles_and_lies_on_the_solid() {
+        let profile = crate::demo::vase(256, 384).unwrap();
+        let estimate = lathe_estimate(&profile, 0.5).unwrap();
+        let mesh = lathe_mesh(&profile, 0.5).unwrap();
+        assert_eq!(mesh.indices.len() as u64, 3 * estimate.triangles);
+        // Every vertex lies within a texel of the profile's edge: its meridian point is on the
+        // ½-coverage outline of the profile, up to the simplification tolerance.
+        let texel = 1.0 / 256.0;
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            let r = p[0].hypot(p[2]);
+            let (column, row) = ((r / texel) as i64, ((1.5 - p[1]) / texel) as i64);
+            let mut near_edge = false;
+            for dy in -2..=2 {
+                for dx in -2..=2 {
+                    let (x, y) = (column + dx, row + dy);
+                    if x >= 0 && y >= 0 && x < 256 && y < 384 {
+                        let solid = profile.is_solid(x as u32, y as u32);
+                        near_edge |=
+                            solid != profile.is_solid(column.clamp(0, 255) as u32, row.clamp(0, 383) as u32);
+                    }
+                }
+            }
+            assert!(near_edge || r < 2.0 * texel, "vertex {p:?} is not on the outline");
+            assert!((n[0].hypot(n[1]).hypot(n[2]) - 1.0).abs() < 1e-4);
+        }
     }
 
     #[test]

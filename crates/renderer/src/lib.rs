@@ -10,6 +10,8 @@ pub mod cpu;
 pub mod frame;
 #[cfg(feature = "gpu")]
 pub mod gpu;
+#[cfg(feature = "gpu")]
+pub mod gpu_mesh;
 pub mod image;
 pub mod live;
 pub mod maps;

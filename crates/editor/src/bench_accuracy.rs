@@ -239,7 +239,7 @@ fn sweeps(quick: bool) -> Vec<(&'static str, Vec<Config>)> {
     ));
     list.push((
         "map precision",
-        [MapPrecision::Rgba8, MapPrecision::Float]
+        [MapPrecision::Rgba8, MapPrecision::Half, MapPrecision::Float]
             .iter()
             .map(|&p| with(Quality { precision: p, ..base.quality }))
             .collect(),
@@ -269,6 +269,7 @@ fn precision_name(precision: MapPrecision) -> &'static str {
     match precision {
         MapPrecision::Rgba8 => "rgba8",
         MapPrecision::Float => "float",
+        MapPrecision::Half => "half",
     }
 }
 

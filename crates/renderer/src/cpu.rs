@@ -116,6 +116,7 @@ impl<'a> CpuShader<'a> {
         let index = j as usize * self.maps.relief_size[0] as usize + i as usize;
         match &self.maps.relief {
             ReliefTexels::Float(texels) => Vec2::from(texels[index]),
+            ReliefTexels::Half(texels) => Vec2::from(texels[index].map(crate::maps::from_half)),
             ReliefTexels::Rgba8(texels) => {
                 let raw = Vec2::new(texels[index][0] as f32 / 255.0, texels[index][1] as f32 / 255.0);
                 (raw * 255.0 - 128.0) / 127.0 * self.decode.z

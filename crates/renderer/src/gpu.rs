@@ -259,6 +259,13 @@ impl FrameResources {
                 wgpu::TextureFormat::Rgba8Unorm,
                 texels.as_flattened(),
             )?,
+            ShapeTexels::Half(texels) => upload_texture(
+                context,
+                "shape map",
+                shape_size,
+                wgpu::TextureFormat::Rgba16Float,
+                bytemuck::cast_slice(texels),
+            )?,
         };
         let relief = match &maps.relief {
             ReliefTexels::Float(texels) => upload_texture(
@@ -274,6 +281,13 @@ impl FrameResources {
                 maps.relief_size,
                 wgpu::TextureFormat::Rgba8Unorm,
                 texels.as_flattened(),
+            )?,
+            ReliefTexels::Half(texels) => upload_texture(
+                context,
+                "depth map",
+                maps.relief_size,
+                wgpu::TextureFormat::Rg16Float,
+                bytemuck::cast_slice(texels),
             )?,
         };
         let device = &context.device;
@@ -332,6 +346,7 @@ impl FrameResources {
         let (bytes, texel_bytes): (&[u8], u32) = match &maps.shape {
             ShapeTexels::Float(texels) => (bytemuck::cast_slice(&texels[start..end]), 16),
             ShapeTexels::Rgba8(texels) => (texels[start..end].as_flattened(), 4),
+            ShapeTexels::Half(texels) => (bytemuck::cast_slice(&texels[start..end]), 8),
         };
         queue.write_texture(
             wgpu::TexelCopyTextureInfo {

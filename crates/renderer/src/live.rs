@@ -13,7 +13,7 @@
 //! value is a lower bound of the distance, which keeps the march safe (it only takes shorter
 //! steps there). When the stroke ends, the caller bakes the exact unclamped map again.
 //!
-//! Patches are made in the float layout only; maps in the paper's RGBA8 layout are re-baked
+//! Patches are made in the 32-bit float layout only; RGBA8 and half-float maps are re-baked
 //! whole ([`LiveMaps::patch`] says so by returning `None`), as is a step that changes the
 //! map's padding (the solid grew beyond what the padding covers).
 
@@ -116,7 +116,7 @@ impl LiveMaps {
     /// when only a full bake will do: RGBA8 maps, an empty profile, a padding change, or a
     /// window larger than [`MAX_PATCH_FRACTION`] of the map.
     pub fn patch(&mut self, profile: &Profile, changed: DirtyRect, params: &Params) -> Option<ShapePatch> {
-        if self.maps.is_rgba8() {
+        if !self.maps.is_float() {
             return None;
         }
         let extent = SolidExtent::of(profile)?;
@@ -220,6 +220,6 @@ pub fn clamped_shape(maps: &RenderMaps, band: f32) -> Vec<[f32; 4]> {
             .iter()
             .map(|&[gr, gy, d, shape]| clamped([gr, gy, d * texels_per_unit, shape], band, texels_per_unit))
             .collect(),
-        ShapeTexels::Rgba8(_) => Vec::new(),
+        ShapeTexels::Rgba8(_) | ShapeTexels::Half(_) => Vec::new(),
     }
 }

@@ -29,6 +29,8 @@ pub enum ShapeTexels {
     Float(Vec<[f32; 4]>),
     /// The paper's layout, uploaded as `Rgba8Unorm`; d = offset + scale × B.
     Rgba8(Vec<[u8; 4]>),
+    /// 16-bit floats (IEEE half bits), uploaded as `Rgba16Float`.
+    Half(Vec<[u16; 4]>),
 }
 
 /// Depth-map texels: `[∂H/∂u, ∂H/∂v]` per unit of u (one turn) and v (the profile's height).
@@ -38,6 +40,8 @@ pub enum ReliefTexels {
     Float(Vec<[f32; 2]>),
     /// R, G = `128 + 127 × derivative / scale`, uploaded as `Rgba8Unorm`.
     Rgba8(Vec<[u8; 4]>),
+    /// 16-bit floats (IEEE half bits), uploaded as `Rg16Float`.
+    Half(Vec<[u16; 2]>),
 }
 
 /// Everything a render samples, plus the numbers needed to decode it.
@@ -97,6 +101,12 @@ impl RenderMaps {
                 baker.bake_into(profile, options, &mut map);
                 (map.domain, ShapeTexels::Float(map.texels), 0.0, 1.0)
             }
+            MapPrecision::Half => {
+                let mut map = ShapeMap { domain: MapDomain::default(), texels: Vec::new() };
+                baker.bake_into(profile, options, &mut map);
+                let texels = map.texels.iter().map(|t| t.map(to_half)).collect();
+                (map.domain, ShapeTexels::Half(texels), 0.0, 1.0)
+            }
             MapPrecision::Rgba8 => {
                 let mut map = ShapeMapRgba8::default();
                 baker.bake_rgba8_into(profile, options, &mut map);
@@ -110,6 +120,9 @@ impl RenderMaps {
                 let size = [depth.width, depth.height];
                 match precision {
                     MapPrecision::Float => (size, ReliefTexels::Float(depth.texels), 1.0),
+                    MapPrecision::Half => {
+                        (size, ReliefTexels::Half(depth.texels.iter().map(|t| t.map(to_half)).collect()), 1.0)
+                    }
                     MapPrecision::Rgba8 => {
                         let packed = depth.to_rgba8(height_map);
                         (size, ReliefTexels::Rgba8(packed.texels), packed.derivative_scale)
@@ -138,6 +151,7 @@ impl RenderMaps {
         let index = row as usize * self.shape_domain.width as usize + column as usize;
         match &self.shape {
             ShapeTexels::Float(texels) => Vec4::from(texels[index]),
+            ShapeTexels::Half(texels) => Vec4::from(texels[index].map(from_half)),
             ShapeTexels::Rgba8(texels) => {
                 let raw = Vec4::from(texels[index].map(|c| c as f32 / 255.0));
                 Vec4::new(
@@ -255,6 +269,11 @@ impl RenderMaps {
         }
     }
 
+    /// Whether the shape map holds 32-bit floats (the layout patches and exports use).
+    pub fn is_float(&self) -> bool {
+        matches!(self.shape, ShapeTexels::Float(_))
+    }
+
     /// Whether the shape map is in the RGBA8 layout.
     pub fn is_rgba8(&self) -> bool {
         matches!(self.shape, ShapeTexels::Rgba8(_))
@@ -264,4 +283,14 @@ impl RenderMaps {
     pub fn relief_is_rgba8(&self) -> bool {
         matches!(self.relief, ReliefTexels::Rgba8(_))
     }
+}
+
+/// An f32 as IEEE half bits (round to nearest even), as the GPU's `Rgba16Float` stores it.
+pub fn to_half(value: f32) -> u16 {
+    half::f16::from_f32(value).to_bits()
+}
+
+/// IEEE half bits as the f32 the GPU reads from an `Rgba16Float` texel (exact).
+pub fn from_half(bits: u16) -> f32 {
+    half::f16::from_bits(bits).to_f32()
 }

@@ -222,6 +222,8 @@ pub enum Stepping {
 pub enum MapPrecision {
     /// The paper's RGBA8 layout.
     Rgba8,
+    /// 16-bit (IEEE half) floats, uploaded as `Rgba16Float` / `Rg16Float`.
+    Half,
     /// 32-bit floats.
     #[default]
     Float,

@@ -36,6 +36,11 @@ fn cases() -> Vec<Case> {
             Quality { precision: MapPrecision::Rgba8, ..quality },
         ),
         case(
+            "half-float maps",
+            Params { bevel: 0.2, ..base },
+            Quality { precision: MapPrecision::Half, ..quality },
+        ),
+        case(
             "paper stepping",
             Params { bevel: 0.5, ..base },
             Quality { stepping: Stepping::Paper, ..quality },

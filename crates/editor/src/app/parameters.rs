@@ -88,9 +88,11 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
         .selected_text(match quality.precision {
             MapPrecision::Float => "float 32",
             MapPrecision::Rgba8 => "RGBA8 (paper)",
+            MapPrecision::Half => "float 16",
         })
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut quality.precision, MapPrecision::Float, "float 32");
+            ui.selectable_value(&mut quality.precision, MapPrecision::Half, "float 16");
             ui.selectable_value(&mut quality.precision, MapPrecision::Rgba8, "RGBA8 (paper)");
         });
     ui.separator();

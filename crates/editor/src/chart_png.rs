@@ -69,42 +69,8 @@ pub fn ui_to_png(
             .forget_lifetime();
         renderer.render(&mut pass, &primitives, &screen);
     }
-    // Read back, rows padded to 256 bytes.
-    let padded = (size[0] * 4).div_ceil(256) * 256;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("chart readback"),
-        size: padded as u64 * size[1] as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: None,
-            },
-        },
-        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-    );
     queue.submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
-    let (send, receive) = std::sync::mpsc::channel();
-    buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
-        let _ = send.send(result);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| anyhow::anyhow!("waiting for the GPU: {e}"))?;
-    receive.recv().context("the readback never finished")?.context("the readback failed")?;
-    let mapped =
-        buffer.slice(..).get_mapped_range().map_err(|e| anyhow::anyhow!("reading the chart back: {e}"))?;
-    let mut pixels = Vec::with_capacity((size[0] * size[1] * 4) as usize);
-    for row in mapped.chunks_exact(padded as usize) {
-        pixels.extend_from_slice(&row[..size[0] as usize * 4]);
-    }
-    drop(mapped);
+    let pixels = renderer::gpu::read_texture(context, &texture, size, 4)?;
     let image = image::RgbaImage::from_raw(size[0], size[1], pixels).context("chart size")?;
     let mut png = Vec::new();
     image

@@ -402,6 +402,53 @@ impl Targets {
 }
 
 /// Bytes per row of a readback buffer: padded to wgpu's 256-byte copy alignment.
+/// Reads `texture` (`size` texels of `texel_bytes` each, with `COPY_SRC`) back to the CPU after
+/// the work already submitted, rows packed tightly (the copy's rows are padded to 256 bytes).
+pub fn read_texture(
+    context: &GpuContext,
+    texture: &wgpu::Texture,
+    size: [u32; 2],
+    texel_bytes: u32,
+) -> Result<Vec<u8>, GpuError> {
+    let readback = |error: &dyn std::fmt::Display| GpuError::Readback(error.to_string());
+    let row_bytes = padded_row_bytes(size[0], texel_bytes);
+    let buffer = context.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: row_bytes as u64 * size[1] as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = context.device.create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row_bytes),
+                rows_per_image: Some(size[1]),
+            },
+        },
+        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+    );
+    context.queue.submit([encoder.finish()]);
+    let (sender, receiver) = mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |result| {
+        let _ = sender.send(result);
+    });
+    context.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| readback(&e))?;
+    receiver.recv().map_err(|e| readback(&e))?.map_err(|e| readback(&e))?;
+    let mapped = buffer.get_mapped_range(..).map_err(|e| readback(&e))?;
+    let tight = (size[0] * texel_bytes) as usize;
+    let mut packed = Vec::with_capacity(tight * size[1] as usize);
+    for row in mapped.chunks_exact(row_bytes as usize) {
+        packed.extend_from_slice(&row[..tight]);
+    }
+    drop(mapped);
+    buffer.unmap();
+    Ok(packed)
+}
+
 fn padded_row_bytes(width: u32, texel_bytes: u32) -> u32 {
     (width * texel_bytes).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT
 }
@@ -552,54 +599,12 @@ impl OffscreenRenderer {
         let targets = Targets::new(&context.device, size);
         let mut encoder = context.device.create_command_encoder(&Default::default());
         self.encode_pass(&mut encoder, &resources, &targets);
-        let readbacks = [(&targets.colour, 4u32), (&targets.hit_position, 16), (&targets.normal_steps, 16)]
-            .map(|(texture, texel_bytes)| {
-                let row_bytes = padded_row_bytes(size[0], texel_bytes);
-                let buffer = context.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("readback"),
-                    size: row_bytes as u64 * size[1] as u64,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                });
-                encoder.copy_texture_to_buffer(
-                    texture.as_image_copy(),
-                    wgpu::TexelCopyBufferInfo {
-                        buffer: &buffer,
-                        layout: wgpu::TexelCopyBufferLayout {
-                            offset: 0,
-                            bytes_per_row: Some(row_bytes),
-                            rows_per_image: Some(size[1]),
-                        },
-                    },
-                    wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-                );
-                (buffer, row_bytes, texel_bytes)
-            });
         context.queue.submit([encoder.finish()]);
         let mut rows: Vec<Vec<u8>> = Vec::with_capacity(3);
-        for (buffer, row_bytes, texel_bytes) in &readbacks {
-            let (sender, receiver) = mpsc::channel();
-            buffer.map_async(wgpu::MapMode::Read, .., move |result| {
-                let _ = sender.send(result);
-            });
-            context
-                .device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|error| GpuError::Readback(error.to_string()))?;
-            receiver
-                .recv()
-                .map_err(|error| GpuError::Readback(error.to_string()))?
-                .map_err(|error| GpuError::Readback(error.to_string()))?;
-            let mapped =
-                buffer.get_mapped_range(..).map_err(|error| GpuError::Readback(error.to_string()))?;
-            let tight = (size[0] * texel_bytes) as usize;
-            let mut packed = Vec::with_capacity(tight * size[1] as usize);
-            for row in mapped.chunks_exact(*row_bytes as usize) {
-                packed.extend_from_slice(&row[..tight]);
-            }
-            drop(mapped);
-            buffer.unmap();
-            rows.push(packed);
+        for (texture, texel_bytes) in
+            [(&targets.colour, 4), (&targets.hit_position, 16), (&targets.normal_steps, 16)]
+        {
+            rows.push(read_texture(context, texture, size, texel_bytes)?);
         }
         let mut image = RenderImage::new(size[0], size[1]);
         for (pixel, rgba) in image.colour.iter_mut().zip(rows[0].chunks_exact(4)) {

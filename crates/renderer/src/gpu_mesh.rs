@@ -249,36 +249,8 @@ impl MeshBaseline {
     }
 }
 
-/// Pixels of an RGBA8 texture (with COPY_SRC) that are not black.
+/// Pixels of an RGBA8 texture (with COPY_SRC) that are not black (0 if it cannot be read).
 pub fn count_lit(context: &GpuContext, texture: &wgpu::Texture, size: [u32; 2]) -> usize {
-    let padded = (size[0] * 4).div_ceil(256) * 256;
-    let buffer = context.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("coverage readback"),
-        size: padded as u64 * size[1] as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = context.device.create_command_encoder(&Default::default());
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: None,
-            },
-        },
-        wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
-    );
-    context.queue.submit([encoder.finish()]);
-    buffer.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-    let _ = context.device.poll(wgpu::PollType::wait_indefinitely());
-    let Ok(mapped) = buffer.slice(..).get_mapped_range() else { return 0 };
-    mapped
-        .chunks_exact(padded as usize)
-        .map(|row| {
-            row[..size[0] as usize * 4].chunks_exact(4).filter(|p| p[0] > 0 || p[1] > 0 || p[2] > 0).count()
-        })
-        .sum()
+    let Ok(pixels) = crate::gpu::read_texture(context, texture, size, 4) else { return 0 };
+    pixels.chunks_exact(4).filter(|p| p[0] > 0 || p[1] > 0 || p[2] > 0).count()
 }

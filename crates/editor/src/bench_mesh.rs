@@ -8,8 +8,6 @@
 //! renderer's repetition (one box, nx × nz cells) against hardware instancing of the mesh; both
 //! write one colour target (the mesh also a depth buffer), neither has micro-relief.
 
-use std::time::Instant;
-
 use anyhow::Context as _;
 use renderer::gpu::{COLOUR_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
 use renderer::gpu_mesh::MeshBaseline;
@@ -29,7 +27,7 @@ fn time_ray_march(
     pipeline: &ViewportPipeline,
     resources: &FrameResources,
     frames: u32,
-) -> (Vec<f64>, usize) {
+) -> anyhow::Result<(Vec<f64>, usize)> {
     let device = &context.device;
     let colour = device.create_texture(&texture_2d(
         "march colour",
@@ -38,35 +36,25 @@ fn time_ray_march(
         wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
     ));
     let view = colour.create_view(&Default::default());
-    let mut times = Vec::new();
-    for index in 0..=frames {
-        let started = Instant::now();
-        let mut encoder = device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("march"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                    depth_slice: None,
-                })],
-                ..Default::default()
-            });
-            pass.set_pipeline(&pipeline.pipeline);
-            resources.draw(&mut pass);
-        }
-        context.queue.submit([encoder.finish()]);
-        let _ = device.poll(wgpu::PollType::wait_indefinitely());
-        if index > 0 {
-            times.push(started.elapsed().as_secs_f64() * 1e3);
-        }
-    }
+    let times = renderer::gpu::time_submissions(context, frames, |encoder| {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("march"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            ..Default::default()
+        });
+        pass.set_pipeline(&pipeline.pipeline);
+        resources.draw(&mut pass);
+    })?;
     let covered = renderer::gpu_mesh::count_lit(context, &colour, SIZE);
-    (times, covered)
+    Ok((times, covered))
 }
 
 /// Runs `revbump bench mesh`.
@@ -109,7 +97,7 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
             FrameSettings { params, camera, light: project.light, quality, size: SIZE, write_misses: false };
         let frame = FrameUniforms::new(&maps, &shape_box, &settings).in_viewport([0.0, 0.0], false);
         let resources = FrameResources::new(&context, &pipeline.layout, &maps, &frame, &shape_box)?;
-        let (march_times, march_pixels) = time_ray_march(&context, &pipeline, &resources, frames);
+        let (march_times, march_pixels) = time_ray_march(&context, &pipeline, &resources, frames)?;
         let march_ms = median(march_times);
 
         // The copies' centres: the repetition grid of pitch 2 R_max, centred on the axis.

@@ -402,6 +402,31 @@ impl Targets {
 }
 
 /// Bytes per row of a readback buffer: padded to wgpu's 256-byte copy alignment.
+/// Runs `frames` frames after one warm-up: `encode` records each into a fresh encoder, which is
+/// submitted and waited for. Returns every timed frame's wall-clock milliseconds (GPU work
+/// included): the one timing loop of the benchmarks.
+pub fn time_submissions(
+    context: &GpuContext,
+    frames: u32,
+    mut encode: impl FnMut(&mut wgpu::CommandEncoder),
+) -> Result<Vec<f64>, GpuError> {
+    let mut times = Vec::with_capacity(frames as usize);
+    for index in 0..=frames {
+        let started = std::time::Instant::now();
+        let mut encoder = context.device.create_command_encoder(&Default::default());
+        encode(&mut encoder);
+        context.queue.submit([encoder.finish()]);
+        context
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| GpuError::Readback(error.to_string()))?;
+        if index > 0 {
+            times.push(started.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    Ok(times)
+}
+
 /// Reads `texture` (`size` texels of `texel_bytes` each, with `COPY_SRC`) back to the CPU after
 /// the work already submitted, rows packed tightly (the copy's rows are padded to 256 bytes).
 pub fn read_texture(
@@ -557,21 +582,7 @@ impl OffscreenRenderer {
         Self::check_size(context, size)?;
         let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
         let targets = Targets::new(&context.device, size);
-        let mut times = Vec::with_capacity(frames as usize);
-        for index in 0..=frames {
-            let started = std::time::Instant::now();
-            let mut encoder = context.device.create_command_encoder(&Default::default());
-            self.encode_pass(&mut encoder, &resources, &targets);
-            context.queue.submit([encoder.finish()]);
-            context
-                .device
-                .poll(wgpu::PollType::wait_indefinitely())
-                .map_err(|error| GpuError::Readback(error.to_string()))?;
-            if index > 0 {
-                times.push(started.elapsed().as_secs_f64() * 1e3);
-            }
-        }
-        Ok(times)
+        time_submissions(context, frames, |encoder| self.encode_pass(encoder, &resources, &targets))
     }
 
     /// Renders one frame offscreen and reads back the colour and AOV images. Pixels outside the

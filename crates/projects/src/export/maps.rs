@@ -42,34 +42,37 @@ fn unit_to<const MAX: u32>(value: f32) -> f32 {
     (value.clamp(0.0, 1.0) * MAX as f32).round()
 }
 
-fn encode_png16(width: u32, height: u32, texels: Vec<u16>) -> Result<Vec<u8>, ExportError> {
-    let image: ImageBuffer<Rgba<u16>, Vec<u16>> = ImageBuffer::from_raw(width, height, texels)
-        .ok_or_else(|| ExportError::Encode("16-bit PNG size".into()))?;
+/// Encodes row-major RGBA texels of any channel type in `format`.
+fn encode<T>(
+    width: u32,
+    height: u32,
+    texels: Vec<T>,
+    format: image::ImageFormat,
+) -> Result<Vec<u8>, ExportError>
+where
+    T: image::Primitive,
+    Rgba<T>: image::Pixel<Subpixel = T> + image::PixelWithColorType,
+    [T]: image::EncodableLayout,
+{
+    let image: ImageBuffer<Rgba<T>, Vec<T>> = ImageBuffer::from_raw(width, height, texels)
+        .ok_or_else(|| ExportError::Encode("image size".into()))?;
     let mut bytes = Vec::new();
     image
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| ExportError::Encode(e.to_string()))?;
-    Ok(bytes)
-}
-
-fn encode_exr(width: u32, height: u32, texels: Vec<f32>) -> Result<Vec<u8>, ExportError> {
-    let image: ImageBuffer<Rgba<f32>, Vec<f32>> =
-        ImageBuffer::from_raw(width, height, texels).ok_or_else(|| ExportError::Encode("EXR size".into()))?;
-    let mut bytes = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::OpenExr)
+        .write_to(&mut std::io::Cursor::new(&mut bytes), format)
         .map_err(|e| ExportError::Encode(e.to_string()))?;
     Ok(bytes)
 }
 
 fn encode_png8(width: u32, height: u32, texels: Vec<u8>) -> Result<Vec<u8>, ExportError> {
-    let image: ImageBuffer<Rgba<u8>, Vec<u8>> =
-        ImageBuffer::from_raw(width, height, texels).ok_or_else(|| ExportError::Encode("PNG size".into()))?;
-    let mut bytes = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| ExportError::Encode(e.to_string()))?;
-    Ok(bytes)
+    encode(width, height, texels, image::ImageFormat::Png)
+}
+
+fn encode_png16(width: u32, height: u32, texels: Vec<u16>) -> Result<Vec<u8>, ExportError> {
+    encode(width, height, texels, image::ImageFormat::Png)
+}
+
+fn encode_exr(width: u32, height: u32, texels: Vec<f32>) -> Result<Vec<u8>, ExportError> {
+    encode(width, height, texels, image::ImageFormat::OpenExr)
 }
 
 /// The shape map as (RGBA8 PNG, RGBA16 PNG, float EXR) bytes, all with `range`.

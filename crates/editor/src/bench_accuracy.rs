@@ -8,6 +8,7 @@
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::Context as _;
@@ -88,13 +89,14 @@ struct Bench {
     scenes: Vec<Scene>,
     gpu: Option<(GpuContext, OffscreenRenderer)>,
     cpu: Renderer,
-    profiles: Vec<((usize, u32), profile_painter::Profile)>,
-    maps: Vec<(MapsKey, RenderMaps)>,
-    exact: Vec<(ExactKey, Vec<Option<ExactHit>>)>,
+    // Shared, not copied: a 4096² float map is 268 MB, and every configuration reads them.
+    profiles: Vec<((usize, u32), Arc<profile_painter::Profile>)>,
+    maps: Vec<(MapsKey, Arc<RenderMaps>)>,
+    exact: Vec<(ExactKey, Arc<Vec<Option<ExactHit>>>)>,
 }
 
 impl Bench {
-    fn profile(&mut self, scene: usize, side: u32) -> profile_painter::Profile {
+    fn profile(&mut self, scene: usize, side: u32) -> Arc<profile_painter::Profile> {
         let shape = self.scenes[scene].shape;
         if let Some((_, p)) = self.profiles.iter().find(|(k, _)| *k == (scene, side)) {
             return p.clone();
@@ -102,24 +104,26 @@ impl Bench {
         // Anti-aliasing samples per texel side: enough for exact area coverage at small maps,
         // fewer where texels are tiny.
         let samples = (8192 / side).clamp(2, 16);
-        let profile = shape.rasterize(side, side, samples);
+        let profile = Arc::new(shape.rasterize(side, side, samples));
         self.profiles.push(((scene, side), profile.clone()));
         profile
     }
 
-    fn maps(&mut self, scene: usize, config: &Config) -> anyhow::Result<RenderMaps> {
+    fn maps(&mut self, scene: usize, config: &Config) -> anyhow::Result<Arc<RenderMaps>> {
         let key = (scene, config.map_side, config.quality.precision, config.variant.0);
         if let Some((_, maps)) = self.maps.iter().find(|(k, _)| *k == key) {
             return Ok(maps.clone());
         }
         let profile = self.profile(scene, config.map_side);
-        let maps = RenderMaps::bake(&profile, None, &config.variant.1, config.quality.precision)
-            .context("an analytic profile baked empty")?;
+        let maps = Arc::new(
+            RenderMaps::bake(&profile, None, &config.variant.1, config.quality.precision)
+                .context("an analytic profile baked empty")?,
+        );
         self.maps.push((key, maps.clone()));
         Ok(maps)
     }
 
-    fn exact(&mut self, scene: usize, config: &Config) -> anyhow::Result<Vec<Option<ExactHit>>> {
+    fn exact(&mut self, scene: usize, config: &Config) -> anyhow::Result<Arc<Vec<Option<ExactHit>>>> {
         let key = (scene, config.map_side, config.variant.0);
         if let Some((_, hits)) = self.exact.iter().find(|(k, _)| *k == key) {
             return Ok(hits.clone());
@@ -133,7 +137,7 @@ impl Bench {
             camera.fovy_degrees as f64,
             ERROR_IMAGE,
         );
-        let hits = exact_hits(&exact_camera, &solid, 100.0);
+        let hits = Arc::new(exact_hits(&exact_camera, &solid, 100.0));
         self.exact.push((key, hits.clone()));
         Ok(hits)
     }

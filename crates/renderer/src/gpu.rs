@@ -173,6 +173,15 @@ pub fn box_primitive() -> wgpu::PrimitiveState {
     }
 }
 
+/// A depth attachment cleared to 0, the far plane of reversed Z, and kept.
+pub fn reversed_z_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Store }),
+        stencil_ops: None,
+    }
+}
+
 /// Depth state: reversed Z, the shader's `frag_depth` tested and written.
 pub fn depth_state() -> wgpu::DepthStencilState {
     wgpu::DepthStencilState {
@@ -552,14 +561,7 @@ impl OffscreenRenderer {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("revbump offscreen"),
             color_attachments: &attachments,
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(0.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
+            depth_stencil_attachment: Some(reversed_z_depth(&depth_view)),
             timestamp_writes: None,
             occlusion_query_set: None,
             multiview_mask: None,

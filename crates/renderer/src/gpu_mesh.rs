@@ -216,14 +216,7 @@ impl MeshBaseline {
                     },
                     depth_slice: None,
                 })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
+                depth_stencil_attachment: Some(crate::gpu::reversed_z_depth(&depth_view)),
                 ..Default::default()
             });
             pass.set_pipeline(&self.pipeline);

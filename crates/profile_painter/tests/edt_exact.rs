@@ -1,9 +1,7 @@
 //! The exact EDT against a brute-force EDT on random masks (empty, full, 1×1, 1×N included),
 //! and the signed distance likewise.
 
-use profile_painter::bake::edt::{
-    INFINITE_DISTANCE_SQ, distance_sq_to_mask, signed_distance, transpose_into,
-};
+use profile_painter::bake::edt::{INFINITE_DISTANCE_SQ, distance_sq_to_mask, signed_distance};
 use proptest::prelude::*;
 
 fn brute_force_distance_sq(mask: &[bool], width: usize, height: usize) -> Vec<u32> {
@@ -50,18 +48,6 @@ proptest! {
     #[test]
     fn signed_distance_equals_brute_force((width, height, mask) in masks()) {
         prop_assert_eq!(signed_distance(&mask, width, height), brute_force_signed(&mask, width, height));
-    }
-
-    #[test]
-    fn transpose_swaps_rows_and_columns(width in 1usize..80, height in 1usize..80) {
-        let grid: Vec<u32> = (0..(width * height) as u32).collect();
-        let mut transposed = Vec::new();
-        transpose_into(&grid, width, height, &mut transposed);
-        for y in 0..height {
-            for x in 0..width {
-                prop_assert_eq!(transposed[x * height + y], grid[y * width + x]);
-            }
-        }
     }
 }
 

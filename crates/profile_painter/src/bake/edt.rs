@@ -3,15 +3,14 @@
 //! multi-threaded.
 //!
 //! Each site belongs to one pixel and sits at a point of its own (texel coordinates, y down):
-//! the pixel centre for the exact binary EDT, the sub-texel edge point for the anti-aliased
-//! bake. Phase 1 runs down every column in vertical strips (one strip per task, memory read row
+//! the pixel centre for the exact binary EDT (the anti-aliased bake walks the Voronoi diagram
+//! of its sub-texel edge points instead, see [`super::transform`]). Phase 1 runs down every column in vertical strips (one strip per task, memory read row
 //! by row) and keeps, per pixel, the column's site nearest in y; phase 2 takes the lower
 //! envelope of the parabolas `(x − site.x)² + dy²` along every row, one row per task.
 //!
 //! With sites at pixel centres the result is exact (every quantity is an integer or half
 //! integer held exactly in `f64`): [`distance_sq_to_mask`] is the exact EDT. With sub-texel
-//! sites, phase 1's choice by y alone is an approximation that the shape bake corrects near the
-//! edge.
+//! sites, phase 1's choice by y alone is an approximation.
 
 use rayon::prelude::*;
 
@@ -291,75 +290,6 @@ fn horizontal_pass(
             None => nearest_row[x..].fill(id),
         }
     }
-}
-
-/// Reusable memory of [`nearest_sites_both_ways_into`].
-#[derive(Default)]
-pub struct BothWaysBuffers {
-    /// The columns-first transform; its `nearest` is one of the two results.
-    pub columns_first: FeatureBuffers,
-    transposed_ids: Vec<u32>,
-    swapped_points: Vec<[f32; 2]>,
-    transposed: FeatureBuffers,
-    /// The rows-first result, row-major.
-    pub rows_first: Vec<u32>,
-}
-
-/// The nearest site of every pixel found twice: columns first (as [`feature_transform_into`])
-/// and rows first (the same transform of the transposed grid), into `buffers.columns_first`
-/// and `buffers.rows_first`. With sub-texel sites each pass is accurate where the edge crosses
-/// its first axis steeply, so the nearer of the two sites is accurate at every slope.
-pub fn nearest_sites_both_ways_into(
-    site_ids: &[u32],
-    points: &[[f32; 2]],
-    width: usize,
-    height: usize,
-    buffers: &mut BothWaysBuffers,
-) {
-    let BothWaysBuffers { columns_first, transposed_ids, swapped_points, transposed, rows_first } = buffers;
-    rayon::join(
-        || feature_transform_into(site_ids, points, width, height, columns_first),
-        || {
-            transpose_into(site_ids, width, height, transposed_ids);
-            swapped_points.clear();
-            swapped_points.extend(points.iter().map(|&[x, y]| [y, x]));
-            feature_transform_into(transposed_ids, swapped_points.as_slice(), height, width, transposed);
-            transpose_into(&transposed.nearest, height, width, rows_first);
-        },
-    );
-}
-
-/// Side of the square blocks [`transpose_into`] copies, in elements.
-const TRANSPOSE_BLOCK: usize = 32;
-
-/// Writes the transpose of a row-major `width × height` grid (a row-major `height × width`
-/// grid) into `out`, reusing its memory.
-pub fn transpose_into<T: Copy + Default + Send + Sync>(
-    grid: &[T],
-    width: usize,
-    height: usize,
-    out: &mut Vec<T>,
-) {
-    assert_eq!(grid.len(), width * height, "grid size");
-    // Every element is written below: resizing without clearing saves a pass over memory.
-    out.resize(grid.len(), T::default());
-    if grid.is_empty() {
-        return;
-    }
-    // Output rows are input columns; each task fills a band of TRANSPOSE_BLOCK output rows.
-    out.par_chunks_mut(height * TRANSPOSE_BLOCK).enumerate().for_each(|(band, out)| {
-        let x0 = band * TRANSPOSE_BLOCK;
-        let band_rows = out.len() / height;
-        for y0 in (0..height).step_by(TRANSPOSE_BLOCK) {
-            let y1 = (y0 + TRANSPOSE_BLOCK).min(height);
-            for dx in 0..band_rows {
-                let out_row = &mut out[dx * height..][y0..y1];
-                for (dy, value) in out_row.iter_mut().enumerate() {
-                    *value = grid[(y0 + dy) * width + x0 + dx];
-                }
-            }
-        }
-    });
 }
 
 /// Squared distance (texels², exact) from every pixel centre to the nearest `true` pixel centre,

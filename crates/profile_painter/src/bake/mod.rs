@@ -1,10 +1,12 @@
 //! Baking: from the painted profile and height map to the maps the renderer samples.
 
+mod delaunay;
 pub mod depth;
 pub mod edt;
 pub mod pack;
 pub mod shape;
 mod sites;
+mod transform;
 
 pub use depth::{DepthMap, DepthMapRgba8, bake_depth_map};
 pub use pack::ShapeMapRgba8;

@@ -23,9 +23,10 @@
 
 use rayon::prelude::*;
 
-use super::edt::{BothWaysBuffers, NO_SITE, nearest_sites_both_ways_into};
+use super::edt::NO_SITE;
 use super::pack::{ShapeMapRgba8, distance_range, rgba8_texel, unorm8};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
+use super::transform::{FootVoronoi, ROW_BAND};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Most steps taken along the edge from the transform's nearest edge point towards the nearest
@@ -108,9 +109,10 @@ pub struct BakeTimings {
     pub sites_ms: f64,
     /// Refining the site normals.
     pub refine_ms: f64,
-    /// The two feature transforms.
+    /// The Delaunay triangulation of the sites' feet.
     pub transform_ms: f64,
-    /// Sub-texel distance and gradient of every texel.
+    /// The walk of every row through the feet's Voronoi diagram fused with every texel's
+    /// sub-texel distance, gradient and packing.
     pub distance_ms: f64,
 }
 
@@ -122,8 +124,10 @@ pub struct ShapeBaker {
     site_ids: Vec<u32>,
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
-    transforms: BothWaysBuffers,
+    voronoi: FootVoronoi,
     distances: Vec<f32>,
+    /// Per band of rows, the lowest and highest distance seen in each lane of the row chunks.
+    band_ranges: Vec<([f32; RUN_CHUNK], [f32; RUN_CHUNK])>,
 }
 
 /// Bakes the float shape map of a profile (in fresh memory; see [`ShapeBaker`] to reuse it).
@@ -142,15 +146,16 @@ impl ShapeBaker {
         let solver = self.solver(profile, domain, &sites);
         let width = domain.width as usize;
         map.domain = domain;
-        map.texels.clear();
+        // Every texel is written below: resizing without clearing saves a pass over memory.
         map.texels.resize(width * domain.height as usize, [0.0; 4]);
-        map.texels.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
-            let coverage = solver.coverage_row(y);
-            for (x, texel) in row.iter_mut().enumerate() {
-                let solid = TexelSolver::is_solid(coverage, x);
-                let (distance, gradient) = solver.texel(x, y, solid);
-                *texel = [gradient[0], gradient[1], distance, if solid { 1.0 } else { 0.0 }];
-            }
+        self.voronoi.rows_in_bands(map.texels.par_chunks_mut(width * ROW_BAND), |band, y, dy, sites| {
+            let row = &mut band[dy * width..(dy + 1) * width];
+            solver.solve_row(y, sites, |x, chunk| {
+                for (k, texel) in row[x..x + chunk.len].iter_mut().enumerate() {
+                    let solid = if chunk.solid[k] { 1.0 } else { 0.0 };
+                    *texel = [chunk.gradient_r[k], chunk.gradient_y[k], chunk.distance[k], solid];
+                }
+            });
         });
         self.timings.distance_ms = lap();
     }
@@ -163,37 +168,47 @@ impl ShapeBaker {
         let width = domain.width as usize;
         let texel_count = width * domain.height as usize;
         let mut distances = std::mem::take(&mut self.distances);
-        distances.clear();
+        // Every texel is written below: resizing without clearing saves a pass over memory.
         distances.resize(texel_count, 0.0);
         map.domain = domain;
-        map.texels.clear();
         map.texels.resize(texel_count, [0; 4]);
+        let mut band_ranges = std::mem::take(&mut self.band_ranges);
+        band_ranges.clear();
+        band_ranges.resize(
+            texel_count.div_ceil(width * ROW_BAND),
+            ([f32::INFINITY; RUN_CHUNK], [f32::NEG_INFINITY; RUN_CHUNK]),
+        );
         let solver = self.solver(profile, domain, &sites);
-        let (min, max) = map
-            .texels
-            .par_chunks_mut(width)
-            .zip(distances.par_chunks_mut(width))
-            .enumerate()
-            .map(|(y, (row, row_distances))| {
-                let mut range = (f32::INFINITY, f32::NEG_INFINITY);
-                let coverage = solver.coverage_row(y);
-                for (x, (texel, distance_out)) in row.iter_mut().zip(row_distances).enumerate() {
-                    let solid = TexelSolver::is_solid(coverage, x);
-                    let (distance, gradient) = solver.texel(x, y, solid);
-                    // B is filled in once the distance range is known.
-                    *texel = rgba8_texel(gradient, 0, solid);
-                    *distance_out = distance;
-                    // Plain comparisons: `f32::min` / `max` carry NaN handling this loop does not need.
-                    if distance < range.0 {
-                        range.0 = distance;
+        self.voronoi.rows_in_bands(
+            map.texels
+                .par_chunks_mut(width * ROW_BAND)
+                .zip(distances.par_chunks_mut(width * ROW_BAND))
+                .zip(band_ranges.par_iter_mut()),
+            |((texels, distances), range), y, dy, sites| {
+                let row = dy * width..(dy + 1) * width;
+                let (texels, distances) = (&mut texels[row.clone()], &mut distances[row]);
+                solver.solve_row(y, sites, |x, chunk| {
+                    let n = chunk.len;
+                    // Fixed-size loops over the whole chunk vectorize; lanes past `n` are
+                    // finite copies of real texels' values and are not written out.
+                    let (low, high) = range;
+                    let mut packed = [[0u8; 4]; RUN_CHUNK];
+                    for k in 0..RUN_CHUNK {
+                        let d = chunk.distance[k];
+                        low[k] = if d < low[k] { d } else { low[k] };
+                        high[k] = if d > high[k] { d } else { high[k] };
+                        // B is filled in once the distance range is known.
+                        packed[k] =
+                            rgba8_texel([chunk.gradient_r[k], chunk.gradient_y[k]], 0, chunk.solid[k]);
                     }
-                    if distance > range.1 {
-                        range.1 = distance;
-                    }
-                }
-                range
-            })
-            .reduce(|| (f32::INFINITY, f32::NEG_INFINITY), |a, b| (a.0.min(b.0), a.1.max(b.1)));
+                    texels[x..x + n].copy_from_slice(&packed[..n]);
+                    distances[x..x + n].copy_from_slice(&chunk.distance[..n]);
+                });
+            },
+        );
+        let (min, max) = band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
+            (low.iter().fold(range.0, |a, &b| a.min(b)), high.iter().fold(range.1, |a, &b| a.max(b)))
+        });
         let (offset, scale) = distance_range(min, max);
         let inverse_scale = 1.0 / scale;
         map.texels.par_iter_mut().zip(distances.par_iter()).for_each(|(texel, &distance)| {
@@ -202,10 +217,12 @@ impl ShapeBaker {
         map.distance_offset = offset;
         map.distance_scale = scale;
         self.distances = distances;
+        self.band_ranges = band_ranges;
         self.timings.distance_ms = lap();
     }
 
-    /// Steps 1–3: edge sites, refined normals, and both feature transforms (into `self`).
+    /// Steps 1–3: edge sites, refined normals, and the Voronoi diagram of their feet (into
+    /// `self`; the rows are walked through it in step 4).
     fn prepare(
         &mut self,
         profile: &Profile,
@@ -239,10 +256,10 @@ impl ShapeBaker {
         let sites = coverage.sharpen_corners(&sites, site_ids, width, height);
         self.timings.refine_ms = lap();
 
-        // 3. The nearest edge point of every texel, columns first and rows first.
+        // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest.
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
-        nearest_sites_both_ways_into(site_ids, &self.feet, width, height, &mut self.transforms);
+        self.voronoi.prepare(&self.feet, width, height);
         self.timings.transform_ms = lap();
         (domain, sites)
     }
@@ -254,17 +271,13 @@ impl ShapeBaker {
         sites: &'a [EdgeSite],
     ) -> TexelSolver<'a> {
         let (width, height) = (domain.width as usize, domain.height as usize);
-        let by_columns = &self.transforms.columns_first.nearest;
         TexelSolver {
             profile,
             pad: width - profile.width() as usize,
-            width,
             unit: 1.0 / profile.width() as f32,
             far: (width as f32).hypot(height as f32) * 2.0 / profile.width() as f32,
-            sites,
-            by_columns,
-            by_rows: &self.transforms.rows_first,
-            search: EdgeSearch { nearest: by_columns, width, height, sites, neighbours: &self.neighbours },
+            feet: &self.feet,
+            search: EdgeSearch { voronoi: &self.voronoi, sites, neighbours: &self.neighbours },
         }
     }
 
@@ -285,18 +298,17 @@ fn stopwatch() -> impl FnMut() -> f64 {
     }
 }
 
-/// Step 4: the sub-texel distance and gradient of any texel, from the prepared transforms.
+/// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
+/// foot point.
 struct TexelSolver<'a> {
     profile: &'a Profile,
     pad: usize,
-    width: usize,
     /// Object units per texel.
     unit: f32,
     /// The distance (object units) reported where there is no edge at all.
     far: f32,
-    sites: &'a [EdgeSite],
-    by_columns: &'a [u32],
-    by_rows: &'a [u32],
+    /// Every site's foot point (texel coordinates, y down).
+    feet: &'a [[f32; 2]],
     search: EdgeSearch<'a>,
 }
 
@@ -309,87 +321,112 @@ impl TexelSolver<'_> {
             .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
     }
 
-    /// Whether texel `x` of a row with coverage `row` is solid.
-    #[inline]
-    fn is_solid(row: Option<&[u16]>, x: usize) -> bool {
-        row.and_then(|r| r.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
-    }
-
-    /// The signed distance (object units, negative inside) of texel (x, y), solid or not, and
-    /// the unit gradient of that distance in object space (+y up).
+    /// Calls `emit(x, chunk)` for consecutive chunks of row `y`, whose texels' nearest foot
+    /// points are those of `sites` ([`NO_SITE`]: no edge anywhere), with each texel's signed
+    /// distance (object units, negative inside), unit gradient (object space, +y up) and
+    /// solidity; `x` is the chunk's first texel.
     #[inline(always)]
-    fn texel(&self, x: usize, y: usize, solid: bool) -> (f32, [f32; 2]) {
-        let sign = if solid { -1.0 } else { 1.0 };
-        let index = y * self.width + x;
-        let (column_site, row_site) = (self.by_columns[index], self.by_rows[index]);
-        if column_site == NO_SITE {
-            return (sign * self.far, [1.0, 0.0]);
-        }
-        let p = [x as f32 + 0.5, y as f32 + 0.5];
-        let to_foot = |id: u32| {
-            let foot = self.sites[id as usize].foot;
-            let d = [p[0] - foot[0], p[1] - foot[1]];
-            (d[0] * d[0] + d[1] * d[1], d)
-        };
-        let (mut distance_sq, mut offset) = to_foot(column_site);
-        if row_site != column_site {
-            let other = to_foot(row_site);
-            if other.0 < distance_sq {
-                (distance_sq, offset) = other;
+    fn solve_row(&self, y: usize, sites: &[u32], mut emit: impl FnMut(usize, &RunChunk)) {
+        let coverage = self.coverage_row(y).unwrap_or(&[]);
+        let mut chunk = RunChunk::default();
+        let centre_y = y as f32 + 0.5;
+        let mut feet = [[0.0f32; 2]; RUN_CHUNK];
+        for (c, sites) in sites.chunks(RUN_CHUNK).enumerate() {
+            let (x, n) = (c * RUN_CHUNK, sites.len());
+            if sites[0] == NO_SITE {
+                // Lanes past `n` repeat the last texel, as below.
+                for k in 0..RUN_CHUNK {
+                    let solid = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
+                    let sign = if solid { -1.0 } else { 1.0 };
+                    chunk.solid[k] = solid;
+                    (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
+                        (sign * self.far, 1.0, 0.0);
+                }
+                chunk.len = n;
+                emit(x, &chunk);
+                continue;
             }
+            // Lanes past `n` repeat the last texel so every lane stays finite.
+            for (k, foot) in feet.iter_mut().enumerate() {
+                *foot = self.feet[sites[k.min(n - 1)] as usize];
+                chunk.solid[k] = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
+            }
+            let mut near = false;
+            for k in 0..RUN_CHUNK {
+                let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
+                let dx = (x + k.min(n - 1)) as f32 + 0.5 - feet[k][0];
+                let dy = centre_y - feet[k][1];
+                let distance_sq = dx * dx + dy * dy;
+                near |= distance_sq <= BAND_SQ;
+                let distance = distance_sq.sqrt();
+                let inverse = sign / distance;
+                chunk.distance[k] = sign * distance * self.unit;
+                // Object space has +y up: flip the texel-space y component.
+                chunk.gradient_r[k] = dx * inverse;
+                chunk.gradient_y[k] = -dy * inverse;
+            }
+            if near {
+                // Within 3 texels of the foot point: search the edge segments themselves.
+                for k in 0..n {
+                    let p = [(x + k) as f32 + 0.5, centre_y];
+                    let (dx, dy) = (p[0] - feet[k][0], p[1] - feet[k][1]);
+                    if dx * dx + dy * dy <= BAND_SQ {
+                        let solid = chunk.solid[k];
+                        let (distance, gradient) = self.search.nearest(p, solid, sites[k]);
+                        let sign = if solid { -1.0 } else { 1.0 };
+                        chunk.distance[k] = sign * distance * self.unit;
+                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
+                    }
+                }
+                // Lanes past `n` repeat the last texel, whose values may have changed.
+                for k in n..RUN_CHUNK {
+                    chunk.distance[k] = chunk.distance[n - 1];
+                }
+            }
+            chunk.len = n;
+            emit(x, &chunk);
         }
-        let (distance, gradient) = if distance_sq > BAND_SQ {
-            // One division: packed divisions with idle lanes are very slow on some CPUs.
-            let distance = distance_sq.sqrt();
-            let inverse = sign / distance;
-            (distance, [offset[0] * inverse, offset[1] * inverse])
-        } else {
-            self.search.nearest(x, y, solid)
-        };
-        // Object space has +y up: flip the texel-space y component.
-        (sign * distance * self.unit, [gradient[0], -gradient[1]])
     }
 }
 
-/// Finds a texel's nearest edge segment from the feature transform.
+/// Texels solved at once along a row, a multiple of the vector width.
+const RUN_CHUNK: usize = 16;
+
+/// One chunk of a row of texels: signed distance (object units), unit gradient (object space,
+/// +y up) and solidity, for the first `len` lanes.
+#[derive(Default)]
+struct RunChunk {
+    distance: [f32; RUN_CHUNK],
+    gradient_r: [f32; RUN_CHUNK],
+    gradient_y: [f32; RUN_CHUNK],
+    solid: [bool; RUN_CHUNK],
+    len: usize,
+}
+
+/// Finds a texel's nearest edge segment from the site with its nearest foot point.
 struct EdgeSearch<'a> {
-    nearest: &'a [u32],
-    width: usize,
-    height: usize,
+    voronoi: &'a FootVoronoi,
     sites: &'a [EdgeSite],
     neighbours: &'a SiteNeighbours,
 }
 
 impl EdgeSearch<'_> {
-    /// Unsigned distance (texels) from texel (x, y)'s centre to the nearest edge segment, and
+    /// Unsigned distance (texels) from the texel centre `p` to the nearest edge segment, and
     /// the unit gradient of the signed distance there (texel space, y down): away from the foot
-    /// point outside, towards it inside, the site's outward normal on the edge itself.
-    fn nearest(&self, x: usize, y: usize, solid: bool) -> (f32, [f32; 2]) {
-        let p = [x as f32 + 0.5, y as f32 + 0.5];
-        let (width, height, nearest) = (self.width, self.height, self.nearest);
-        let own = nearest[y * width + x];
+    /// point outside, towards it inside, the site's outward normal on the edge itself. `own` is
+    /// the site with the nearest foot point.
+    fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
         let evaluate = |id: u32| {
             let (d2, foot) = distance_sq_to_site(p, &self.sites[id as usize]);
             (d2, foot, id)
         };
         let mut best = evaluate(own);
-        // The transform's nearest sites of the 4 neighbours (another part of the edge may be
-        // nearer across a Voronoi border), ...
-        let mut last = own;
-        let around = [
-            (x > 0).then(|| y * width + x - 1),
-            (x + 1 < width).then(|| y * width + x + 1),
-            (y > 0).then(|| (y - 1) * width + x),
-            (y + 1 < height).then(|| (y + 1) * width + x),
-        ];
-        for index in around.into_iter().flatten() {
-            let id = nearest[index];
-            if id != last && id != own {
-                last = id;
-                let candidate = evaluate(id);
-                if candidate.0 < best.0 {
-                    best = candidate;
-                }
+        // The sites of the neighbouring Voronoi cells (another part of the edge may hold the
+        // nearest segment point though not the nearest foot), ...
+        for &id in self.voronoi.neighbours(own) {
+            let candidate = evaluate(id);
+            if candidate.0 < best.0 {
+                best = candidate;
             }
         }
         // ... then walk along the edge while a neighbouring site's segment is nearer: the

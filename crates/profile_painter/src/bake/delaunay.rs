@@ -1,0 +1,310 @@
+//! Delaunay triangulation of the edge sites' feet, for their Voronoi diagram.
+//!
+//! Randomized incremental construction with Lawson flips (Guibas, Knuth & Sharir), the points
+//! inserted in a biased randomized insertion order (Amenta, Choi & Rote: random rounds of
+//! doubling size, each sorted along a Z-order curve) and located by a visibility walk from the
+//! previous insertion, with Shewchuk's exact `orient2d` and `incircle` predicates (the `robust`
+//! crate). The feet lie along curves, often collinear and cocircular on straight and round
+//! edges; a sweep-hull construction (`delaunator`) needed ~100 flips per foot there (16 ms for
+//! 6 083 feet), against about 6 in random order.
+//!
+//! The triangulation starts from a triangle far larger than the points (2²⁴ times their extent),
+//! whose corners are then dropped: Delaunay edges between two real points are only lost where
+//! nearly collinear points on the convex hull put the dual Voronoi edge that far away, far
+//! outside any map.
+
+use robust::{Coord, incircle, orient2d};
+
+const NONE: u32 = u32::MAX;
+
+/// A counterclockwise triangle (by `orient2d`); `n[k]` is the triangle across the edge opposite
+/// `v[k]` (from `v[k + 1]` to `v[k + 2]`).
+#[derive(Clone, Copy)]
+struct Triangle {
+    v: [u32; 3],
+    n: [u32; 3],
+}
+
+struct Builder<'a> {
+    points: &'a [[f64; 2]],
+    /// The three far corners of the starting triangle.
+    corners: [[f64; 2]; 3],
+    triangles: Vec<Triangle>,
+    /// Triangles whose edge opposite the new point (`v[0]`) may be illegal.
+    stack: Vec<u32>,
+}
+
+/// Every Delaunay edge between two of `points`, once in each direction, into `edges`
+/// (cleared first). Duplicate points are left out (they have no edges).
+pub(super) fn delaunay_edges(points: &[[f64; 2]], edges: &mut Vec<(u32, u32)>) {
+    edges.clear();
+    let n = points.len();
+    if n < 2 || n >= NONE as usize - 3 {
+        return;
+    }
+    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for axis in 0..2 {
+            low[axis] = low[axis].min(p[axis]);
+            high[axis] = high[axis].max(p[axis]);
+        }
+    }
+    let centre = [0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1])];
+    let extent = (high[0] - low[0]).max(high[1] - low[1]).max(1.0) * (1u64 << 24) as f64;
+    // Counterclockwise for orient2d: +y is "up" to it, whatever the texel convention.
+    let corners = [
+        [centre[0] - 2.0 * extent, centre[1] - extent],
+        [centre[0] + 2.0 * extent, centre[1] - extent],
+        [centre[0], centre[1] + 2.0 * extent],
+    ];
+    let mut builder =
+        Builder { points, corners, triangles: Vec::with_capacity(2 * n + 1), stack: Vec::new() };
+    builder.triangles.push(Triangle { v: [n as u32, n as u32 + 1, n as u32 + 2], n: [NONE; 3] });
+    let mut last = 0u32;
+    for id in insertion_order(points, low, high) {
+        if let Some(t) = builder.insert(id, last) {
+            last = t;
+        }
+    }
+    for t in &builder.triangles {
+        for k in 0..3 {
+            let (a, b) = (t.v[(k + 1) % 3], t.v[(k + 2) % 3]);
+            if (a as usize) < n && (b as usize) < n {
+                edges.push((a, b));
+            }
+        }
+    }
+}
+
+/// A biased randomized insertion order: a deterministic shuffle cut into rounds of doubling
+/// size, each sorted along a Z-order curve so the walks from one insertion to the next are
+/// short.
+fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
+    let hash = |i: u64| {
+        let mut h = i.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        h ^ (h >> 31)
+    };
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.sort_unstable_by_key(|&i| hash(i as u64));
+    let scale = [65535.0 / (high[0] - low[0]).max(1e-9), 65535.0 / (high[1] - low[1]).max(1e-9)];
+    let morton = |id: u32| {
+        let p = points[id as usize];
+        let spread = |v: f64| {
+            let mut x = (v as u64) & 0xffff;
+            x = (x | (x << 8)) & 0x00ff_00ff;
+            x = (x | (x << 4)) & 0x0f0f_0f0f;
+            x = (x | (x << 2)) & 0x3333_3333;
+            (x | (x << 1)) & 0x5555_5555
+        };
+        spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1)
+    };
+    let mut start = 0;
+    let mut end = order.len().min(16);
+    while start < order.len() {
+        order[start..end].sort_unstable_by_key(|&id| morton(id));
+        start = end;
+        end = (end * 2).min(order.len());
+    }
+    order
+}
+
+impl Builder<'_> {
+    fn point(&self, id: u32) -> Coord<f64> {
+        let n = self.points.len();
+        let [x, y] = if (id as usize) < n { self.points[id as usize] } else { self.corners[id as usize - n] };
+        Coord { x, y }
+    }
+
+    fn orient(&self, a: u32, b: u32, c: u32) -> f64 {
+        orient2d(self.point(a), self.point(b), self.point(c))
+    }
+
+    /// The triangle containing point `p` (inside or on its border), by a visibility walk.
+    fn locate(&self, p: u32, mut t: u32) -> u32 {
+        let mut rotation = 0usize;
+        for _ in 0..4 * self.triangles.len() + 16 {
+            let triangle = self.triangles[t as usize];
+            rotation = rotation.wrapping_add(1);
+            let crossed = (0..3)
+                .map(|k| (k + rotation) % 3)
+                .find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) < 0.0);
+            match crossed {
+                Some(k) => t = triangle.n[k],
+                None => return t,
+            }
+        }
+        // Unreachable for a Delaunay triangulation (its visibility walks do not cycle); a
+        // linear search keeps this total anyway.
+        (0..self.triangles.len() as u32)
+            .find(|&t| {
+                let v = self.triangles[t as usize].v;
+                (0..3).all(|k| self.orient(v[(k + 1) % 3], v[(k + 2) % 3], p) >= 0.0)
+            })
+            .unwrap_or(0)
+    }
+
+    /// In triangle `t`, points the neighbour entry that was `old` to `new`.
+    fn relink(&mut self, t: u32, old: u32, new: u32) {
+        if t == NONE {
+            return;
+        }
+        for k in 0..3 {
+            if self.triangles[t as usize].n[k] == old {
+                self.triangles[t as usize].n[k] = new;
+                return;
+            }
+        }
+    }
+
+    /// Triangle `t` rotated so that index 0 is vertex position `k`.
+    fn rotated(&self, t: u32, k: usize) -> Triangle {
+        let old = self.triangles[t as usize];
+        Triangle {
+            v: [old.v[k], old.v[(k + 1) % 3], old.v[(k + 2) % 3]],
+            n: [old.n[k], old.n[(k + 1) % 3], old.n[(k + 2) % 3]],
+        }
+    }
+
+    /// Inserts point `p`, searching from triangle `hint`; returns a triangle touching it, or
+    /// `None` for a duplicate point.
+    fn insert(&mut self, p: u32, hint: u32) -> Option<u32> {
+        let t = self.locate(p, hint);
+        let triangle = self.triangles[t as usize];
+        let position = self.point(p);
+        if triangle.v.iter().any(|&v| {
+            let q = self.point(v);
+            q.x == position.x && q.y == position.y
+        }) {
+            return None;
+        }
+        let on_edge =
+            (0..3).find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) == 0.0);
+        match on_edge {
+            None => self.split_in_three(p, t),
+            Some(k) => self.split_in_four(p, t, k),
+        }
+        while let Some(t) = self.stack.pop() {
+            self.legalize(t);
+        }
+        Some(t)
+    }
+
+    fn split_in_three(&mut self, p: u32, t: u32) {
+        let Triangle { v: [v0, v1, v2], n: [n0, n1, n2] } = self.triangles[t as usize];
+        let t1 = self.triangles.len() as u32;
+        let t2 = t1 + 1;
+        self.triangles[t as usize] = Triangle { v: [p, v1, v2], n: [n0, t1, t2] };
+        self.triangles.push(Triangle { v: [p, v2, v0], n: [n1, t2, t] });
+        self.triangles.push(Triangle { v: [p, v0, v1], n: [n2, t, t1] });
+        self.relink(n1, t, t1);
+        self.relink(n2, t, t2);
+        self.stack.extend([t, t1, t2]);
+    }
+
+    /// `p` lies on the edge of `t` opposite its vertex position `k`.
+    fn split_in_four(&mut self, p: u32, t: u32, k: usize) {
+        let Triangle { v: [c, a, b], n: [u, n_bc, n_ca] } = self.rotated(t, k);
+        let j = (0..3).find(|&j| self.triangles[u as usize].n[j] == t).expect("neighbours are mutual");
+        let Triangle { v: [d, _, _], n: [_, n_ad, n_db] } = self.rotated(u, j);
+        let t2 = self.triangles.len() as u32;
+        let t4 = t2 + 1;
+        self.triangles[t as usize] = Triangle { v: [p, c, a], n: [n_ca, u, t2] };
+        self.triangles.push(Triangle { v: [p, b, c], n: [n_bc, t, t4] });
+        self.triangles[u as usize] = Triangle { v: [p, a, d], n: [n_ad, t4, t] };
+        self.triangles.push(Triangle { v: [p, d, b], n: [n_db, t2, u] });
+        self.relink(n_bc, t, t2);
+        self.relink(n_db, u, t4);
+        self.stack.extend([t, t2, u, t4]);
+    }
+
+    /// Flips the edge of `t` opposite its new point `v[0]` if the triangle across it has its
+    /// far vertex inside `t`'s circumcircle.
+    fn legalize(&mut self, t: u32) {
+        let Triangle { v: [p, a, b], n: [u, n_bp, n_pa] } = self.triangles[t as usize];
+        if u == NONE {
+            return;
+        }
+        let j = (0..3).find(|&j| self.triangles[u as usize].n[j] == t).expect("neighbours are mutual");
+        let Triangle { v: [q, _, _], n: [_, n_aq, n_qb] } = self.rotated(u, j);
+        if incircle(self.point(p), self.point(a), self.point(b), self.point(q)) <= 0.0 {
+            return;
+        }
+        self.triangles[t as usize] = Triangle { v: [p, a, q], n: [n_aq, u, n_pa] };
+        self.triangles[u as usize] = Triangle { v: [p, q, b], n: [n_qb, n_bp, t] };
+        self.relink(n_aq, u, t);
+        self.relink(n_bp, t, u);
+        self.stack.extend([t, u]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle of real points has no point strictly inside its circumcircle, and the
+    /// edges come in pairs.
+    fn assert_delaunay(points: &[[f64; 2]]) {
+        let mut edges = Vec::new();
+        delaunay_edges(points, &mut edges);
+        let set: std::collections::HashSet<(u32, u32)> = edges.iter().copied().collect();
+        assert_eq!(set.len(), edges.len(), "each directed edge once");
+        for &(a, b) in &edges {
+            assert!(set.contains(&(b, a)), "edge {a}–{b} in both directions");
+        }
+        let c = |i: u32| Coord { x: points[i as usize][0], y: points[i as usize][1] };
+        for &(a, b) in &edges {
+            // Some empty circle passes through a and b: the edge is locally Delaunay against
+            // every third point on either side, checked through the triangles they form.
+            let (mut left, mut right) = (None::<u32>, None::<u32>);
+            for q in 0..points.len() as u32 {
+                let o = orient2d(c(a), c(b), c(q));
+                let better = |best: Option<u32>, ccw: bool| match best {
+                    None => true,
+                    Some(r) => {
+                        let inside = if ccw {
+                            incircle(c(a), c(b), c(r), c(q))
+                        } else {
+                            incircle(c(b), c(a), c(r), c(q))
+                        };
+                        inside > 0.0
+                    }
+                };
+                if o > 0.0 && better(left, true) {
+                    left = Some(q);
+                } else if o < 0.0 && better(right, false) {
+                    right = Some(q);
+                }
+            }
+            if let (Some(l), Some(r)) = (left, right) {
+                assert!(incircle(c(a), c(b), c(l), c(r)) <= 0.0, "edge {a}–{b} is not Delaunay");
+            }
+        }
+    }
+
+    #[test]
+    fn grids_lines_duplicates_and_random_points_triangulate_to_delaunay() {
+        let grid: Vec<[f64; 2]> = (0..49).map(|i| [(i % 7) as f64 + 0.5, (i / 7) as f64 + 0.5]).collect();
+        assert_delaunay(&grid);
+        let line: Vec<[f64; 2]> = (0..12).map(|i| [i as f64 * 0.75, 3.0]).collect();
+        assert_delaunay(&line);
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 10_000) as f64 / 100.0
+        };
+        let mut random: Vec<[f64; 2]> = (0..300).map(|_| [unit(), unit()]).collect();
+        random[7] = random[3];
+        assert_delaunay(&random);
+        let circle: Vec<[f64; 2]> = (0..64)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 64.0;
+                [(20.0 * a.cos()).round() + 0.5, (20.0 * a.sin()).round() + 0.5]
+            })
+            .collect();
+        assert_delaunay(&circle);
+    }
+}

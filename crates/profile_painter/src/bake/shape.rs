@@ -26,7 +26,7 @@ use rayon::prelude::*;
 use super::edt::NO_SITE;
 use super::pack::{ShapeMapRgba8, distance_range, rgba8_texel, unorm8};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
-use super::transform::{FootVoronoi, ROW_BAND};
+use super::transform::{FootVoronoi, NearestRow, ROW_BAND};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Most steps taken along the edge from the transform's nearest edge point towards the nearest
@@ -184,10 +184,10 @@ impl ShapeBaker {
                 .par_chunks_mut(width * ROW_BAND)
                 .zip(distances.par_chunks_mut(width * ROW_BAND))
                 .zip(band_ranges.par_iter_mut()),
-            |((texels, distances), range), y, dy, sites| {
+            |((texels, distances), range), y, dy, nearest| {
                 let row = dy * width..(dy + 1) * width;
                 let (texels, distances) = (&mut texels[row.clone()], &mut distances[row]);
-                solver.solve_row(y, sites, |x, chunk| {
+                solver.solve_row(y, nearest, |x, chunk| {
                     let n = chunk.len;
                     // Fixed-size loops over the whole chunk vectorize; lanes past `n` are
                     // finite copies of real texels' values and are not written out.
@@ -276,7 +276,6 @@ impl ShapeBaker {
             pad: width - profile.width() as usize,
             unit: 1.0 / profile.width() as f32,
             far: (width as f32).hypot(height as f32) * 2.0 / profile.width() as f32,
-            feet: &self.feet,
             search: EdgeSearch { voronoi: &self.voronoi, sites, neighbours: &self.neighbours },
         }
     }
@@ -307,8 +306,6 @@ struct TexelSolver<'a> {
     unit: f32,
     /// The distance (object units) reported where there is no edge at all.
     far: f32,
-    /// Every site's foot point (texel coordinates, y down).
-    feet: &'a [[f32; 2]],
     search: EdgeSearch<'a>,
 }
 
@@ -321,19 +318,19 @@ impl TexelSolver<'_> {
             .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
     }
 
-    /// Calls `emit(x, chunk)` for consecutive chunks of row `y`, whose texels' nearest foot
-    /// points are those of `sites` ([`NO_SITE`]: no edge anywhere), with each texel's signed
+    /// Calls `emit(x, chunk)` for consecutive chunks of row `y`, given each texel's nearest
+    /// site and foot point (`nearest`; [`NO_SITE`]: no edge anywhere), with each texel's signed
     /// distance (object units, negative inside), unit gradient (object space, +y up) and
     /// solidity; `x` is the chunk's first texel.
     #[inline(always)]
-    fn solve_row(&self, y: usize, sites: &[u32], mut emit: impl FnMut(usize, &RunChunk)) {
+    fn solve_row(&self, y: usize, nearest: &NearestRow, mut emit: impl FnMut(usize, &RunChunk)) {
         let coverage = self.coverage_row(y).unwrap_or(&[]);
         let mut chunk = RunChunk::default();
         let centre_y = y as f32 + 0.5;
-        let mut feet = [[0.0f32; 2]; RUN_CHUNK];
-        for (c, sites) in sites.chunks(RUN_CHUNK).enumerate() {
-            let (x, n) = (c * RUN_CHUNK, sites.len());
-            if sites[0] == NO_SITE {
+        let width = nearest.width;
+        if nearest.site.first() == Some(&NO_SITE) {
+            for x in (0..width).step_by(RUN_CHUNK) {
+                let n = RUN_CHUNK.min(width - x);
                 // Lanes past `n` repeat the last texel, as below.
                 for k in 0..RUN_CHUNK {
                     let solid = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
@@ -344,18 +341,36 @@ impl TexelSolver<'_> {
                 }
                 chunk.len = n;
                 emit(x, &chunk);
-                continue;
             }
-            // Lanes past `n` repeat the last texel so every lane stays finite.
-            for (k, foot) in feet.iter_mut().enumerate() {
-                *foot = self.feet[sites[k.min(n - 1)] as usize];
-                chunk.solid[k] = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
+            return;
+        }
+        let (mut foot_x, mut foot_y) = ([0.0f32; RUN_CHUNK], [0.0f32; RUN_CHUNK]);
+        for x in (0..width).step_by(RUN_CHUNK) {
+            let n = RUN_CHUNK.min(width - x);
+            if n == RUN_CHUNK {
+                foot_x.copy_from_slice(&nearest.foot_x[x..x + RUN_CHUNK]);
+                foot_y.copy_from_slice(&nearest.foot_y[x..x + RUN_CHUNK]);
+            } else {
+                // Lanes past `n` repeat the last texel so every lane stays finite.
+                for k in 0..RUN_CHUNK {
+                    (foot_x[k], foot_y[k]) =
+                        (nearest.foot_x[x + k.min(n - 1)], nearest.foot_y[x + k.min(n - 1)]);
+                }
+            }
+            if x + RUN_CHUNK <= coverage.len() {
+                for (solid, &c) in chunk.solid.iter_mut().zip(&coverage[x..x + RUN_CHUNK]) {
+                    *solid = c >= SOLID_THRESHOLD;
+                }
+            } else {
+                for k in 0..RUN_CHUNK {
+                    chunk.solid[k] = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
+                }
             }
             let mut near = false;
             for k in 0..RUN_CHUNK {
                 let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
-                let dx = (x + k.min(n - 1)) as f32 + 0.5 - feet[k][0];
-                let dy = centre_y - feet[k][1];
+                let dx = (x + k.min(n - 1)) as f32 + 0.5 - foot_x[k];
+                let dy = centre_y - foot_y[k];
                 let distance_sq = dx * dx + dy * dy;
                 near |= distance_sq <= BAND_SQ;
                 let distance = distance_sq.sqrt();
@@ -369,10 +384,10 @@ impl TexelSolver<'_> {
                 // Within 3 texels of the foot point: search the edge segments themselves.
                 for k in 0..n {
                     let p = [(x + k) as f32 + 0.5, centre_y];
-                    let (dx, dy) = (p[0] - feet[k][0], p[1] - feet[k][1]);
+                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
                     if dx * dx + dy * dy <= BAND_SQ {
                         let solid = chunk.solid[k];
-                        let (distance, gradient) = self.search.nearest(p, solid, sites[k]);
+                        let (distance, gradient) = self.search.nearest(p, solid, nearest.site[x + k]);
                         let sign = if solid { -1.0 } else { 1.0 };
                         chunk.distance[k] = sign * distance * self.unit;
                         (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
@@ -453,5 +468,45 @@ impl EdgeSearch<'_> {
             self.sites[id as usize].normal
         };
         (distance, gradient)
+    }
+}
+
+#[cfg(test)]
+mod timing {
+    use super::*;
+
+    /// Development aid: `cargo test --release -p profile_painter --lib timing -- --ignored
+    /// --nocapture` prints single-thread costs of the row walk and the texel pass.
+    #[test]
+    #[ignore]
+    fn row_walk_and_texel_pass_costs() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        pool.install(|| {
+            let profile = crate::demo::vase(1024, 1024).unwrap();
+            let mut baker = ShapeBaker::default();
+            let mut map = ShapeMapRgba8::default();
+            baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
+            let mut lap = stopwatch();
+            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
+            let width = domain.width as usize;
+            let mut sink = vec![0u32; width * domain.height as usize];
+            let mut best = [f64::INFINITY; 2];
+            for _ in 0..15 {
+                let start = std::time::Instant::now();
+                baker.voronoi.rows_in_bands(sink.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
+                    band[dy * width] = nearest.site[width / 2];
+                });
+                best[0] = best[0].min(start.elapsed().as_secs_f64() * 1e3);
+                let solver = baker.solver(&profile, domain, &sites);
+                let start = std::time::Instant::now();
+                baker.voronoi.rows_in_bands(sink.par_chunks_mut(width * ROW_BAND), |band, y, dy, nearest| {
+                    solver.solve_row(y, nearest, |x, chunk| {
+                        band[dy * width + x] = chunk.distance[0].to_bits() ^ chunk.gradient_r[3].to_bits();
+                    });
+                });
+                best[1] = best[1].min(start.elapsed().as_secs_f64() * 1e3);
+            }
+            println!("1 thread, 1024²: walk {:.2} ms, walk + texel pass {:.2} ms", best[0], best[1]);
+        });
     }
 }

@@ -23,13 +23,19 @@ use super::edt::NO_SITE;
 pub(super) const ROW_BAND: usize = 8;
 
 /// Up to [`GROUP`] Delaunay neighbours further right of a site, with the bisectors between
-/// them: a fixed-size group keeps the walk's inner loop free of unpredictable branches.
+/// them: one cache line, and a fixed-size group keeps the walk's inner loop free of
+/// unpredictable branches.
 #[derive(Clone, Copy)]
+#[repr(C, align(64))]
 struct RightGroup {
     /// The bisector with neighbour k crosses row y (texel units) at x = a[k] + b[k]·y; unused
-    /// lanes have a = +∞.
-    a: [f64; GROUP],
-    b: [f64; GROUP],
+    /// lanes have a = +∞. Single precision: a crossing off by 10⁻³ texel only moves texels that
+    /// are as near to both sites to within that.
+    a: [f32; GROUP],
+    b: [f32; GROUP],
+    /// Where the neighbours' own groups are ([`group_code`]), so the walk's next step needs no
+    /// other lookup.
+    next: [u32; GROUP],
     /// The neighbours' places in x order.
     rank: [u32; GROUP],
 }
@@ -38,7 +44,13 @@ struct RightGroup {
 const GROUP: usize = 4;
 
 const EMPTY_GROUP: RightGroup =
-    RightGroup { a: [f64::INFINITY; GROUP], b: [0.0; GROUP], rank: [NO_SITE; GROUP] };
+    RightGroup { a: [f32::INFINITY; GROUP], b: [0.0; GROUP], next: [NO_SITE; GROUP], rank: [NO_SITE; GROUP] };
+
+/// A site's groups as one word: the first group's index × 8 + the number of groups (7: look
+/// the number up in `group_count`).
+fn group_code(first: usize, count: usize) -> u32 {
+    ((first as u32) << 3) | count.min(7) as u32
+}
 
 /// The Voronoi diagram of the edge sites' feet, as each site's Delaunay neighbours.
 #[derive(Default)]
@@ -51,9 +63,12 @@ pub(super) struct FootVoronoi {
     /// Site ids in increasing foot x, and each site's place in that order.
     by_x: Vec<u32>,
     rank: Vec<u32>,
-    /// `right_start[r]..right_start[r + 1]` indexes the neighbours further right (larger x)
-    /// of the site of rank `r` in `right`.
-    right_start: Vec<u32>,
+    /// The feet in x order (f32, as the texel pass uses them).
+    foot_by_rank: Vec<[f32; 2]>,
+    /// The groups of right neighbours (larger x) of the site of rank `r`, as [`group_code`],
+    /// and how many groups it has.
+    code_of_rank: Vec<u32>,
+    group_count: Vec<u32>,
     /// A neighbour further right and the bisector with it as `x = a + b·y`: on a row of
     /// texels the cells' border is one multiply-add away.
     right: Vec<RightGroup>,
@@ -103,31 +118,45 @@ impl FootVoronoi {
         for (rank, &id) in self.by_x.iter().enumerate() {
             self.rank[id as usize] = rank as u32;
         }
-        self.right_start.clear();
-        self.right.clear();
+        self.foot_by_rank.clear();
+        self.foot_by_rank.extend(self.by_x.iter().map(|&id| feet[id as usize]));
+        let (points, neighbours, start) = (&self.points, &self.neighbours, &self.start);
+        let bisector = |s: usize, t: usize| {
+            let ([sx, sy], [tx, ty]) = (points[s], points[t]);
+            let inverse = 1.0 / (2.0 * (tx - sx));
+            // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty)
+            let b = 2.0 * (sy - ty) * inverse;
+            let a = 0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse;
+            (a as f32, b as f32)
+        };
+        let right_of = |id: usize| {
+            let sx = points[id][0];
+            neighbours[start[id] as usize..start[id + 1] as usize]
+                .iter()
+                .filter(move |&&t| points[t as usize][0] > sx)
+        };
+        self.group_count.clear();
+        self.code_of_rank.clear();
+        let mut groups = 0;
         for &id in &self.by_x {
-            let id = id as usize;
-            self.right_start.push(self.right.len() as u32);
-            let [sx, sy] = self.points[id];
-            let mut lane = GROUP;
-            for &t in &self.neighbours[self.start[id] as usize..self.start[id + 1] as usize] {
-                let [tx, ty] = self.points[t as usize];
-                if tx > sx {
-                    let inverse = 1.0 / (2.0 * (tx - sx));
-                    // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty)
-                    let b = 2.0 * (sy - ty) * inverse;
-                    let a = 0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse;
-                    if lane == GROUP {
-                        self.right.push(EMPTY_GROUP);
-                        lane = 0;
-                    }
-                    let group = self.right.last_mut().expect("pushed above");
-                    (group.a[lane], group.b[lane], group.rank[lane]) = (a, b, self.rank[t as usize]);
-                    lane += 1;
-                }
+            let count = right_of(id as usize).count().div_ceil(GROUP);
+            self.code_of_rank.push(group_code(groups, count));
+            self.group_count.push(count as u32);
+            groups += count;
+        }
+        self.right.clear();
+        self.right.resize(groups, EMPTY_GROUP);
+        for (rank, &id) in self.by_x.iter().enumerate() {
+            let first = (self.code_of_rank[rank] >> 3) as usize;
+            for (k, &t) in right_of(id as usize).enumerate() {
+                let (a, b) = bisector(id as usize, t as usize);
+                let t_rank = self.rank[t as usize];
+                let group = &mut self.right[first + k / GROUP];
+                let lane = k % GROUP;
+                (group.a[lane], group.b[lane]) = (a, b);
+                (group.next[lane], group.rank[lane]) = (self.code_of_rank[t_rank as usize], t_rank);
             }
         }
-        self.right_start.push(self.right.len() as u32);
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {
             0 => NO_SITE,
@@ -168,72 +197,105 @@ impl FootVoronoi {
     }
 
     /// Walks row `y` from the cell of site `first` (the nearest to the row's first texel),
-    /// calling `run(x0, x1, site)` for every run of texels `x0..x1` nearest to `site`.
+    /// calling `run(x0, x1, rank)` for every run of texels `x0..x1` nearest to the site of
+    /// x-order rank `rank`.
     #[inline(always)]
     fn walk_row(&self, y: usize, first: u32, mut run: impl FnMut(usize, usize, u32)) {
         let width = self.width;
-        let centre_y = y as f64 + 0.5;
-        let (mut rank, mut x) = (self.rank[first as usize], 0usize);
+        let centre_y = y as f32 + 0.5;
+        let mut rank = self.rank[first as usize];
+        let (mut code, mut x) = (self.code_of_rank[rank as usize], 0usize);
         loop {
             // The row leaves the cell at its first crossing with the bisector of a neighbour
             // further right (neighbours further left only get farther along the row).
-            let (mut exit, mut next) = (f64::INFINITY, NO_SITE);
-            let range =
-                self.right_start[rank as usize] as usize..self.right_start[rank as usize + 1] as usize;
-            for group in &self.right[range] {
+            let first_group = (code >> 3) as usize;
+            let count = match code & 7 {
+                7 => self.group_count[rank as usize] as usize,
+                count => count as usize,
+            };
+            let (mut exit, mut next_code, mut next_rank) = (f32::INFINITY, NO_SITE, NO_SITE);
+            for group in &self.right[first_group..first_group + count] {
                 for k in 0..GROUP {
                     let crossing = group.a[k] + group.b[k] * centre_y;
                     let nearer = crossing < exit;
                     exit = if nearer { crossing } else { exit };
-                    next = if nearer { group.rank[k] } else { next };
+                    next_code = if nearer { group.next[k] } else { next_code };
+                    next_rank = if nearer { group.rank[k] } else { next_rank };
                 }
             }
             // Texels whose centre x + ½ lies before the exit (a centre right on it is as near
-            // to both sites). Casts through i64: libm `floor` is not inlined on baseline x86-64,
-            // and conversions to and from u64 take several instructions there.
-            let end = (((exit + 0.5) as i64).max(0) as usize).min(width);
+            // to both sites). An i32 cast: libm `floor` is not inlined on baseline x86-64.
+            let end =
+                if next_rank == NO_SITE { width } else { (((exit + 0.5) as i32).max(0) as usize).min(width) };
             if end > x {
-                run(x, end, self.by_x[rank as usize]);
+                run(x, end, rank);
                 x = end;
             }
             if x >= width {
                 return;
             }
-            if next == NO_SITE {
-                run(x, width, self.by_x[rank as usize]);
-                return;
-            }
             // Every step moves to a site further right, so the walk ends.
-            rank = next;
+            (rank, code) = (next_rank, next_code);
         }
     }
 
     /// The nearest site of every texel, handed over row by row. `bands` yields one item per
     /// band of [`ROW_BAND`] rows (the caller's outputs for those rows, e.g. zipped
     /// `par_chunks_mut(width * ROW_BAND)`); for every row `y`, `visit(item, y, row_in_band,
-    /// sites)` gets the site with each texel's nearest foot ([`NO_SITE`] when there are no
-    /// sites). Bands run in parallel.
+    /// nearest)` gets the site with each texel's nearest foot and that foot
+    /// ([`NearestRow::site`] is [`NO_SITE`] everywhere when there are no sites). Bands run in
+    /// parallel.
     pub fn rows_in_bands<B: Send>(
         &self,
         bands: impl IndexedParallelIterator<Item = B>,
-        visit: impl Fn(&mut B, usize, usize, &[u32]) + Sync + Send,
+        visit: impl Fn(&mut B, usize, usize, &NearestRow) + Sync + Send,
     ) {
         let (width, height) = (self.width, self.height);
-        bands.enumerate().for_each_init(Vec::new, |sites, (band, mut item)| {
-            if sites.len() != width {
-                sites.resize(width, NO_SITE);
+        bands.enumerate().for_each_init(NearestRow::default, |nearest, (band, mut item)| {
+            // Room for runs written [`FILL`] texels at a time past the row's end.
+            nearest.width = width;
+            if nearest.site.len() != width + FILL {
+                nearest.site.resize(width + FILL, NO_SITE);
+                nearest.foot_x.resize(width + FILL, 0.0);
+                nearest.foot_y.resize(width + FILL, 0.0);
             }
             let y0 = band * ROW_BAND;
             let mut first = self.entry;
             for y in y0..(y0 + ROW_BAND).min(height) {
                 if first != NO_SITE {
                     first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
-                    self.walk_row(y, first, |x0, x1, id| sites[x0..x1].fill(id));
+                    let NearestRow { site, foot_x, foot_y, .. } = nearest;
+                    self.walk_row(y, first, |x0, x1, rank| {
+                        let (id, [fx, fy]) = (self.by_x[rank as usize], self.foot_by_rank[rank as usize]);
+                        // Most runs are a few texels: write FILL at once (the next run, or
+                        // nothing, is beyond), then the rest.
+                        site[x0..x0 + FILL].fill(id);
+                        foot_x[x0..x0 + FILL].fill(fx);
+                        foot_y[x0..x0 + FILL].fill(fy);
+                        for x in x0 + FILL..x1 {
+                            (site[x], foot_x[x], foot_y[x]) = (id, fx, fy);
+                        }
+                    });
                 }
-                visit(&mut item, y, y - y0, sites);
+                visit(&mut item, y, y - y0, nearest);
             }
         });
     }
+}
+
+/// Texels a run writes at once.
+const FILL: usize = 4;
+
+/// Per texel of a row: the site with the nearest foot point and that foot (texel coordinates,
+/// y down), in separate arrays so the texel pass loads them in vectors. Each holds [`FILL`]
+/// entries past the row's end.
+#[derive(Default)]
+pub(super) struct NearestRow {
+    /// Texels in the row.
+    pub width: usize,
+    pub site: Vec<u32>,
+    pub foot_x: Vec<f32>,
+    pub foot_y: Vec<f32>,
 }
 
 #[cfg(test)]
@@ -252,8 +314,8 @@ mod tests {
         let mut voronoi = FootVoronoi::default();
         voronoi.prepare(feet, width, height);
         let mut found = vec![u32::MAX - 1; width * height];
-        voronoi.rows_in_bands(found.par_chunks_mut(width * ROW_BAND), |band, _, dy, sites| {
-            band[dy * width..(dy + 1) * width].copy_from_slice(sites)
+        voronoi.rows_in_bands(found.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
+            band[dy * width..(dy + 1) * width].copy_from_slice(&nearest.site[..width])
         });
         for y in 0..height {
             for x in 0..width {

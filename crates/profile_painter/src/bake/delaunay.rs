@@ -25,10 +25,9 @@ struct Triangle {
     n: [u32; 3],
 }
 
-struct Builder<'a> {
-    points: &'a [[f64; 2]],
-    /// The three far corners of the starting triangle.
-    corners: [[f64; 2]; 3],
+struct Builder {
+    /// The points, then the three far corners of the starting triangle.
+    points: Vec<Coord<f64>>,
     triangles: Vec<Triangle>,
     /// Triangles whose edge opposite the new point (`v[0]`) may be illegal.
     stack: Vec<u32>,
@@ -57,8 +56,11 @@ pub(super) fn delaunay_edges(points: &[[f64; 2]], edges: &mut Vec<(u32, u32)>) {
         [centre[0] + 2.0 * extent, centre[1] - extent],
         [centre[0], centre[1] + 2.0 * extent],
     ];
-    let mut builder =
-        Builder { points, corners, triangles: Vec::with_capacity(2 * n + 1), stack: Vec::new() };
+    let mut builder = Builder {
+        points: points.iter().chain(&corners).map(|&[x, y]| Coord { x, y }).collect(),
+        triangles: Vec::with_capacity(2 * n + 1),
+        stack: Vec::new(),
+    };
     builder.triangles.push(Triangle { v: [n as u32, n as u32 + 1, n as u32 + 2], n: [NONE; 3] });
     let mut last = 0u32;
     for id in insertion_order(points, low, high) {
@@ -86,35 +88,34 @@ fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u3
         h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         h ^ (h >> 31)
     };
-    let mut order: Vec<u32> = (0..points.len() as u32).collect();
-    order.sort_unstable_by_key(|&i| hash(i as u64));
+    let mut keyed: Vec<(u64, u32)> = (0..points.len() as u32).map(|i| (hash(i as u64), i)).collect();
+    keyed.sort_unstable();
     let scale = [65535.0 / (high[0] - low[0]).max(1e-9), 65535.0 / (high[1] - low[1]).max(1e-9)];
-    let morton = |id: u32| {
-        let p = points[id as usize];
-        let spread = |v: f64| {
-            let mut x = (v as u64) & 0xffff;
-            x = (x | (x << 8)) & 0x00ff_00ff;
-            x = (x | (x << 4)) & 0x0f0f_0f0f;
-            x = (x | (x << 2)) & 0x3333_3333;
-            (x | (x << 1)) & 0x5555_5555
-        };
-        spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1)
+    let spread = |v: f64| {
+        // An i32 cast: conversions to u64 take several instructions on baseline x86-64.
+        let mut x = (v as i32 as u64) & 0xffff;
+        x = (x | (x << 8)) & 0x00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333;
+        (x | (x << 1)) & 0x5555_5555
     };
-    let mut start = 0;
-    let mut end = order.len().min(16);
-    while start < order.len() {
-        order[start..end].sort_unstable_by_key(|&id| morton(id));
-        start = end;
-        end = (end * 2).min(order.len());
+    for entry in &mut keyed {
+        let p = points[entry.1 as usize];
+        entry.0 = spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1);
     }
-    order
+    let mut start = 0;
+    let mut end = keyed.len().min(16);
+    while start < keyed.len() {
+        keyed[start..end].sort_unstable();
+        start = end;
+        end = (end * 2).min(keyed.len());
+    }
+    keyed.into_iter().map(|(_, id)| id).collect()
 }
 
-impl Builder<'_> {
+impl Builder {
     fn point(&self, id: u32) -> Coord<f64> {
-        let n = self.points.len();
-        let [x, y] = if (id as usize) < n { self.points[id as usize] } else { self.corners[id as usize - n] };
-        Coord { x, y }
+        self.points[id as usize]
     }
 
     fn orient(&self, a: u32, b: u32, c: u32) -> f64 {

@@ -37,11 +37,37 @@ fn unorm8_signed(value: f32) -> u8 {
     unorm8(value * 0.5 + 0.5)
 }
 
-/// Maps [0, 1] to [0, 255], rounding to nearest; values outside saturate (the float-to-int
-/// cast saturates and maps NaN to 0, so no clamp is needed: `f32::clamp` and libm `round` were
-/// a fifth of the packing time on baseline x86-64).
+/// Maps [0, 1] to [0, 255], rounding to nearest (ties to even); values outside saturate and NaN
+/// maps to 0.
+#[inline(always)]
 pub(super) fn unorm8(value: f32) -> u8 {
-    (value * 255.0 + 0.5) as u8
+    unorm8_lanes(value) as u8
+}
+
+/// [`unorm8`] as a word, written so that loops over many values vectorize on baseline x86-64,
+/// where saturating float-to-integer casts, `f32::clamp` and libm `round` go lane by lane (they
+/// were most of the packing time): plain comparisons, then 2²³ added so that the float's low
+/// mantissa bits are the rounded integer.
+#[inline(always)]
+pub(super) fn unorm8_lanes(value: f32) -> u32 {
+    let scaled = value * 255.0;
+    // NaN fails both comparisons and becomes 0.
+    let clamped = if scaled > 255.0 {
+        255.0
+    } else if scaled >= 0.0 {
+        scaled
+    } else {
+        0.0
+    };
+    (clamped + 8_388_608.0).to_bits() & 0xff
+}
+
+/// [`rgba8_texel`] with B = 0 as a little-endian word, vectorizable ([`unorm8_lanes`]).
+#[inline(always)]
+pub(super) fn rg_a_word(gradient: [f32; 2], solid: bool) -> u32 {
+    unorm8_lanes(gradient[0] * 0.5 + 0.5)
+        | (unorm8_lanes(gradient[1] * 0.5 + 0.5) << 8)
+        | if solid { 0xff00_0000 } else { 0 }
 }
 
 /// One texel of the paper's layout: gradient in R, G, the quantized distance `blue` in B, the

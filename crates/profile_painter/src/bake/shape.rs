@@ -24,9 +24,9 @@
 use rayon::prelude::*;
 
 use super::edt::NO_SITE;
-use super::pack::{ShapeMapRgba8, distance_range, rgba8_texel, unorm8};
+use super::pack::{ShapeMapRgba8, distance_range, rg_a_word, unorm8_lanes};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
-use super::transform::{FootVoronoi, NearestRow, ROW_BAND};
+use super::transform::{FootVoronoi, NearestRow, ROW_BAND, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Most steps taken along the edge from the transform's nearest edge point towards the nearest
@@ -126,8 +126,10 @@ pub struct ShapeBaker {
     neighbours: SiteNeighbours,
     voronoi: FootVoronoi,
     distances: Vec<f32>,
-    /// Per band of rows, the lowest and highest distance seen in each lane of the row chunks.
-    band_ranges: Vec<([f32; RUN_CHUNK], [f32; RUN_CHUNK])>,
+    /// Per band of rows, the solved texels of its current row.
+    solved_rows: Vec<SolvedRow>,
+    /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
+    band_ranges: Vec<([f32; RANGE_LANES], [f32; RANGE_LANES])>,
 }
 
 /// Bakes the float shape map of a profile (in fresh memory; see [`ShapeBaker`] to reuse it).
@@ -143,20 +145,25 @@ impl ShapeBaker {
     pub fn bake_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMap) {
         let mut lap = stopwatch();
         let (domain, sites) = self.prepare(profile, options, &mut lap);
-        let solver = self.solver(profile, domain, &sites);
         let width = domain.width as usize;
         map.domain = domain;
         // Every texel is written below: resizing without clearing saves a pass over memory.
         map.texels.resize(width * domain.height as usize, [0.0; 4]);
-        self.voronoi.rows_in_bands(map.texels.par_chunks_mut(width * ROW_BAND), |band, y, dy, sites| {
-            let row = &mut band[dy * width..(dy + 1) * width];
-            solver.solve_row(y, sites, |x, chunk| {
-                for (k, texel) in row[x..x + chunk.len].iter_mut().enumerate() {
-                    let solid = if chunk.solid[k] { 1.0 } else { 0.0 };
-                    *texel = [chunk.gradient_r[k], chunk.gradient_y[k], chunk.distance[k], solid];
+        let mut solved_rows = std::mem::take(&mut self.solved_rows);
+        solved_rows.resize_with(map.texels.len().div_ceil(width * ROW_BAND), SolvedRow::default);
+        let solver = self.solver(profile, domain, &sites);
+        self.voronoi.rows_in_bands(
+            map.texels.par_chunks_mut(width * ROW_BAND).zip(solved_rows.par_iter_mut()),
+            |(band, solved), y, dy, nearest| {
+                solver.solve_row(y, nearest, solved);
+                let row = &mut band[dy * width..(dy + 1) * width];
+                for (x, texel) in row.iter_mut().enumerate() {
+                    let solid = if solved.solid[x] { 1.0 } else { 0.0 };
+                    *texel = [solved.gradient_r[x], solved.gradient_y[x], solved.distance[x], solid];
                 }
-            });
-        });
+            },
+        );
+        self.solved_rows = solved_rows;
         self.timings.distance_ms = lap();
     }
 
@@ -172,38 +179,46 @@ impl ShapeBaker {
         distances.resize(texel_count, 0.0);
         map.domain = domain;
         map.texels.resize(texel_count, [0; 4]);
+        let bands = texel_count.div_ceil(width * ROW_BAND);
         let mut band_ranges = std::mem::take(&mut self.band_ranges);
         band_ranges.clear();
-        band_ranges.resize(
-            texel_count.div_ceil(width * ROW_BAND),
-            ([f32::INFINITY; RUN_CHUNK], [f32::NEG_INFINITY; RUN_CHUNK]),
-        );
+        band_ranges.resize(bands, ([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]));
+        let mut solved_rows = std::mem::take(&mut self.solved_rows);
+        solved_rows.resize_with(bands, SolvedRow::default);
         let solver = self.solver(profile, domain, &sites);
         self.voronoi.rows_in_bands(
             map.texels
                 .par_chunks_mut(width * ROW_BAND)
                 .zip(distances.par_chunks_mut(width * ROW_BAND))
-                .zip(band_ranges.par_iter_mut()),
-            |((texels, distances), range), y, dy, nearest| {
+                .zip(band_ranges.par_iter_mut())
+                .zip(solved_rows.par_iter_mut()),
+            |(((texels, distances), range), solved), y, dy, nearest| {
+                solver.solve_row(y, nearest, solved);
                 let row = dy * width..(dy + 1) * width;
                 let (texels, distances) = (&mut texels[row.clone()], &mut distances[row]);
-                solver.solve_row(y, nearest, |x, chunk| {
-                    let n = chunk.len;
-                    // Fixed-size loops over the whole chunk vectorize; lanes past `n` are
-                    // finite copies of real texels' values and are not written out.
-                    let (low, high) = range;
-                    let mut packed = [[0u8; 4]; RUN_CHUNK];
-                    for k in 0..RUN_CHUNK {
-                        let d = chunk.distance[k];
+                // Whole-row loops over contiguous arrays vectorize.
+                for ((texel, &r), (&g, &solid)) in
+                    texels.iter_mut().zip(&solved.gradient_r).zip(solved.gradient_y.iter().zip(&solved.solid))
+                {
+                    // B is filled in once the distance range is known.
+                    *texel = rg_a_word([r, g], solid).to_le_bytes();
+                }
+                distances.copy_from_slice(&solved.distance[..width]);
+                let (mut low, mut high) = **range;
+                let lanes = distances.chunks_exact(RANGE_LANES);
+                for &d in lanes.remainder() {
+                    (low[0], high[0]) = (low[0].min(d), high[0].max(d));
+                }
+                for chunk in lanes {
+                    for k in 0..RANGE_LANES {
+                        let d = chunk[k];
+                        // Plain comparisons: `f32::min` / `max` carry NaN handling that does
+                        // not vectorize.
                         low[k] = if d < low[k] { d } else { low[k] };
                         high[k] = if d > high[k] { d } else { high[k] };
-                        // B is filled in once the distance range is known.
-                        packed[k] =
-                            rgba8_texel([chunk.gradient_r[k], chunk.gradient_y[k]], 0, chunk.solid[k]);
                     }
-                    texels[x..x + n].copy_from_slice(&packed[..n]);
-                    distances[x..x + n].copy_from_slice(&chunk.distance[..n]);
-                });
+                }
+                **range = (low, high);
             },
         );
         let (min, max) = band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
@@ -211,13 +226,16 @@ impl ShapeBaker {
         });
         let (offset, scale) = distance_range(min, max);
         let inverse_scale = 1.0 / scale;
-        map.texels.par_iter_mut().zip(distances.par_iter()).for_each(|(texel, &distance)| {
-            texel[2] = unorm8((distance - offset) * inverse_scale);
+        map.texels.par_chunks_mut(4096).zip(distances.par_chunks(4096)).for_each(|(texels, distances)| {
+            for (texel, &distance) in texels.iter_mut().zip(distances) {
+                texel[2] = unorm8_lanes((distance - offset) * inverse_scale) as u8;
+            }
         });
         map.distance_offset = offset;
         map.distance_scale = scale;
         self.distances = distances;
         self.band_ranges = band_ranges;
+        self.solved_rows = solved_rows;
         self.timings.distance_ms = lap();
     }
 
@@ -318,104 +336,92 @@ impl TexelSolver<'_> {
             .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
     }
 
-    /// Calls `emit(x, chunk)` for consecutive chunks of row `y`, given each texel's nearest
-    /// site and foot point (`nearest`; [`NO_SITE`]: no edge anywhere), with each texel's signed
-    /// distance (object units, negative inside), unit gradient (object space, +y up) and
-    /// solidity; `x` is the chunk's first texel.
+    /// Solves row `y` into `out`, given each texel's nearest site and foot point (`nearest`;
+    /// [`NO_SITE`]: no edge anywhere): each texel's signed distance (object units, negative
+    /// inside), unit gradient (object space, +y up) and solidity.
     #[inline(always)]
-    fn solve_row(&self, y: usize, nearest: &NearestRow, mut emit: impl FnMut(usize, &RunChunk)) {
+    fn solve_row(&self, y: usize, nearest: &NearestRow, out: &mut SolvedRow) {
         let coverage = self.coverage_row(y).unwrap_or(&[]);
-        let mut chunk = RunChunk::default();
         let centre_y = y as f32 + 0.5;
         let width = nearest.width;
-        if nearest.site.first() == Some(&NO_SITE) {
-            for x in (0..width).step_by(RUN_CHUNK) {
-                let n = RUN_CHUNK.min(width - x);
-                // Lanes past `n` repeat the last texel, as below.
-                for k in 0..RUN_CHUNK {
-                    let solid = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
-                    let sign = if solid { -1.0 } else { 1.0 };
-                    chunk.solid[k] = solid;
-                    (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
-                        (sign * self.far, 1.0, 0.0);
-                }
-                chunk.len = n;
-                emit(x, &chunk);
+        let padded = NearestRow::padded(width);
+        out.resize(padded);
+        // Solidity; the padding past the profile (and past the row) is empty.
+        let inside = coverage.len().min(padded);
+        for (solid, &c) in out.solid[..inside].iter_mut().zip(coverage) {
+            *solid = c >= SOLID_THRESHOLD;
+        }
+        out.solid[inside..].fill(false);
+        if nearest.site[0] == NO_SITE {
+            for x in 0..padded {
+                let sign = if out.solid[x] { -1.0 } else { 1.0 };
+                (out.distance[x], out.gradient_r[x], out.gradient_y[x]) = (sign * self.far, 1.0, 0.0);
             }
             return;
         }
-        let (mut foot_x, mut foot_y) = ([0.0f32; RUN_CHUNK], [0.0f32; RUN_CHUNK]);
-        for x in (0..width).step_by(RUN_CHUNK) {
-            let n = RUN_CHUNK.min(width - x);
-            if n == RUN_CHUNK {
-                foot_x.copy_from_slice(&nearest.foot_x[x..x + RUN_CHUNK]);
-                foot_y.copy_from_slice(&nearest.foot_y[x..x + RUN_CHUNK]);
-            } else {
-                // Lanes past `n` repeat the last texel so every lane stays finite.
-                for k in 0..RUN_CHUNK {
-                    (foot_x[k], foot_y[k]) =
-                        (nearest.foot_x[x + k.min(n - 1)], nearest.foot_y[x + k.min(n - 1)]);
-                }
-            }
-            if x + RUN_CHUNK <= coverage.len() {
-                for (solid, &c) in chunk.solid.iter_mut().zip(&coverage[x..x + RUN_CHUNK]) {
-                    *solid = c >= SOLID_THRESHOLD;
-                }
-            } else {
-                for k in 0..RUN_CHUNK {
-                    chunk.solid[k] = coverage.get(x + k.min(n - 1)).is_some_and(|&c| c >= SOLID_THRESHOLD);
-                }
-            }
+        for x in (0..padded).step_by(ROW_CHUNK) {
+            let chunk = x..x + ROW_CHUNK;
+            let (foot_x, foot_y) = (&nearest.foot_x[chunk.clone()], &nearest.foot_y[chunk.clone()]);
+            let solid = &out.solid[chunk.clone()];
             let mut near = false;
-            for k in 0..RUN_CHUNK {
-                let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
-                let dx = (x + k.min(n - 1)) as f32 + 0.5 - foot_x[k];
+            let (mut distance, mut gradient_r, mut gradient_y) =
+                ([0.0; ROW_CHUNK], [0.0; ROW_CHUNK], [0.0; ROW_CHUNK]);
+            for k in 0..ROW_CHUNK {
+                let sign = if solid[k] { -1.0 } else { 1.0 };
+                let dx = (x + k) as f32 + 0.5 - foot_x[k];
                 let dy = centre_y - foot_y[k];
                 let distance_sq = dx * dx + dy * dy;
                 near |= distance_sq <= BAND_SQ;
-                let distance = distance_sq.sqrt();
-                let inverse = sign / distance;
-                chunk.distance[k] = sign * distance * self.unit;
+                let length = distance_sq.sqrt();
+                let inverse = sign / length;
+                distance[k] = sign * length * self.unit;
                 // Object space has +y up: flip the texel-space y component.
-                chunk.gradient_r[k] = dx * inverse;
-                chunk.gradient_y[k] = -dy * inverse;
+                gradient_r[k] = dx * inverse;
+                gradient_y[k] = -dy * inverse;
             }
             if near {
                 // Within 3 texels of the foot point: search the edge segments themselves.
-                for k in 0..n {
+                for k in 0..ROW_CHUNK.min(width.saturating_sub(x)) {
                     let p = [(x + k) as f32 + 0.5, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
                     if dx * dx + dy * dy <= BAND_SQ {
-                        let solid = chunk.solid[k];
-                        let (distance, gradient) = self.search.nearest(p, solid, nearest.site[x + k]);
+                        let solid = solid[k];
+                        let (length, gradient) = self.search.nearest(p, solid, nearest.site[x + k]);
                         let sign = if solid { -1.0 } else { 1.0 };
-                        chunk.distance[k] = sign * distance * self.unit;
-                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
+                        distance[k] = sign * length * self.unit;
+                        (gradient_r[k], gradient_y[k]) = (gradient[0], -gradient[1]);
                     }
                 }
-                // Lanes past `n` repeat the last texel, whose values may have changed.
-                for k in n..RUN_CHUNK {
-                    chunk.distance[k] = chunk.distance[n - 1];
-                }
             }
-            chunk.len = n;
-            emit(x, &chunk);
+            out.distance[chunk.clone()].copy_from_slice(&distance);
+            out.gradient_r[chunk.clone()].copy_from_slice(&gradient_r);
+            out.gradient_y[chunk].copy_from_slice(&gradient_y);
         }
     }
 }
 
-/// Texels solved at once along a row, a multiple of the vector width.
-const RUN_CHUNK: usize = 16;
+/// Lanes of the distance range kept per band of rows (the range loop vectorizes).
+const RANGE_LANES: usize = 16;
 
-/// One chunk of a row of texels: signed distance (object units), unit gradient (object space,
-/// +y up) and solidity, for the first `len` lanes.
+/// One row of solved texels: signed distance (object units), unit gradient (object space, +y
+/// up) and solidity, [`NearestRow::padded`] long (the padding is not part of the map).
 #[derive(Default)]
-struct RunChunk {
-    distance: [f32; RUN_CHUNK],
-    gradient_r: [f32; RUN_CHUNK],
-    gradient_y: [f32; RUN_CHUNK],
-    solid: [bool; RUN_CHUNK],
-    len: usize,
+struct SolvedRow {
+    distance: Vec<f32>,
+    gradient_r: Vec<f32>,
+    gradient_y: Vec<f32>,
+    solid: Vec<bool>,
+}
+
+impl SolvedRow {
+    fn resize(&mut self, len: usize) {
+        if self.distance.len() != len {
+            self.distance.resize(len, 0.0);
+            self.gradient_r.resize(len, 0.0);
+            self.gradient_y.resize(len, 0.0);
+            self.solid.resize(len, false);
+        }
+    }
 }
 
 /// Finds a texel's nearest edge segment from the site with its nearest foot point.
@@ -499,14 +505,36 @@ mod timing {
                 best[0] = best[0].min(start.elapsed().as_secs_f64() * 1e3);
                 let solver = baker.solver(&profile, domain, &sites);
                 let start = std::time::Instant::now();
-                baker.voronoi.rows_in_bands(sink.par_chunks_mut(width * ROW_BAND), |band, y, dy, nearest| {
-                    solver.solve_row(y, nearest, |x, chunk| {
-                        band[dy * width + x] = chunk.distance[0].to_bits() ^ chunk.gradient_r[3].to_bits();
-                    });
-                });
+                let mut solved: Vec<SolvedRow> = Vec::new();
+                solved.resize_with(sink.len().div_ceil(width * ROW_BAND), SolvedRow::default);
+                baker.voronoi.rows_in_bands(
+                    sink.par_chunks_mut(width * ROW_BAND).zip(solved.par_iter_mut()),
+                    |(band, solved), y, dy, nearest| {
+                        solver.solve_row(y, nearest, solved);
+                        band[dy * width] = solved.distance[width / 2].to_bits();
+                    },
+                );
                 best[1] = best[1].min(start.elapsed().as_secs_f64() * 1e3);
             }
-            println!("1 thread, 1024²: walk {:.2} ms, walk + texel pass {:.2} ms", best[0], best[1]);
+            let mut full = f64::INFINITY;
+            for _ in 0..9 {
+                baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
+                full = full.min(baker.last_timings().distance_ms);
+            }
+            println!("1 thread, 1024²: walk + texel pass + packing + quantization {full:.2} ms");
+            let mut triangulation = f64::INFINITY;
+            for _ in 0..15 {
+                let start = std::time::Instant::now();
+                baker.voronoi.prepare(&baker.feet, width, domain.height as usize);
+                triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
+            }
+            println!(
+                "1 thread, 1024²: walk {:.2} ms, walk + texel pass {:.2} ms, Voronoi of {} feet {:.2} ms",
+                best[0],
+                best[1],
+                baker.feet.len(),
+                triangulation
+            );
         });
     }
 }

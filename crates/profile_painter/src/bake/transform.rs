@@ -251,16 +251,28 @@ impl FootVoronoi {
         visit: impl Fn(&mut B, usize, usize, &NearestRow) + Sync + Send,
     ) {
         let (width, height) = (self.width, self.height);
+        // Each band's first texel's nearest site, found going down the first column (a greedy
+        // walk from a far site would cross much of the diagram for every band).
+        let mut band_starts = Vec::with_capacity(height.div_ceil(ROW_BAND));
+        let mut start = self.entry;
+        for y0 in (0..height).step_by(ROW_BAND) {
+            if start != NO_SITE {
+                start = self.nearest_from(start, [0.5, y0 as f64 + 0.5]);
+            }
+            band_starts.push(start);
+        }
         bands.enumerate().for_each_init(NearestRow::default, |nearest, (band, mut item)| {
-            // Room for runs written [`FILL`] texels at a time past the row's end.
+            // Room for runs written [`FILL`] texels at a time past the row's end, and for whole
+            // chunks of the texel pass.
             nearest.width = width;
-            if nearest.site.len() != width + FILL {
-                nearest.site.resize(width + FILL, NO_SITE);
-                nearest.foot_x.resize(width + FILL, 0.0);
-                nearest.foot_y.resize(width + FILL, 0.0);
+            let padded = NearestRow::padded(width);
+            if nearest.site.len() != padded {
+                nearest.site.resize(padded, NO_SITE);
+                nearest.foot_x.resize(padded, 0.0);
+                nearest.foot_y.resize(padded, 0.0);
             }
             let y0 = band * ROW_BAND;
-            let mut first = self.entry;
+            let mut first = band_starts[band];
             for y in y0..(y0 + ROW_BAND).min(height) {
                 if first != NO_SITE {
                     first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
@@ -276,6 +288,12 @@ impl FootVoronoi {
                             (site[x], foot_x[x], foot_y[x]) = (id, fx, fy);
                         }
                     });
+                    // Texels past the end take the last one's site: every lane of the texel
+                    // pass stays finite.
+                    let last = (site[width - 1], foot_x[width - 1], foot_y[width - 1]);
+                    for x in width..padded {
+                        (site[x], foot_x[x], foot_y[x]) = last;
+                    }
                 }
                 visit(&mut item, y, y - y0, nearest);
             }
@@ -286,9 +304,12 @@ impl FootVoronoi {
 /// Texels a run writes at once.
 const FILL: usize = 4;
 
+/// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
+pub(super) const ROW_CHUNK: usize = 16;
+
 /// Per texel of a row: the site with the nearest foot point and that foot (texel coordinates,
-/// y down), in separate arrays so the texel pass loads them in vectors. Each holds [`FILL`]
-/// entries past the row's end.
+/// y down), in separate arrays so the texel pass loads them in vectors. Each holds
+/// [`NearestRow::padded`] entries; those past the row's end repeat its last texel's.
 #[derive(Default)]
 pub(super) struct NearestRow {
     /// Texels in the row.
@@ -296,6 +317,14 @@ pub(super) struct NearestRow {
     pub site: Vec<u32>,
     pub foot_x: Vec<f32>,
     pub foot_y: Vec<f32>,
+}
+
+impl NearestRow {
+    /// The entries held for a row of `width` texels: whole [`ROW_CHUNK`]s, and room for a
+    /// [`FILL`] past the end.
+    pub fn padded(width: usize) -> usize {
+        (width + FILL).next_multiple_of(ROW_CHUNK)
+    }
 }
 
 #[cfg(test)]

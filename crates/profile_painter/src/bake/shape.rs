@@ -25,7 +25,7 @@ use rayon::prelude::*;
 
 use super::edt::NO_SITE;
 use super::pack::{ShapeMapRgba8, distance_range, rg_a_word, unorm8_lanes};
-use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, distance_sq_to_site};
+use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, SiteRows, distance_sq_to_site};
 use super::transform::{FootVoronoi, NearestRow, ROW_BAND, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
@@ -109,7 +109,7 @@ pub struct BakeTimings {
     pub sites_ms: f64,
     /// Refining the site normals.
     pub refine_ms: f64,
-    /// The Delaunay triangulation of the sites' feet.
+    /// The Delaunay triangulation of the sites' feet (beside the sites' neighbour lists).
     pub transform_ms: f64,
     /// The walk of every row through the feet's Voronoi diagram fused with every texel's
     /// sub-texel distance, gradient and packing.
@@ -121,7 +121,7 @@ pub struct BakeTimings {
 #[derive(Default)]
 pub struct ShapeBaker {
     timings: BakeTimings,
-    site_ids: Vec<u32>,
+    site_rows: SiteRows,
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
     voronoi: FootVoronoi,
@@ -260,24 +260,21 @@ impl ShapeBaker {
 
         // 1. Edge sites, numbered in row order.
         let sites = coverage.find_sites(width, height);
-        let site_ids = &mut self.site_ids;
-        site_ids.clear();
-        site_ids.resize(width * height, NO_SITE);
-        for (id, site) in sites.iter().enumerate() {
-            site_ids[site.pixel.1 as usize * width + site.pixel.0 as usize] = id as u32;
-        }
-        self.neighbours.rebuild(&sites, site_ids, width, height);
+        self.site_rows.rebuild(&sites, height);
         self.timings.sites_ms = lap();
 
         // 2. Better normals, then sharp corners.
-        let sites = coverage.refine_normals(&sites, site_ids, width, height);
-        let sites = coverage.sharpen_corners(&sites, site_ids, width, height);
+        let sites = coverage.refine_normals(&sites, &self.site_rows, width, height);
+        let sites = coverage.sharpen_corners(&sites, &self.site_rows);
         self.timings.refine_ms = lap();
 
-        // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest.
+        // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest,
+        // beside each site's neighbouring sites (the steps of step 4's walks along the edge).
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
-        self.voronoi.prepare(&self.feet, width, height);
+        let (voronoi, neighbours, feet, rows) =
+            (&mut self.voronoi, &mut self.neighbours, &self.feet, &self.site_rows);
+        rayon::join(|| voronoi.prepare(feet, width, height), || neighbours.rebuild(&sites, rows));
         self.timings.transform_ms = lap();
         (domain, sites)
     }

@@ -74,13 +74,7 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32)]) -> f32 {
 }
 
 impl DomainCoverage<'_> {
-    pub(super) fn sharpen_corners(
-        &self,
-        sites: &[EdgeSite],
-        site_ids: &[u32],
-        width: usize,
-        height: usize,
-    ) -> Vec<EdgeSite> {
+    pub(super) fn sharpen_corners(&self, sites: &[EdgeSite], rows: &SiteRows) -> Vec<EdgeSite> {
         sites
             .par_iter()
             .map(|site| {
@@ -89,15 +83,12 @@ impl DomainCoverage<'_> {
                 let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
                 let mut around = [0u32; 24];
                 let mut count = 0;
-                for ny in y.saturating_sub(2)..(y + 3).min(height) {
-                    for nx in x.saturating_sub(2)..(x + 3).min(width) {
-                        let id = site_ids[ny * width + nx];
-                        if id != NO_SITE && (nx, ny) != (x, y) && count < around.len() {
-                            around[count] = id;
-                            count += 1;
-                        }
+                rows.for_each_around(x, y, 2, |id| {
+                    if sites[id as usize].pixel != site.pixel && count < around.len() {
+                        around[count] = id;
+                        count += 1;
                     }
-                }
+                });
                 let around = &around[..count];
                 // Among pairs turning by more than 60°, the one farthest out (the cleanest
                 // normals), then the sharpest turn.
@@ -347,6 +338,51 @@ fn distance_sq_to_segment(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> (f32, [f32; 
     (d[0] * d[0] + d[1] * d[1], foot)
 }
 
+/// The sites of each pixel row, for lookups around a pixel without a `width × height` grid.
+#[derive(Default)]
+pub(super) struct SiteRows {
+    /// `start[y]..start[y + 1]` are the ids of row y's sites (sites are numbered in row order,
+    /// columns ascending).
+    start: Vec<u32>,
+    /// Every site's pixel column, by id.
+    column: Vec<u32>,
+}
+
+impl SiteRows {
+    /// Indexes `sites` (in row order, columns ascending within a row) of a grid `height` rows
+    /// tall.
+    pub fn rebuild(&mut self, sites: &[EdgeSite], height: usize) {
+        self.start.clear();
+        self.start.resize(height + 1, 0);
+        for site in sites {
+            self.start[site.pixel.1 as usize + 1] += 1;
+        }
+        for y in 0..height {
+            self.start[y + 1] += self.start[y];
+        }
+        self.column.clear();
+        self.column.extend(sites.iter().map(|site| site.pixel.0));
+    }
+
+    /// Calls `found(id)` for every site within `reach` pixels of pixel (x, y) in both axes
+    /// (itself included), rows in order, columns ascending.
+    #[inline]
+    pub fn for_each_around(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
+        let rows = self.start.len() - 1;
+        let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
+        for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
+            let (begin, end) = (self.start[row] as usize, self.start[row + 1] as usize);
+            let first = begin + self.column[begin..end].partition_point(|&c| c < x0);
+            for id in first..end {
+                if self.column[id] > x1 {
+                    break;
+                }
+                found(id as u32);
+            }
+        }
+    }
+}
+
 #[derive(Default)]
 /// For every site, the other sites among its 8 neighbouring pixels (compressed rows): the
 /// steps of a walk along the edge.
@@ -356,21 +392,18 @@ pub(super) struct SiteNeighbours {
 }
 
 impl SiteNeighbours {
-    pub fn rebuild(&mut self, sites: &[EdgeSite], site_ids: &[u32], width: usize, height: usize) {
+    pub fn rebuild(&mut self, sites: &[EdgeSite], rows: &SiteRows) {
         let Self { start, ids } = self;
         start.clear();
         ids.clear();
         for site in sites {
             start.push(ids.len() as u32);
             let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
-            for ny in y.saturating_sub(1)..(y + 2).min(height) {
-                for nx in x.saturating_sub(1)..(x + 2).min(width) {
-                    let id = site_ids[ny * width + nx];
-                    if id != NO_SITE && (nx, ny) != (x, y) {
-                        ids.push(id);
-                    }
+            rows.for_each_around(x, y, 1, |id| {
+                if sites[id as usize].pixel != site.pixel {
+                    ids.push(id);
                 }
-            }
+            });
         }
         start.push(ids.len() as u32);
     }
@@ -405,21 +438,16 @@ impl DomainCoverage<'_> {
     pub fn refine_normals(
         &self,
         sites: &[EdgeSite],
-        site_ids: &[u32],
+        rows: &SiteRows,
         width: usize,
         height: usize,
     ) -> Vec<EdgeSite> {
         let local_signed = |x: usize, y: usize| {
             let mut best = f32::INFINITY;
             let p = [x as f32 + 0.5, y as f32 + 0.5];
-            for ny in y.saturating_sub(2)..(y + 3).min(height) {
-                for nx in x.saturating_sub(2)..(x + 3).min(width) {
-                    let id = site_ids[ny * width + nx];
-                    if id != NO_SITE {
-                        best = best.min(distance_sq_to_site(p, &sites[id as usize]).0);
-                    }
-                }
-            }
+            rows.for_each_around(x, y, 2, |id| {
+                best = best.min(distance_sq_to_site(p, &sites[id as usize]).0);
+            });
             let solid = self.raw(x as i64, y as i64) >= SOLID_THRESHOLD;
             if solid { -best.sqrt() } else { best.sqrt() }
         };

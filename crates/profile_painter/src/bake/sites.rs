@@ -4,7 +4,6 @@
 
 use rayon::prelude::*;
 
-use super::edt::NO_SITE;
 use crate::profile::{COVERAGE_ONE, Profile, SOLID_THRESHOLD};
 
 /// Half the length of a site's edge segment, in texels.

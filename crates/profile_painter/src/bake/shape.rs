@@ -525,6 +525,15 @@ mod timing {
                 baker.voronoi.prepare(&baker.feet, width, domain.height as usize);
                 triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
             }
+            let points: Vec<[f64; 2]> = baker.feet.iter().map(|&[x, y]| [x as f64, y as f64]).collect();
+            let mut edges = Vec::new();
+            let mut delaunay = f64::INFINITY;
+            for _ in 0..15 {
+                let start = std::time::Instant::now();
+                crate::bake::delaunay::delaunay_edges(&points, &mut edges);
+                delaunay = delaunay.min(start.elapsed().as_secs_f64() * 1e3);
+            }
+            println!("1 thread, 1024²: Delaunay alone {delaunay:.2} ms");
             println!(
                 "1 thread, 1024²: walk {:.2} ms, walk + texel pass {:.2} ms, Voronoi of {} feet {:.2} ms",
                 best[0],

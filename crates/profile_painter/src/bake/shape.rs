@@ -1,7 +1,7 @@
 //! The shape map: signed distance to the profile's edge with sub-texel accuracy from the
 //! anti-aliased coverage, its unit gradient, and the binary shape.
 //!
-//! Method (an anti-aliased EDT in the spirit of Gustavson & Strand 2011, made separable):
+//! Method (an anti-aliased EDT in the spirit of Gustavson & Strand 2011, made exact):
 //! 1. Edge sites: every fractional pixel with a 4-neighbour across the coverage-½ threshold,
 //!    and every full pixel touching an empty one (and vice versa). For each, the coverage
 //!    gradient (3 × 3, √2-weighted) gives the edge normal, and the coverage gives the edge's
@@ -9,11 +9,11 @@
 //!    is a short edge segment.
 //! 2. Each site's normal is re-estimated from the distance to the segments around it, which is
 //!    smooth where the coverage gradient is poor (barely touched pixels).
-//! 3. The separable feature transform ([`super::edt`]) finds every texel's nearest edge point,
-//!    columns first and rows first (each is accurate where the edge crosses its first axis
-//!    steeply); the nearer of the two is kept.
-//! 4. Within 3 texels of the edge, the texel searches the edge segments themselves (its
-//!    neighbours' sites, then a walk along the edge); beyond, the edge point is accurate to
+//! 3. Every texel's nearest site foot point, exactly: each row of texels is walked through the
+//!    Voronoi diagram of the feet (`bake::transform`, from their Delaunay triangulation in
+//!    `bake::delaunay`).
+//! 4. Within 3 texels of the edge, the texel searches the edge segments themselves (its site's
+//!    Voronoi neighbours, then a walk along the edge); beyond, the foot point is accurate to
 //!    ≈ 1/(8 × distance) texel. The gradient is the unit vector from the foot point, so it is
 //!    unit length by construction; the sign comes from the texel's own solidity (negative
 //!    inside).

@@ -406,6 +406,11 @@ mod tests {
             }
             check(&feet, width, height, 1e-9);
         }
+        // A wide domain: the cell borders are held in single precision (x up to 4000 texels).
+        let mut random = random_source(0x5851_f42d);
+        let mut unit = move || (random() % 65536) as f32 / 65536.0;
+        let wide: Vec<[f32; 2]> = (0..700).map(|_| [unit() * 4000.0, unit() * 40.0]).collect();
+        check(&wide, 4000, 40, 2e-3);
         let line: Vec<[f32; 2]> = (0..20).map(|k| [3.25 + k as f32 * 1.5, 2.0 + k as f32 * 0.75]).collect();
         check(&line, 40, 30, 1e-9);
         let vertical: Vec<[f32; 2]> = (0..20).map(|k| [5.3, 1.0 + k as f32]).collect();

@@ -7,11 +7,10 @@
 //! row's first texel (a greedy walk on the Delaunay graph, which ends at the nearest site), the
 //! row leaves the current cell where it first crosses the bisector with a Delaunay neighbour
 //! further right, and enters that neighbour's cell. Each row costs one step per cell it
-//! crosses plus one per texel, instead of one per column holding a site as in a separable
-//! transform, and the result is exact for sub-texel points (a separable transform picks one
-//! site per column by y alone, which is inexact where the edge runs steeply through a column).
-//! The rows are handed to the caller as runs of texels sharing a site, so the shape bake
-//! computes each texel's distance while the row is in cache
+//! crosses plus one per texel, and the result is exact for sub-texel points (a separable
+//! transform picks one site per column by y alone, which is inexact where the edge runs
+//! steeply through a column). Each row is handed to the caller as per-texel sites and feet, so
+//! the shape bake computes its texels while the row is in cache
 //! ([`FootVoronoi::rows_in_bands`]).
 
 use rayon::prelude::*;
@@ -69,8 +68,8 @@ pub(super) struct FootVoronoi {
     /// and how many groups it has.
     code_of_rank: Vec<u32>,
     group_count: Vec<u32>,
-    /// A neighbour further right and the bisector with it as `x = a + b·y`: on a row of
-    /// texels the cells' border is one multiply-add away.
+    /// The neighbours further right and the bisectors with them as `x = a + b·y`: on a row of
+    /// texels a cell's border is one multiply-add away.
     right: Vec<RightGroup>,
     /// A site in the triangulation (duplicate points are left out of it), [`NO_SITE`] when
     /// there are no sites.

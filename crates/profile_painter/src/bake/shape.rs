@@ -475,6 +475,66 @@ impl EdgeSearch<'_> {
 }
 
 #[cfg(test)]
+mod nearest_foot {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// On the sites of real profiles (anti-aliased blobs, hard rectangles, thin lines, with
+        /// padding: collinear and cocircular feet, corners, duplicates), the row walk finds
+        /// every texel's nearest foot, against a brute-force search over all feet.
+        #[test]
+        fn the_row_walk_finds_every_texels_nearest_foot(
+            width in 1u32..40,
+            height in 1u32..40,
+            pad in 0u32..4,
+            shapes in prop::collection::vec((0.0f32..40.0, 0.0f32..40.0, 0.5f32..12.0, 0u8..3), 0..4),
+        ) {
+            let profile = Profile::from_fn(width, height, |i, j| {
+                let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+                let mut coverage: f32 = 0.0;
+                for &(cx, cy, r, kind) in &shapes {
+                    coverage = coverage.max(match kind {
+                        0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
+                        1 => if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 { 1.0 } else { 0.0 },
+                        _ => if (x - cx).abs() < 0.6 { 1.0 } else { 0.0 },
+                    });
+                }
+                coverage
+            })
+            .unwrap();
+            let options = ShapeBakeOptions { pad_texels: pad };
+            let mut baker = ShapeBaker::default();
+            let mut lap = stopwatch();
+            let (domain, _) = baker.prepare(&profile, options, &mut lap);
+            let (w, h) = (domain.width as usize, domain.height as usize);
+            let mut found = vec![NO_SITE; w * h];
+            baker.voronoi.rows_in_bands(found.par_chunks_mut(w * ROW_BAND), |band, _, dy, nearest| {
+                band[dy * w..(dy + 1) * w].copy_from_slice(&nearest.site[..w]);
+            });
+            let feet = &baker.feet;
+            for y in 0..h {
+                for x in 0..w {
+                    let id = found[y * w + x];
+                    if feet.is_empty() {
+                        prop_assert_eq!(id, NO_SITE);
+                        continue;
+                    }
+                    let p = [x as f32 + 0.5, y as f32 + 0.5];
+                    let distance = |f: [f32; 2]| ((p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2)).sqrt();
+                    let best = feet.iter().map(|&f| distance(f)).fold(f32::INFINITY, f32::min);
+                    let got = distance(feet[id as usize]);
+                    prop_assert!(got - best <= 1e-3, "texel ({}, {}): {} against {}", x, y, got, best);
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
 mod timing {
     use super::*;
 

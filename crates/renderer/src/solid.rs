@@ -8,6 +8,7 @@
 
 use glam::Vec3;
 use profile_painter::Profile;
+use rayon::prelude::*;
 
 use crate::scene::Params;
 
@@ -38,18 +39,34 @@ pub struct ShapeBox {
     pub cell_radius: f32,
 }
 
+/// The index of the last non-zero coverage of a row.
+fn last_inked(row: &[u16]) -> Option<usize> {
+    const CHUNK: usize = 32;
+    let whole = row.len() / CHUNK * CHUNK;
+    if let Some(k) = row[whole..].iter().rposition(|&c| c > 0) {
+        return Some(whole + k);
+    }
+    // An OR over each chunk vectorizes; only the chunk holding ink is searched texel by texel.
+    let chunk =
+        row[..whole].chunks_exact(CHUNK).rposition(|chunk| chunk.iter().fold(0, |a, &c| a | c) != 0)?;
+    let start = chunk * CHUNK;
+    row[start..start + CHUNK].iter().rposition(|&c| c > 0).map(|k| start + k)
+}
+
 impl SolidExtent {
     /// Measures a profile; `None` when nothing is solid (there is nothing to render).
     pub fn of(profile: &Profile) -> Option<Self> {
         let (y_top, y_bot) = profile.y_extent()?;
         let texel_size = profile.texel_size();
         let (width, height) = (profile.width() as usize, profile.height());
+        // Rows in parallel, each scanned from the right a vectorizable chunk at a time: this runs
+        // at every stroke step of the live preview, over the whole profile (16 M texels at 4096²).
         let inked_rows = profile
             .coverage()
-            .chunks_exact(width)
+            .par_chunks_exact(width)
             .enumerate()
             .filter_map(|(row, coverage)| {
-                let outermost = coverage.iter().rposition(|&c| c > 0)?;
+                let outermost = last_inked(coverage)?;
                 let y_hi = (height - row as u32) as f32 * texel_size;
                 Some((y_hi - texel_size, y_hi, (outermost + 1) as f32 * texel_size))
             })
@@ -225,5 +242,26 @@ mod tests {
         assert!((shape_box.max.x - 3.0 * shape_box.cell_radius).abs() < 1e-6);
         assert!((shape_box.min.z + 2.0 * shape_box.cell_radius).abs() < 1e-6);
         assert!(!shape_box.is_empty());
+    }
+}
+
+#[cfg(test)]
+mod last_inked_tests {
+    use super::last_inked;
+
+    #[test]
+    fn finds_the_last_nonzero_coverage_of_any_row() {
+        for len in [0usize, 1, 31, 32, 33, 64, 100] {
+            for ink in [None, Some(0usize), Some(len / 2), Some(len.saturating_sub(1)), Some(31), Some(32)] {
+                let mut row = vec![0u16; len];
+                if let Some(at) = ink.filter(|&at| at < len) {
+                    row[at] = 7;
+                    if at > 0 {
+                        row[0] = 1;
+                    }
+                }
+                assert_eq!(last_inked(&row), row.iter().rposition(|&c| c > 0), "length {len}, ink {ink:?}");
+            }
+        }
     }
 }

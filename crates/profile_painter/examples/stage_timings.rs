@@ -13,7 +13,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         baker.bake_rgba8_into(&profile, Default::default(), &mut map);
         let total = start.elapsed().as_secs_f64() * 1e3;
         let t = baker.last_timings();
-        for (b, v) in best.iter_mut().zip([total, t.sites_ms, t.refine_ms, t.transform_ms, t.distance_ms]) {
+        for (b, v) in best.iter_mut().zip([total, t.sites_ms, t.refine_ms, t.triangulation_ms, t.distance_ms])
+        {
             *b = b.min(v);
         }
     }

@@ -105,12 +105,13 @@ impl ShapeMap {
 /// Wall-clock time of each stage of the last bake, milliseconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BakeTimings {
-    /// Finding the edge sites and their neighbours.
+    /// Finding the edge sites and indexing them by row.
     pub sites_ms: f64,
-    /// Refining the site normals.
+    /// Refining the site normals and making corner sites.
     pub refine_ms: f64,
-    /// The Delaunay triangulation of the sites' feet (beside the sites' neighbour lists).
-    pub transform_ms: f64,
+    /// The Delaunay triangulation of the sites' feet and the Voronoi walk's tables (beside the
+    /// sites' neighbour lists).
+    pub triangulation_ms: f64,
     /// The walk of every row through the feet's Voronoi diagram fused with every texel's
     /// sub-texel distance, gradient and packing.
     pub distance_ms: f64,
@@ -275,7 +276,7 @@ impl ShapeBaker {
         let (voronoi, neighbours, feet, rows) =
             (&mut self.voronoi, &mut self.neighbours, &self.feet, &self.site_rows);
         rayon::join(|| voronoi.prepare(feet, width, height), || neighbours.rebuild(&sites, rows));
-        self.timings.transform_ms = lap();
+        self.timings.triangulation_ms = lap();
         (domain, sites)
     }
 

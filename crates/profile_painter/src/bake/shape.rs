@@ -512,10 +512,7 @@ mod nearest_foot {
             let mut lap = stopwatch();
             let (domain, _) = baker.prepare(&profile, options, &mut lap);
             let (w, h) = (domain.width as usize, domain.height as usize);
-            let mut found = vec![NO_SITE; w * h];
-            baker.voronoi.rows_in_bands(found.par_chunks_mut(w * ROW_BAND), |band, _, dy, nearest| {
-                band[dy * w..(dy + 1) * w].copy_from_slice(&nearest.site[..w]);
-            });
+            let found = baker.voronoi.nearest_site_grid();
             let feet = &baker.feet;
             for y in 0..h {
                 for x in 0..w {

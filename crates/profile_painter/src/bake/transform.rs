@@ -300,6 +300,21 @@ impl FootVoronoi {
     }
 }
 
+#[cfg(test)]
+impl FootVoronoi {
+    /// The nearest site of every texel, row-major (for tests against brute force).
+    pub(super) fn nearest_site_grid(&self) -> Vec<u32> {
+        let width = self.width;
+        let mut found = vec![NO_SITE; width * self.height];
+        if width > 0 {
+            self.rows_in_bands(found.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
+                band[dy * width..(dy + 1) * width].copy_from_slice(&nearest.site[..width])
+            });
+        }
+        found
+    }
+}
+
 /// Texels a run writes at once.
 const FILL: usize = 4;
 
@@ -341,10 +356,7 @@ mod tests {
     fn check(feet: &[[f32; 2]], width: usize, height: usize, tolerance: f64) {
         let mut voronoi = FootVoronoi::default();
         voronoi.prepare(feet, width, height);
-        let mut found = vec![u32::MAX - 1; width * height];
-        voronoi.rows_in_bands(found.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
-            band[dy * width..(dy + 1) * width].copy_from_slice(&nearest.site[..width])
-        });
+        let found = voronoi.nearest_site_grid();
         for y in 0..height {
             for x in 0..width {
                 let id = found[y * width + x];

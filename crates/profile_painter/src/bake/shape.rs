@@ -511,23 +511,8 @@ mod nearest_foot {
             let mut baker = ShapeBaker::default();
             let mut lap = stopwatch();
             let (domain, _) = baker.prepare(&profile, options, &mut lap);
-            let (w, h) = (domain.width as usize, domain.height as usize);
-            let found = baker.voronoi.nearest_site_grid();
-            let feet = &baker.feet;
-            for y in 0..h {
-                for x in 0..w {
-                    let id = found[y * w + x];
-                    if feet.is_empty() {
-                        prop_assert_eq!(id, NO_SITE);
-                        continue;
-                    }
-                    let p = [x as f32 + 0.5, y as f32 + 0.5];
-                    let distance = |f: [f32; 2]| ((p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2)).sqrt();
-                    let best = feet.iter().map(|&f| distance(f)).fold(f32::INFINITY, f32::min);
-                    let got = distance(feet[id as usize]);
-                    prop_assert!(got - best <= 1e-3, "texel ({}, {}): {} against {}", x, y, got, best);
-                }
-            }
+            let wrong = baker.voronoi.first_wrong_texel(&baker.feet, 1e-3);
+            prop_assert!(wrong.is_none(), "{}×{}: {:?}", domain.width, domain.height, wrong);
         }
     }
 }

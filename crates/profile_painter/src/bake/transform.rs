@@ -302,8 +302,10 @@ impl FootVoronoi {
 
 #[cfg(test)]
 impl FootVoronoi {
-    /// The nearest site of every texel, row-major (for tests against brute force).
-    pub(super) fn nearest_site_grid(&self) -> Vec<u32> {
+    /// Checks the walk against brute force: the first texel (of the `feet` given to
+    /// [`FootVoronoi::prepare`]) whose found foot is farther than the nearest by more than
+    /// `tolerance` texels, described; `None` when every texel has its nearest.
+    pub(super) fn first_wrong_texel(&self, feet: &[[f32; 2]], tolerance: f64) -> Option<String> {
         let width = self.width;
         let mut found = vec![NO_SITE; width * self.height];
         if width > 0 {
@@ -311,7 +313,27 @@ impl FootVoronoi {
                 band[dy * width..(dy + 1) * width].copy_from_slice(&nearest.site[..width])
             });
         }
-        found
+        for (index, &id) in found.iter().enumerate() {
+            let (x, y) = (index % width, index / width);
+            if feet.is_empty() {
+                if id != NO_SITE {
+                    return Some(format!("texel ({x}, {y}): site {id} without any feet"));
+                }
+                continue;
+            }
+            let p = [x as f64 + 0.5, y as f64 + 0.5];
+            let distance = |f: [f32; 2]| (p[0] - f[0] as f64).hypot(p[1] - f[1] as f64);
+            let best = feet.iter().map(|&f| distance(f)).fold(f64::INFINITY, f64::min);
+            let got = distance(feet[id as usize]);
+            if got - best > tolerance {
+                return Some(format!(
+                    "{width}×{} with {} feet, texel ({x}, {y}): {got} against {best}",
+                    self.height,
+                    feet.len()
+                ));
+            }
+        }
+        None
     }
 }
 
@@ -345,34 +367,11 @@ impl NearestRow {
 mod tests {
     use super::*;
 
-    /// Brute force: the squared distance from texel (x, y) to the nearest point.
-    fn nearest_sq(feet: &[[f32; 2]], x: usize, y: usize) -> f64 {
-        let p = [x as f64 + 0.5, y as f64 + 0.5];
-        feet.iter()
-            .map(|f| (p[0] - f[0] as f64).powi(2) + (p[1] - f[1] as f64).powi(2))
-            .fold(f64::INFINITY, f64::min)
-    }
-
     fn check(feet: &[[f32; 2]], width: usize, height: usize, tolerance: f64) {
         let mut voronoi = FootVoronoi::default();
         voronoi.prepare(feet, width, height);
-        let found = voronoi.nearest_site_grid();
-        for y in 0..height {
-            for x in 0..width {
-                let id = found[y * width + x];
-                if feet.is_empty() {
-                    assert_eq!(id, NO_SITE);
-                    continue;
-                }
-                let truth = nearest_sq(feet, x, y);
-                let f = feet[id as usize];
-                let d = (x as f64 + 0.5 - f[0] as f64).powi(2) + (y as f64 + 0.5 - f[1] as f64).powi(2);
-                assert!(
-                    (d.sqrt() - truth.sqrt()).abs() <= tolerance,
-                    "{width}×{height} with {} points, texel ({x}, {y}): {d} against {truth}",
-                    feet.len()
-                );
-            }
+        if let Some(wrong) = voronoi.first_wrong_texel(feet, tolerance) {
+            panic!("{wrong}");
         }
     }
 

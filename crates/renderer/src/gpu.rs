@@ -253,52 +253,18 @@ impl FrameResources {
         shape_box: &ShapeBox,
     ) -> Result<Self, GpuError> {
         let shape_size = [maps.shape_domain.width, maps.shape_domain.height];
-        let shape = match &maps.shape {
-            ShapeTexels::Float(texels) => upload_texture(
-                context,
-                "shape map",
-                shape_size,
-                wgpu::TextureFormat::Rgba32Float,
-                bytemuck::cast_slice(texels),
-            )?,
-            ShapeTexels::Rgba8(texels) => upload_texture(
-                context,
-                "shape map",
-                shape_size,
-                wgpu::TextureFormat::Rgba8Unorm,
-                texels.as_flattened(),
-            )?,
-            ShapeTexels::Half(texels) => upload_texture(
-                context,
-                "shape map",
-                shape_size,
-                wgpu::TextureFormat::Rgba16Float,
-                bytemuck::cast_slice(texels),
-            )?,
+        let (shape_format, shape_bytes): (_, &[u8]) = match &maps.shape {
+            ShapeTexels::Float(texels) => (wgpu::TextureFormat::Rgba32Float, bytemuck::cast_slice(texels)),
+            ShapeTexels::Rgba8(texels) => (wgpu::TextureFormat::Rgba8Unorm, texels.as_flattened()),
+            ShapeTexels::Half(texels) => (wgpu::TextureFormat::Rgba16Float, bytemuck::cast_slice(texels)),
         };
-        let relief = match &maps.relief {
-            ReliefTexels::Float(texels) => upload_texture(
-                context,
-                "depth map",
-                maps.relief_size,
-                wgpu::TextureFormat::Rg32Float,
-                bytemuck::cast_slice(texels),
-            )?,
-            ReliefTexels::Rgba8(texels) => upload_texture(
-                context,
-                "depth map",
-                maps.relief_size,
-                wgpu::TextureFormat::Rgba8Unorm,
-                texels.as_flattened(),
-            )?,
-            ReliefTexels::Half(texels) => upload_texture(
-                context,
-                "depth map",
-                maps.relief_size,
-                wgpu::TextureFormat::Rg16Float,
-                bytemuck::cast_slice(texels),
-            )?,
+        let shape = upload_texture(context, "shape map", shape_size, shape_format, shape_bytes)?;
+        let (relief_format, relief_bytes): (_, &[u8]) = match &maps.relief {
+            ReliefTexels::Float(texels) => (wgpu::TextureFormat::Rg32Float, bytemuck::cast_slice(texels)),
+            ReliefTexels::Rgba8(texels) => (wgpu::TextureFormat::Rgba8Unorm, texels.as_flattened()),
+            ReliefTexels::Half(texels) => (wgpu::TextureFormat::Rg16Float, bytemuck::cast_slice(texels)),
         };
+        let relief = upload_texture(context, "depth map", maps.relief_size, relief_format, relief_bytes)?;
         let device = &context.device;
         let uniforms = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("frame uniforms"),

@@ -33,10 +33,16 @@ struct Builder {
     stack: Vec<u32>,
 }
 
-/// Every Delaunay edge between two of `points`, once in each direction, into `edges`
-/// (cleared first). Duplicate points are left out (they have no edges).
-pub(super) fn delaunay_edges(points: &[[f64; 2]], edges: &mut Vec<(u32, u32)>) {
+/// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and every
+/// triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both cleared
+/// first). Duplicate points are left out (they have no edges).
+pub(super) fn delaunay_triangulation(
+    points: &[[f64; 2]],
+    edges: &mut Vec<(u32, u32)>,
+    triangles: &mut Vec<[u32; 3]>,
+) {
     edges.clear();
+    triangles.clear();
     let n = points.len();
     if n < 2 || n >= NONE as usize - 3 {
         return;
@@ -69,6 +75,9 @@ pub(super) fn delaunay_edges(points: &[[f64; 2]], edges: &mut Vec<(u32, u32)>) {
         }
     }
     for t in &builder.triangles {
+        if t.v.iter().all(|&v| (v as usize) < n) {
+            triangles.push(t.v);
+        }
         for k in 0..3 {
             let (a, b) = (t.v[(k + 1) % 3], t.v[(k + 2) % 3]);
             if (a as usize) < n && (b as usize) < n {
@@ -244,17 +253,26 @@ impl Builder {
 mod tests {
     use super::*;
 
+    fn coord(points: &[[f64; 2]], i: u32) -> Coord<f64> {
+        Coord { x: points[i as usize][0], y: points[i as usize][1] }
+    }
+
     /// Every triangle of real points has no point strictly inside its circumcircle, and the
     /// edges come in pairs.
     fn assert_delaunay(points: &[[f64; 2]]) {
-        let mut edges = Vec::new();
-        delaunay_edges(points, &mut edges);
+        let (mut edges, mut triangles) = (Vec::new(), Vec::new());
+        delaunay_triangulation(points, &mut edges, &mut triangles);
+        for &[a, b, c] in &triangles {
+            let edge = |u: u32, w: u32| edges.contains(&(u, w));
+            assert!(edge(a, b) && edge(b, c) && edge(c, a), "triangle {a} {b} {c} has its edges");
+            assert!(orient2d(coord(points, a), coord(points, b), coord(points, c)) > 0.0, "counterclockwise");
+        }
         let set: std::collections::HashSet<(u32, u32)> = edges.iter().copied().collect();
         assert_eq!(set.len(), edges.len(), "each directed edge once");
         for &(a, b) in &edges {
             assert!(set.contains(&(b, a)), "edge {a}–{b} in both directions");
         }
-        let c = |i: u32| Coord { x: points[i as usize][0], y: points[i as usize][1] };
+        let c = |i: u32| coord(points, i);
         for &(a, b) in &edges {
             // Some empty circle passes through a and b: the edge is locally Delaunay against
             // every third point on either side, checked through the triangles they form.

@@ -569,11 +569,11 @@ mod timing {
                 triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
             }
             let points: Vec<[f64; 2]> = baker.feet.iter().map(|&[x, y]| [x as f64, y as f64]).collect();
-            let mut edges = Vec::new();
+            let (mut edges, mut triangles) = (Vec::new(), Vec::new());
             let mut delaunay = f64::INFINITY;
             for _ in 0..15 {
                 let start = std::time::Instant::now();
-                crate::bake::delaunay::delaunay_edges(&points, &mut edges);
+                crate::bake::delaunay::delaunay_triangulation(&points, &mut edges, &mut triangles);
                 delaunay = delaunay.min(start.elapsed().as_secs_f64() * 1e3);
             }
             println!("1 thread, 1024²: Delaunay alone {delaunay:.2} ms");

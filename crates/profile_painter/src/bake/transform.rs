@@ -1,25 +1,28 @@
 //! The feature transform of the shape bake: for every texel, the exact nearest edge-site foot
-//! point, found by walking each row of texels through the Voronoi diagram of the feet.
+//! point, found by following each row of texels through the Voronoi diagram of the feet.
 //!
 //! The edge sites are few (of the order of the perimeter in texels), so their Delaunay
-//! triangulation ([`super::delaunay`]) costs little. A row of
-//! texels crosses the Voronoi cells of only some of the sites; starting in the cell of the
-//! row's first texel (a greedy walk on the Delaunay graph, which ends at the nearest site), the
-//! row leaves the current cell where it first crosses the bisector with a Delaunay neighbour
-//! further right, and enters that neighbour's cell. Each row costs one step per cell it
-//! crosses plus one per texel, and the result is exact for sub-texel points (a separable
-//! transform picks one site per column by y alone, which is inexact where the edge runs
-//! steeply through a column). Each row is handed to the caller as per-texel sites and feet, so
-//! the shape bake computes its texels while the row is in cache
-//! ([`FootVoronoi::rows_in_bands`]).
+//! triangulation ([`super::delaunay`]) costs little. A row of texels crosses the Voronoi cells
+//! of only some of the sites, in increasing x of their feet. The first row of a band of rows
+//! starts in the cell of its first texel (a greedy walk on the Delaunay graph, which ends at the
+//! nearest site) and walks: it leaves the current cell where it first crosses the bisector with
+//! a Delaunay neighbour further right, and enters that neighbour's cell. Every further row
+//! starts from the cells of the row above: the cells a horizontal line crosses change only
+//! where it passes a Voronoi vertex, so the row above's cells are copied (their crossings
+//! recomputed, one multiply-add each) up to a Voronoi edge that ends between the two rows, and
+//! only from there does the row walk, until it is back in a cell of the row above. The result
+//! is exact for sub-texel points (a separable transform picks one site per column by y alone,
+//! which is inexact where the edge runs steeply through a column). Each row is handed to the
+//! caller as per-texel sites and feet, so the shape bake computes its texels while the row is in
+//! cache ([`FootVoronoi::rows_in_bands`]).
 
 use rayon::prelude::*;
 
-use super::delaunay::delaunay_edges;
+use super::delaunay::delaunay_triangulation;
 use super::edt::NO_SITE;
 
 /// Rows per task of the row walk.
-pub(super) const ROW_BAND: usize = 8;
+pub(super) const ROW_BAND: usize = 64;
 
 /// Up to [`GROUP`] Delaunay neighbours further right of a site, with the bisectors between
 /// them: one cache line, and a fixed-size group keeps the walk's inner loop free of
@@ -32,9 +35,9 @@ struct RightGroup {
     /// are as near to both sites to within that.
     a: [f32; GROUP],
     b: [f32; GROUP],
-    /// Where the neighbours' own groups are ([`group_code`]), so the walk's next step needs no
-    /// other lookup.
-    next: [u32; GROUP],
+    /// Where the Voronoi edge with neighbour k ends going down (texel y, +∞: never): until the
+    /// rows reach it, the row below crosses from this cell into that neighbour's too.
+    end: [f32; GROUP],
     /// The neighbours' places in x order.
     rank: [u32; GROUP],
 }
@@ -42,8 +45,12 @@ struct RightGroup {
 /// Right neighbours per group (most sites have at most this many).
 const GROUP: usize = 4;
 
-const EMPTY_GROUP: RightGroup =
-    RightGroup { a: [f32::INFINITY; GROUP], b: [0.0; GROUP], next: [NO_SITE; GROUP], rank: [NO_SITE; GROUP] };
+const EMPTY_GROUP: RightGroup = RightGroup {
+    a: [f32::INFINITY; GROUP],
+    b: [0.0; GROUP],
+    end: [f32::INFINITY; GROUP],
+    rank: [NO_SITE; GROUP],
+};
 
 /// A site's groups as one word: the first group's index × 8 + the number of groups (7: look
 /// the number up in `group_count`).
@@ -71,6 +78,8 @@ pub(super) struct FootVoronoi {
     /// The neighbours further right and the bisectors with them as `x = a + b·y`: on a row of
     /// texels a cell's border is one multiply-add away.
     right: Vec<RightGroup>,
+    /// The triangulation's triangles (scratch memory kept between bakes).
+    triangles: Vec<[u32; 3]>,
     /// A site in the triangulation (duplicate points are left out of it), [`NO_SITE`] when
     /// there are no sites.
     entry: u32,
@@ -89,7 +98,8 @@ impl FootVoronoi {
         let n = feet.len();
         let mut degree = vec![0u32; n + 1];
         let mut edges = Vec::new();
-        delaunay_edges(&self.points, &mut edges);
+        let mut triangles = std::mem::take(&mut self.triangles);
+        delaunay_triangulation(&self.points, &mut edges, &mut triangles);
         for &(from, _) in &edges {
             degree[from as usize + 1] += 1;
         }
@@ -153,15 +163,64 @@ impl FootVoronoi {
                 let group = &mut self.right[first + k / GROUP];
                 let lane = k % GROUP;
                 (group.a[lane], group.b[lane]) = (a, b);
-                (group.next[lane], group.rank[lane]) = (self.code_of_rank[t_rank as usize], t_rank);
+                group.rank[lane] = t_rank;
             }
         }
+        self.find_edge_ends(&triangles);
+        self.triangles = triangles;
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {
             0 => NO_SITE,
             1 => 0,
             _ => edges.first().map_or(0, |&(from, _)| from),
         };
+    }
+
+    /// Fills the groups' `end`s: the Voronoi edge dual to a Delaunay edge joins the circumcentres of the
+    /// (up to two) triangles beside it; beside only one (a convex-hull edge), it is a ray from
+    /// that circumcentre away from the triangle; beside none (all feet collinear), a whole line.
+    fn find_edge_ends(&mut self, triangles: &[[u32; 3]]) {
+        // The circumcentre y of the first triangle seen beside each lane (NaN: none yet).
+        let mut first_centre_y = vec![[f64::NAN; GROUP]; self.right.len()];
+        for &[p, q, r] in triangles {
+            let Some(centre_y) =
+                circumcentre_y(self.points[p as usize], self.points[q as usize], self.points[r as usize])
+            else {
+                continue;
+            };
+            for (u, w, apex) in [(p, q, r), (q, r, p), (r, p, q)] {
+                let (ux, wx) = (self.points[u as usize][0], self.points[w as usize][0]);
+                let (left, right) = match ux.total_cmp(&wx) {
+                    std::cmp::Ordering::Less => (u, w),
+                    std::cmp::Ordering::Greater => (w, u),
+                    // Not a right edge: a row never crosses a horizontal bisector.
+                    std::cmp::Ordering::Equal => continue,
+                };
+                let Some((group, lane)) = self.lane_of(left, right) else { continue };
+                let seen = &mut first_centre_y[group][lane];
+                let end = &mut self.right[group].end[lane];
+                if seen.is_nan() {
+                    *seen = centre_y;
+                    // For now the only triangle: the ray leaves the circumcentre away from the
+                    // apex, downwards when the apex lies on the upper (smaller y) side.
+                    let ([sx, sy], [tx, ty], [ax, ay]) =
+                        (self.points[left as usize], self.points[right as usize], self.points[apex as usize]);
+                    let cross = (tx - sx) * (ay - sy) - (ty - sy) * (ax - sx);
+                    *end = if cross < 0.0 { f32::INFINITY } else { centre_y as f32 };
+                } else {
+                    *end = seen.max(centre_y) as f32;
+                }
+            }
+        }
+    }
+
+    /// Where in `right` the edge from site `left` to site `right` (further right) lies.
+    fn lane_of(&self, left: u32, right: u32) -> Option<(usize, usize)> {
+        let rank = self.rank[left as usize] as usize;
+        let first = (self.code_of_rank[rank] >> 3) as usize;
+        let right_rank = self.rank[right as usize];
+        (first..first + self.group_count[rank] as usize)
+            .find_map(|g| self.right[g].rank.iter().position(|&r| r == right_rank).map(|lane| (g, lane)))
     }
 
     /// The Delaunay neighbours of site `id`: the sites whose Voronoi cells touch its own.
@@ -195,46 +254,82 @@ impl FootVoronoi {
         }
     }
 
-    /// Walks row `y` from the cell of site `first` (the nearest to the row's first texel),
-    /// calling `run(x0, x1, rank)` for every run of texels `x0..x1` nearest to the site of
-    /// x-order rank `rank`.
+    /// Where the row at height `centre_y` leaves the cell of the site of x-order rank `rank`:
+    /// its first crossing with the bisector of a neighbour further right (neighbours further
+    /// left only get farther along the row); `None` when there is none.
     #[inline(always)]
-    fn walk_row(&self, y: usize, first: u32, mut run: impl FnMut(usize, usize, u32)) {
-        let width = self.width;
-        let centre_y = y as f32 + 0.5;
-        let mut rank = self.rank[first as usize];
-        let (mut code, mut x) = (self.code_of_rank[rank as usize], 0usize);
-        loop {
-            // The row leaves the cell at its first crossing with the bisector of a neighbour
-            // further right (neighbours further left only get farther along the row).
-            let first_group = (code >> 3) as usize;
-            let count = match code & 7 {
-                7 => self.group_count[rank as usize] as usize,
-                count => count as usize,
-            };
-            let (mut exit, mut next_code, mut next_rank) = (f32::INFINITY, NO_SITE, NO_SITE);
-            for group in &self.right[first_group..first_group + count] {
-                for k in 0..GROUP {
-                    let crossing = group.a[k] + group.b[k] * centre_y;
-                    let nearer = crossing < exit;
-                    exit = if nearer { crossing } else { exit };
-                    next_code = if nearer { group.next[k] } else { next_code };
-                    next_rank = if nearer { group.rank[k] } else { next_rank };
+    fn exit(&self, rank: u32, centre_y: f32) -> Option<Boundary> {
+        let code = self.code_of_rank[rank as usize];
+        let first_group = (code >> 3) as usize;
+        let count = match code & 7 {
+            7 => self.group_count[rank as usize] as usize,
+            count => count as usize,
+        };
+        let mut best = Boundary { cross: f32::INFINITY, a: 0.0, b: 0.0, end: 0.0, rank: NO_SITE };
+        for group in &self.right[first_group..first_group + count] {
+            for k in 0..GROUP {
+                let cross = group.a[k] + group.b[k] * centre_y;
+                if cross < best.cross {
+                    best = Boundary {
+                        cross,
+                        a: group.a[k],
+                        b: group.b[k],
+                        end: group.end[k],
+                        rank: group.rank[k],
+                    };
                 }
             }
-            // Texels whose centre x + ½ lies before the exit (a centre right on it is as near
-            // to both sites). An i32 cast: libm `floor` is not inlined on baseline x86-64.
-            let end =
-                if next_rank == NO_SITE { width } else { (((exit + 0.5) as i32).max(0) as usize).min(width) };
-            if end > x {
-                run(x, end, rank);
-                x = end;
+        }
+        (best.rank != NO_SITE).then_some(best)
+    }
+
+    /// The cells row `y` crosses, into `new`, from those of the row above (`old`, empty for a
+    /// band's first row; its crossings are overwritten), `first` being the site nearest to the
+    /// row's first texel. Between two rows the cells change only where the row above crossed a
+    /// Voronoi edge that ends before this row (or at the row's ends): elsewhere the cells are
+    /// copied and only the crossings recomputed, one multiply-add each; from a changed place the
+    /// row walks cell by cell until it is back in a cell of the row above whose next edge
+    /// goes on.
+    fn cross_row(&self, y: usize, first: u32, old: &mut RowCells, new: &mut RowCells) {
+        let centre_y = y as f32 + 0.5;
+        // Cells entered at or past the last texel centre hold no texel.
+        let last_centre = self.width as f32 - 0.5;
+        for ((cross, &a), &b) in old.cross.iter_mut().zip(&old.a).zip(&old.b) {
+            *cross = a + b * centre_y;
+        }
+        new.clear();
+        let mut cell = self.rank[first as usize];
+        new.rank.push(cell);
+        // The first cell of `old` not passed yet.
+        let mut scan = 0;
+        loop {
+            while scan < old.rank.len() && old.rank[scan] < cell {
+                scan += 1;
             }
-            if x >= width {
-                return;
+            if scan < old.rank.len() && old.rank[scan] == cell {
+                // A cell of the row above: its edges go on until one ends above this row.
+                let from = scan;
+                let to = old.first_stop(from, centre_y, last_centre);
+                new.rank.extend_from_slice(&old.rank[from + 1..=to]);
+                new.a.extend_from_slice(&old.a[from..to]);
+                new.b.extend_from_slice(&old.b[from..to]);
+                new.end.extend_from_slice(&old.end[from..to]);
+                new.cross.extend_from_slice(&old.cross[from..to]);
+                cell = old.rank[to];
+                scan = to;
+                if to < old.cross.len() && old.end[to] > centre_y {
+                    // The next cell begins past the last texel centre.
+                    return;
+                }
             }
-            // Every step moves to a site further right, so the walk ends.
-            (rank, code) = (next_rank, next_code);
+            // A walk step.
+            match self.exit(cell, centre_y) {
+                Some(exit) if exit.cross < last_centre => {
+                    new.push(exit);
+                    cell = exit.rank;
+                }
+                _ => return,
+            }
         }
     }
 
@@ -260,7 +355,8 @@ impl FootVoronoi {
             }
             band_starts.push(start);
         }
-        bands.enumerate().for_each_init(NearestRow::default, |nearest, (band, mut item)| {
+        bands.enumerate().for_each_init(RowWalk::default, |walk, (band, mut item)| {
+            let RowWalk { nearest, above, cells, ends } = walk;
             // Room for runs written [`FILL`] texels at a time past the row's end, and for whole
             // chunks of the texel pass.
             nearest.width = width;
@@ -272,32 +368,153 @@ impl FootVoronoi {
             }
             let y0 = band * ROW_BAND;
             let mut first = band_starts[band];
+            above.clear();
             for y in y0..(y0 + ROW_BAND).min(height) {
                 if first != NO_SITE {
                     first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
-                    let NearestRow { site, foot_x, foot_y, .. } = nearest;
-                    self.walk_row(y, first, |x0, x1, rank| {
-                        let (id, [fx, fy]) = (self.by_x[rank as usize], self.foot_by_rank[rank as usize]);
-                        // Most runs are a few texels: write FILL at once (the next run, or
-                        // nothing, is beyond), then the rest.
-                        site[x0..x0 + FILL].fill(id);
-                        foot_x[x0..x0 + FILL].fill(fx);
-                        foot_y[x0..x0 + FILL].fill(fy);
-                        for x in x0 + FILL..x1 {
-                            (site[x], foot_x[x], foot_y[x]) = (id, fx, fy);
-                        }
-                    });
-                    // Texels past the end take the last one's site: every lane of the texel
-                    // pass stays finite.
-                    let last = (site[width - 1], foot_x[width - 1], foot_y[width - 1]);
-                    for x in width..padded {
-                        (site[x], foot_x[x], foot_y[x]) = last;
-                    }
+                    self.cross_row(y, first, above, cells);
+                    self.fill(cells, ends, nearest);
+                    std::mem::swap(above, cells);
                 }
                 visit(&mut item, y, y - y0, nearest);
             }
         });
     }
+
+    /// Each texel's site and foot from the cells its row crosses.
+    #[inline(always)]
+    fn fill(&self, cells: &RowCells, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
+        let width = nearest.width;
+        // The texel each cell ends before: texels whose centre x + ½ lies before the crossing (a
+        // centre right on it is as near to both sites). Rounded by adding 2²³, so the loop
+        // vectorizes (casts from float saturate lane by lane on baseline x86-64).
+        let limit = width as f32;
+        ends.clear();
+        ends.extend(cells.cross.iter().map(|&cross| {
+            let clamped = if cross > limit {
+                limit
+            } else if cross >= 0.0 {
+                cross
+            } else {
+                0.0
+            };
+            (clamped + 8_388_608.0).to_bits() & 0x7f_ffff
+        }));
+        ends.push(width as u32);
+        let NearestRow { site, foot_x, foot_y, .. } = nearest;
+        let mut x = 0;
+        for (&rank, &end) in cells.rank.iter().zip(ends.iter()) {
+            let end = end as usize;
+            let (id, [fx, fy]) = (self.by_x[rank as usize], self.foot_by_rank[rank as usize]);
+            // Most runs are a few texels: write FILL at once (the next run, or nothing, is
+            // beyond; a cell without texels is overwritten by the next), then the rest.
+            site[x..x + FILL].fill(id);
+            foot_x[x..x + FILL].fill(fx);
+            foot_y[x..x + FILL].fill(fy);
+            for t in x + FILL..end {
+                (site[t], foot_x[t], foot_y[t]) = (id, fx, fy);
+            }
+            x = x.max(end);
+        }
+        // Texels past the end take the last one's site: every lane of the texel pass stays
+        // finite.
+        let last = (site[width - 1], foot_x[width - 1], foot_y[width - 1]);
+        for t in width..site.len() {
+            (site[t], foot_x[t], foot_y[t]) = last;
+        }
+    }
+}
+
+/// A row's crossing from one cell into the next.
+#[derive(Clone, Copy)]
+struct Boundary {
+    /// Where the row crosses the bisector (texel x).
+    cross: f32,
+    /// The bisector as x = a + b·y.
+    a: f32,
+    b: f32,
+    /// Where its Voronoi edge ends going down (texel y).
+    end: f32,
+    /// The next cell's site, x-order rank.
+    rank: u32,
+}
+
+/// The cells a row crosses, left to right, and the boundaries between them (boundary k lies
+/// between cells k and k + 1), in separate arrays so that the crossings of a new row are
+/// computed in vectors.
+#[derive(Default)]
+struct RowCells {
+    rank: Vec<u32>,
+    a: Vec<f32>,
+    b: Vec<f32>,
+    end: Vec<f32>,
+    cross: Vec<f32>,
+}
+
+impl RowCells {
+    fn clear(&mut self) {
+        self.rank.clear();
+        self.a.clear();
+        self.b.clear();
+        self.end.clear();
+        self.cross.clear();
+    }
+
+    /// The first boundary from `from` on whose Voronoi edge ends above the row at `centre_y` or
+    /// that the row crosses at or past `last_centre` (the number of boundaries if none).
+    #[inline(always)]
+    fn first_stop(&self, from: usize, centre_y: f32, last_centre: f32) -> usize {
+        let stops = |k: usize| self.end[k] <= centre_y || self.cross[k] >= last_centre;
+        let mut k = from;
+        // Whole chunks first: their test vectorizes.
+        while k + STOP_CHUNK <= self.cross.len() {
+            let (end, cross) = (&self.end[k..k + STOP_CHUNK], &self.cross[k..k + STOP_CHUNK]);
+            let mut any = false;
+            for j in 0..STOP_CHUNK {
+                any |= (end[j] <= centre_y) | (cross[j] >= last_centre);
+            }
+            if any {
+                break;
+            }
+            k += STOP_CHUNK;
+        }
+        while k < self.cross.len() && !stops(k) {
+            k += 1;
+        }
+        k
+    }
+
+    /// Crosses `boundary` into its cell.
+    fn push(&mut self, boundary: Boundary) {
+        self.a.push(boundary.a);
+        self.b.push(boundary.b);
+        self.end.push(boundary.end);
+        self.cross.push(boundary.cross);
+        self.rank.push(boundary.rank);
+    }
+}
+
+/// Boundaries tested at once for the end of a stretch of unchanged cells.
+const STOP_CHUNK: usize = 8;
+
+/// One worker's memory for the rows of its bands.
+#[derive(Default)]
+struct RowWalk {
+    nearest: NearestRow,
+    /// The cells of the row above, and of the current row.
+    above: RowCells,
+    cells: RowCells,
+    /// Scratch: where each cell's texels end.
+    ends: Vec<u32>,
+}
+
+/// The y of the circumcentre of a triangle (`None` for a degenerate one).
+fn circumcentre_y(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> Option<f64> {
+    let (bx, by) = (q[0] - p[0], q[1] - p[1]);
+    let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
+    let d = 2.0 * (bx * cy - by * cx);
+    let y = p[1] + (bx * (cx * cx + cy * cy) - cx * (bx * bx + by * by)) / d;
+    y.is_finite().then_some(y)
 }
 
 #[cfg(test)]
@@ -401,6 +618,31 @@ mod tests {
                 check(&feet, width, height, 0.0);
             }
         }
+    }
+
+    /// Tall domains (several bands of rows, each row after a band's first following the row
+    /// above): feet along circles and straight edges as a profile's edge gives them, steep,
+    /// horizontal and vertical runs among them, and random points.
+    #[test]
+    fn rows_that_follow_the_row_above_give_the_nearest() {
+        let (width, height) = (150, 5 * ROW_BAND + 17);
+        let mut feet = Vec::new();
+        for k in 0..400 {
+            let a = k as f32 * std::f32::consts::TAU / 400.0;
+            feet.push([70.0 + 40.5 * a.cos(), 160.0 + 90.25 * a.sin()]);
+        }
+        for k in 0..120 {
+            // Vertical and horizontal runs at texel centres, and a steep line.
+            feet.push([20.5, 10.5 + k as f32]);
+            feet.push([30.0 + k as f32 * 0.5, 300.5]);
+            feet.push([130.0 + k as f32 * 0.1, 20.0 + k as f32 * 2.3]);
+        }
+        check(&feet, width, height, 1e-3);
+        let mut random = random_source(0x1234_5678);
+        let mut unit = move || (random() % 8192) as f32 / 8192.0;
+        let scattered: Vec<[f32; 2]> =
+            (0..300).map(|_| [unit() * width as f32, unit() * height as f32]).collect();
+        check(&scattered, width, height, 1e-3);
     }
 
     /// Sub-texel points, duplicates and all-collinear sets.

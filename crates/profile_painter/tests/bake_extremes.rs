@@ -15,6 +15,38 @@ fn assert_sane(map: &ShapeMap) {
     }
 }
 
+/// The RGBA8 bake (`rgba`, from a baker whose last bake it was) against packing the float map:
+/// the same R, G and A; B within half a step of the float distance; a range that contains the
+/// float map's and is at most 3 texels wider at either end (exactly the float map's where the
+/// bake packed twice). Returns the number of packing passes.
+fn assert_packs_like(rgba: &ShapeMapRgba8, baker: &ShapeBaker, map: &ShapeMap) -> u32 {
+    let packed = map.to_rgba8();
+    for (i, (direct, from_float)) in rgba.texels.iter().zip(&packed.texels).enumerate() {
+        let rga = |t: &[u8; 4]| [t[0], t[1], t[3]];
+        assert_eq!(rga(direct), rga(from_float), "texel {i}");
+        let d = map.texels[i][2];
+        let error = (rgba.distance_of(direct[2]) - d).abs();
+        assert!(error <= rgba.distance_scale / 255.0 * 0.5 + 1e-6, "texel {i}: B off by {error}");
+    }
+    let passes = baker.last_timings().rgba8_passes;
+    let range = |m: &ShapeMapRgba8| (m.distance_offset, m.distance_scale);
+    if passes == 2 {
+        assert_eq!(range(rgba), range(&packed));
+    } else {
+        assert_eq!(passes, 1);
+        let texel = 1.0 / map.domain.texels_per_unit;
+        let (min, max) = map
+            .texels
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t[2]), b.max(t[2])));
+        let (low, high) = (rgba.distance_offset, rgba.distance_offset + rgba.distance_scale);
+        let slack = 1e-5 * (high - low);
+        assert!(low <= min + slack && max <= high + slack, "[{low}, {high}] holds [{min}, {max}]");
+        assert!(min - low <= 3.0 * texel && high - max <= 3.0 * texel, "[{low}, {high}] near [{min}, {max}]");
+    }
+    passes
+}
+
 #[test]
 fn tiny_empty_and_full_profiles_bake_to_finite_maps() {
     for (width, height) in [(1, 1), (1, 7), (7, 1), (3, 3)] {
@@ -24,8 +56,9 @@ fn tiny_empty_and_full_profiles_bake_to_finite_maps() {
                 let map = bake_shape_map(&profile, ShapeBakeOptions { pad_texels });
                 assert_sane(&map);
                 let mut rgba = ShapeMapRgba8::default();
-                ShapeBaker::default().bake_rgba8_into(&profile, ShapeBakeOptions { pad_texels }, &mut rgba);
-                assert_eq!(rgba.texels, map.to_rgba8().texels);
+                let mut baker = ShapeBaker::default();
+                baker.bake_rgba8_into(&profile, ShapeBakeOptions { pad_texels }, &mut rgba);
+                assert_packs_like(&rgba, &baker, &map);
             }
         }
     }
@@ -166,6 +199,10 @@ mod random_profiles {
         fn any_profile_bakes_sanely(profile in profiles(), pad_texels in 0u32..4) {
             let map = bake_shape_map(&profile, ShapeBakeOptions { pad_texels });
             assert_sane(&map);
+            let mut rgba = ShapeMapRgba8::default();
+            let mut baker = ShapeBaker::default();
+            baker.bake_rgba8_into(&profile, ShapeBakeOptions { pad_texels }, &mut rgba);
+            assert_packs_like(&rgba, &baker, &map);
             let (w, h) = (profile.width() as usize, profile.height() as usize);
             let binary = edt::signed_distance(&profile.solid_mask(), w, h);
             let pad = pad_texels;

@@ -46,15 +46,23 @@ fn the_example_bakes_into_sane_maps() {
         assert!((packed.distance_of(byte[2]) - exact[2]).abs() <= packed.distance_scale / 255.0 * 0.5 + 1e-6);
         assert_eq!(byte[3] == 255, exact[3] == 1.0);
     }
-    // Baking straight to RGBA8 gives the very same bytes as packing the float map.
+    // Baking straight to RGBA8 gives the same R, G and A bytes as packing the float map, in one
+    // pass, with a distance range bounded beforehand that holds the map's own and is at most
+    // 3 texels wider at either end.
     let mut direct = packed.clone();
     direct.texels.clear();
-    ShapeBaker::default().bake_rgba8_into(&project.profile, ShapeBakeOptions { pad_texels: 16 }, &mut direct);
-    assert_eq!(direct.texels, packed.texels);
-    assert_eq!(
-        (direct.distance_offset, direct.distance_scale),
-        (packed.distance_offset, packed.distance_scale)
-    );
+    let mut baker = ShapeBaker::default();
+    baker.bake_rgba8_into(&project.profile, ShapeBakeOptions { pad_texels: 16 }, &mut direct);
+    assert_eq!(baker.last_timings().rgba8_passes, 1);
+    let rga = |t: &[u8; 4]| [t[0], t[1], t[3]];
+    assert!(direct.texels.iter().zip(&packed.texels).all(|(a, b)| rga(a) == rga(b)));
+    let texel = 1.0 / map.domain.texels_per_unit;
+    let (low, high) = (direct.distance_offset, direct.distance_offset + direct.distance_scale);
+    let (min, max) = (packed.distance_offset, packed.distance_offset + packed.distance_scale);
+    assert!(low <= min && max <= high && min - low <= 3.0 * texel && high - max <= 3.0 * texel);
+    for (byte, exact) in direct.texels.iter().zip(&map.texels) {
+        assert!((direct.distance_of(byte[2]) - exact[2]).abs() <= direct.distance_scale / 255.0 * 0.5 + 1e-6);
+    }
     let depth = bake_depth_map(project.height_map.as_ref().unwrap());
     assert!(depth.texels.iter().flatten().all(|v| v.is_finite()));
 }

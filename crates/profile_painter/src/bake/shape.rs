@@ -115,6 +115,9 @@ pub struct BakeTimings {
     /// The walk of every row through the feet's Voronoi diagram fused with every texel's
     /// sub-texel distance, gradient and packing.
     pub distance_ms: f64,
+    /// How many times the RGBA8 bake packed the texels: 1, or 2 where a distance fell outside
+    /// the range bounded beforehand.
+    pub rgba8_passes: u32,
 }
 
 /// Reusable memory of the shape bake: a baker kept between bakes (as the editor does) does not
@@ -126,7 +129,6 @@ pub struct ShapeBaker {
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
     voronoi: FootVoronoi,
-    distances: Vec<f32>,
     /// Per band of rows, the solved texels of its current row.
     solved_rows: Vec<SolvedRow>,
     /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
@@ -168,73 +170,40 @@ impl ShapeBaker {
         self.timings.distance_ms = lap();
     }
 
-    /// Bakes straight into the paper's RGBA8 layout (as [`ShapeMap::to_rgba8`] of the float
-    /// map gives, without writing and re-reading the float map), reusing `map`'s memory.
+    /// Bakes straight into the paper's RGBA8 layout, reusing `map`'s memory. R, G and A are
+    /// those of [`ShapeMap::to_rgba8`] of the float map; B is quantized in one pass with the
+    /// distance range bounded beforehand from the Voronoi diagram
+    /// ([`FootVoronoi::distance_bounds`]): it contains the field's own range and is at most a
+    /// texel or two wider at either end (and reaches at least 2 texels to either side). Where
+    /// a texel falls outside it, the texels are packed again with the field's own range
+    /// ([`BakeTimings::rgba8_passes`] is then 2).
     pub fn bake_rgba8_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMapRgba8) {
         let mut lap = stopwatch();
         let (domain, sites) = self.prepare(profile, options, &mut lap);
-        let width = domain.width as usize;
-        let texel_count = width * domain.height as usize;
-        let mut distances = std::mem::take(&mut self.distances);
-        // Every texel is written below: resizing without clearing saves a pass over memory.
-        distances.resize(texel_count, 0.0);
         map.domain = domain;
-        map.texels.resize(texel_count, [0; 4]);
-        let bands = texel_count.div_ceil(width * ROW_BAND);
+        map.texels.resize(domain.width as usize * domain.height as usize, [0; 4]);
         let mut band_ranges = std::mem::take(&mut self.band_ranges);
-        band_ranges.clear();
-        band_ranges.resize(bands, ([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]));
         let mut solved_rows = std::mem::take(&mut self.solved_rows);
-        solved_rows.resize_with(bands, SolvedRow::default);
         let solver = self.solver(profile, domain, &sites);
-        self.voronoi.rows_in_bands(
-            map.texels
-                .par_chunks_mut(width * ROW_BAND)
-                .zip(distances.par_chunks_mut(width * ROW_BAND))
-                .zip(band_ranges.par_iter_mut())
-                .zip(solved_rows.par_iter_mut()),
-            |(((texels, distances), range), solved), y, dy, nearest| {
-                solver.solve_row(y, nearest, solved);
-                let row = dy * width..(dy + 1) * width;
-                let (texels, distances) = (&mut texels[row.clone()], &mut distances[row]);
-                // Whole-row loops over contiguous arrays vectorize.
-                for ((texel, &r), (&g, &solid)) in
-                    texels.iter_mut().zip(&solved.gradient_r).zip(solved.gradient_y.iter().zip(&solved.solid))
-                {
-                    // B is filled in once the distance range is known.
-                    *texel = rg_a_word([r, g], solid).to_le_bytes();
-                }
-                distances.copy_from_slice(&solved.distance[..width]);
-                let (mut low, mut high) = **range;
-                let lanes = distances.chunks_exact(RANGE_LANES);
-                for &d in lanes.remainder() {
-                    (low[0], high[0]) = (low[0].min(d), high[0].max(d));
-                }
-                for chunk in lanes {
-                    for k in 0..RANGE_LANES {
-                        let d = chunk[k];
-                        // Plain comparisons: `f32::min` / `max` carry NaN handling that does
-                        // not vectorize.
-                        low[k] = if d < low[k] { d } else { low[k] };
-                        high[k] = if d > high[k] { d } else { high[k] };
-                    }
-                }
-                **range = (low, high);
-            },
-        );
-        let (min, max) = band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
-            (low.iter().fold(range.0, |a, &b| a.min(b)), high.iter().fold(range.1, |a, &b| a.max(b)))
-        });
-        let (offset, scale) = distance_range(min, max);
-        let inverse_scale = 1.0 / scale;
-        map.texels.par_chunks_mut(4096).zip(distances.par_chunks(4096)).for_each(|(texels, distances)| {
-            for (texel, &distance) in texels.iter_mut().zip(distances) {
-                texel[2] = unorm8_lanes((distance - offset) * inverse_scale) as u8;
+        let unit = solver.unit as f64;
+        let predicted = self
+            .voronoi
+            .distance_bounds(|x, y| solver.solid(x, y))
+            .map(|[inside, outside]| ((-inside * unit) as f32, (outside * unit) as f32));
+        let (offset, scale) = predicted.map_or((0.0, 1.0), |(low, high)| distance_range(low, high));
+        let (min, max) =
+            pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut solved_rows, offset, scale);
+        let (offset, scale, passes) = match predicted {
+            Some((low, high)) if low <= min && max <= high => (offset, scale, 1),
+            _ => {
+                let (offset, scale) = distance_range(min, max);
+                pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut solved_rows, offset, scale);
+                (offset, scale, 2)
             }
-        });
+        };
+        self.timings.rgba8_passes = passes;
         map.distance_offset = offset;
         map.distance_scale = scale;
-        self.distances = distances;
         self.band_ranges = band_ranges;
         self.solved_rows = solved_rows;
         self.timings.distance_ms = lap();
@@ -313,6 +282,62 @@ fn stopwatch() -> impl FnMut() -> f64 {
     }
 }
 
+/// Solves and packs every texel of `map` (its domain and size set) with B quantized as
+/// `(d − offset) / scale`; returns the lowest and highest distance solved.
+fn pack_rows(
+    voronoi: &FootVoronoi,
+    solver: &TexelSolver,
+    map: &mut ShapeMapRgba8,
+    band_ranges: &mut Vec<([f32; RANGE_LANES], [f32; RANGE_LANES])>,
+    solved_rows: &mut Vec<SolvedRow>,
+    offset: f32,
+    scale: f32,
+) -> (f32, f32) {
+    let width = map.domain.width as usize;
+    let bands = map.texels.len().div_ceil(width * ROW_BAND);
+    band_ranges.clear();
+    band_ranges.resize(bands, ([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]));
+    solved_rows.resize_with(bands, SolvedRow::default);
+    let inverse_scale = 1.0 / scale;
+    voronoi.rows_in_bands(
+        map.texels
+            .par_chunks_mut(width * ROW_BAND)
+            .zip(band_ranges.par_iter_mut())
+            .zip(solved_rows.par_iter_mut()),
+        |((texels, range), solved), y, dy, nearest| {
+            solver.solve_row(y, nearest, solved);
+            let texels = &mut texels[dy * width..(dy + 1) * width];
+            // Whole-row loops over contiguous arrays vectorize.
+            for ((texel, (&r, &g)), (&solid, &distance)) in texels
+                .iter_mut()
+                .zip(solved.gradient_r.iter().zip(&solved.gradient_y))
+                .zip(solved.solid.iter().zip(&solved.distance))
+            {
+                let blue = unorm8_lanes((distance - offset) * inverse_scale);
+                *texel = (rg_a_word([r, g], solid) | (blue << 16)).to_le_bytes();
+            }
+            let (mut low, mut high) = **range;
+            let lanes = solved.distance[..width].chunks_exact(RANGE_LANES);
+            for &d in lanes.remainder() {
+                (low[0], high[0]) = (low[0].min(d), high[0].max(d));
+            }
+            for chunk in lanes {
+                for k in 0..RANGE_LANES {
+                    let d = chunk[k];
+                    // Plain comparisons: `f32::min` / `max` carry NaN handling that does not
+                    // vectorize.
+                    low[k] = if d < low[k] { d } else { low[k] };
+                    high[k] = if d > high[k] { d } else { high[k] };
+                }
+            }
+            **range = (low, high);
+        },
+    );
+    band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
+        (low.iter().fold(range.0, |a, &b| a.min(b)), high.iter().fold(range.1, |a, &b| a.max(b)))
+    })
+}
+
 /// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
 /// foot point.
 struct TexelSolver<'a> {
@@ -326,6 +351,11 @@ struct TexelSolver<'a> {
 }
 
 impl TexelSolver<'_> {
+    /// Whether texel (x, y) of the domain is solid.
+    fn solid(&self, x: usize, y: usize) -> bool {
+        self.coverage_row(y).and_then(|row| row.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
+    }
+
     /// The profile's coverage along domain row `y` (`None` in the padding).
     fn coverage_row(&self, y: usize) -> Option<&[u16]> {
         let (width, height) = (self.profile.width() as usize, self.profile.height() as usize);

@@ -21,6 +21,10 @@ use rayon::prelude::*;
 use super::delaunay::delaunay_triangulation;
 use super::edt::NO_SITE;
 
+/// The least distance bound (texels) [`FootVoronoi::distance_bounds`] gives a side: texels
+/// within a texel or two of the edge may be counted on the wrong side.
+pub(super) const MIN_DISTANCE_BOUND: f64 = 2.0;
+
 /// Rows per task of the row walk.
 pub(super) const ROW_BAND: usize = 64;
 
@@ -78,6 +82,9 @@ pub(super) struct FootVoronoi {
     /// The neighbours further right and the bisectors with them as `x = a + b·y`: on a row of
     /// texels a cell's border is one multiply-add away.
     right: Vec<RightGroup>,
+    /// The Voronoi vertices: the circumcentres of the triangles and their radii (texel
+    /// units).
+    vertices: Vec<[f64; 3]>,
     /// The triangulation's triangles (scratch memory kept between bakes).
     triangles: Vec<[u32; 3]>,
     /// A site in the triangulation (duplicate points are left out of it), [`NO_SITE`] when
@@ -182,12 +189,16 @@ impl FootVoronoi {
     fn find_edge_ends(&mut self, triangles: &[[u32; 3]]) {
         // The circumcentre y of the first triangle seen beside each lane (NaN: none yet).
         let mut first_centre_y = vec![[f64::NAN; GROUP]; self.right.len()];
+        self.vertices.clear();
         for &[p, q, r] in triangles {
-            let Some(centre_y) =
-                circumcentre_y(self.points[p as usize], self.points[q as usize], self.points[r as usize])
+            let Some(centre) =
+                circumcentre(self.points[p as usize], self.points[q as usize], self.points[r as usize])
             else {
                 continue;
             };
+            let [px, py] = self.points[p as usize];
+            self.vertices.push([centre[0], centre[1], (centre[0] - px).hypot(centre[1] - py)]);
+            let centre_y = centre[1];
             for (u, w, apex) in [(p, q, r), (q, r, p), (r, p, q)] {
                 let (ux, wx) = (self.points[u as usize][0], self.points[w as usize][0]);
                 let (left, right) = match ux.total_cmp(&wx) {
@@ -212,6 +223,48 @@ impl FootVoronoi {
                 }
             }
         }
+    }
+
+    /// Bounds of the distance (texels) from the texel centres to their nearest foot, on the
+    /// solid side and on the empty side (`solid(x, y)`: texel solidity), before any texel is
+    /// solved. Within a Voronoi cell clipped to the rectangle of texel centres the distance to
+    /// the cell's site peaks at a corner of the clipped cell: a Voronoi vertex inside (its
+    /// circumradius) or a point on the rectangle's border (within half a texel of a border
+    /// texel's distance, the distance being 1-Lipschitz). Each such peak is counted on the side
+    /// of the texel holding it: a cell runs from its foot on the edge to both sides, and a
+    /// segment from the foot changes side only within about a texel of the foot, so only peaks
+    /// within a texel or two of the edge can be counted on the wrong side; both bounds are at
+    /// least [`MIN_DISTANCE_BOUND`] texels. `None` without feet. The bounds are only an estimate
+    /// where the feet are not a real edge's: the caller checks them.
+    pub fn distance_bounds(&self, solid: impl Fn(usize, usize) -> bool) -> Option<[f64; 2]> {
+        let (width, height) = (self.width, self.height);
+        if self.entry == NO_SITE || width == 0 || height == 0 {
+            return None;
+        }
+        let mut bounds = [MIN_DISTANCE_BOUND; 2];
+        let mut count = |x: usize, y: usize, distance: f64| {
+            let side = usize::from(!solid(x, y));
+            bounds[side] = bounds[side].max(distance);
+        };
+        let (right, bottom) = (width as f64 - 0.5, height as f64 - 0.5);
+        for &[x, y, radius] in &self.vertices {
+            if (0.5..=right).contains(&x) && (0.5..=bottom).contains(&y) {
+                count(x as usize, y as usize, radius);
+            }
+        }
+        // The border's texels, each from its neighbour's nearest site.
+        let border = (0..width)
+            .map(|x| (x, 0))
+            .chain((1..height).map(|y| (width - 1, y)))
+            .chain((0..width - 1).rev().map(|x| (x, height - 1)))
+            .chain((1..height - 1).rev().map(|y| (0, y)));
+        let mut site = self.entry;
+        for (x, y) in border {
+            let centre = [x as f64 + 0.5, y as f64 + 0.5];
+            site = self.nearest_from(site, centre);
+            count(x, y, self.distance_sq(site, centre).sqrt() + 0.5);
+        }
+        Some(bounds)
     }
 
     /// Where in `right` the edge from site `left` to site `right` (further right) lies.
@@ -508,13 +561,14 @@ struct RowWalk {
     ends: Vec<u32>,
 }
 
-/// The y of the circumcentre of a triangle (`None` for a degenerate one).
-fn circumcentre_y(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> Option<f64> {
+/// The circumcentre of a triangle (`None` for a degenerate one).
+fn circumcentre(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> Option<[f64; 2]> {
     let (bx, by) = (q[0] - p[0], q[1] - p[1]);
     let (cx, cy) = (r[0] - p[0], r[1] - p[1]);
+    let (b2, c2) = (bx * bx + by * by, cx * cx + cy * cy);
     let d = 2.0 * (bx * cy - by * cx);
-    let y = p[1] + (bx * (cx * cx + cy * cy) - cx * (bx * bx + by * by)) / d;
-    y.is_finite().then_some(y)
+    let centre = [p[0] + (cy * b2 - by * c2) / d, p[1] + (bx * c2 - cx * b2) / d];
+    centre.iter().all(|v| v.is_finite()).then_some(centre)
 }
 
 #[cfg(test)]
@@ -555,7 +609,7 @@ impl FootVoronoi {
 }
 
 /// Texels a run writes at once.
-const FILL: usize = 4;
+const FILL: usize = 8;
 
 /// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
 pub(super) const ROW_CHUNK: usize = 16;

@@ -158,12 +158,13 @@ impl ShapeBaker {
         self.voronoi.rows_in_bands(
             map.texels.par_chunks_mut(width * ROW_BAND).zip(solved_rows.par_iter_mut()),
             |(band, solved), y, dy, nearest| {
-                solver.solve_row(y, nearest, solved);
                 let row = &mut band[dy * width..(dy + 1) * width];
-                for (x, texel) in row.iter_mut().enumerate() {
-                    let solid = if solved.solid[x] { 1.0 } else { 0.0 };
-                    *texel = [solved.gradient_r[x], solved.gradient_y[x], solved.distance[x], solid];
-                }
+                solver.solve_row(y, nearest, solved, |x, chunk| {
+                    for (k, texel) in row[x..].iter_mut().take(ROW_CHUNK).enumerate() {
+                        let solid = if chunk.solid[k] { 1.0 } else { 0.0 };
+                        *texel = [chunk.gradient_r[k], chunk.gradient_y[k], chunk.distance[k], solid];
+                    }
+                });
             },
         );
         self.solved_rows = solved_rows;
@@ -305,31 +306,31 @@ fn pack_rows(
             .zip(band_ranges.par_iter_mut())
             .zip(solved_rows.par_iter_mut()),
         |((texels, range), solved), y, dy, nearest| {
-            solver.solve_row(y, nearest, solved);
             let texels = &mut texels[dy * width..(dy + 1) * width];
-            // Whole-row loops over contiguous arrays vectorize.
-            for ((texel, (&r, &g)), (&solid, &distance)) in texels
-                .iter_mut()
-                .zip(solved.gradient_r.iter().zip(&solved.gradient_y))
-                .zip(solved.solid.iter().zip(&solved.distance))
-            {
-                let blue = unorm8_lanes((distance - offset) * inverse_scale);
-                *texel = (rg_a_word([r, g], solid) | (blue << 16)).to_le_bytes();
-            }
             let (mut low, mut high) = **range;
-            let lanes = solved.distance[..width].chunks_exact(RANGE_LANES);
-            for &d in lanes.remainder() {
-                (low[0], high[0]) = (low[0].min(d), high[0].max(d));
-            }
-            for chunk in lanes {
-                for k in 0..RANGE_LANES {
-                    let d = chunk[k];
-                    // Plain comparisons: `f32::min` / `max` carry NaN handling that does not
-                    // vectorize.
-                    low[k] = if d < low[k] { d } else { low[k] };
-                    high[k] = if d > high[k] { d } else { high[k] };
+            solver.solve_row(y, nearest, solved, |x, chunk| {
+                let word = |k: usize| {
+                    let blue = unorm8_lanes((chunk.distance[k] - offset) * inverse_scale);
+                    (rg_a_word([chunk.gradient_r[k], chunk.gradient_y[k]], chunk.solid[k]) | (blue << 16))
+                        .to_le_bytes()
+                };
+                if let Some(out) = texels.get_mut(x..x + ROW_CHUNK) {
+                    // A whole chunk: fixed-length loops vectorize.
+                    for k in 0..ROW_CHUNK {
+                        out[k] = word(k);
+                        let d = chunk.distance[k];
+                        // Plain comparisons: `f32::min` / `max` carry NaN handling that does not
+                        // vectorize.
+                        low[k] = if d < low[k] { d } else { low[k] };
+                        high[k] = if d > high[k] { d } else { high[k] };
+                    }
+                } else {
+                    for (k, texel) in texels[x..].iter_mut().enumerate() {
+                        *texel = word(k);
+                        (low[k], high[k]) = (low[k].min(chunk.distance[k]), high[k].max(chunk.distance[k]));
+                    }
                 }
-            }
+            });
             **range = (low, high);
         },
     );
@@ -364,92 +365,95 @@ impl TexelSolver<'_> {
             .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
     }
 
-    /// Solves row `y` into `out`, given each texel's nearest site and foot point (`nearest`;
-    /// [`NO_SITE`]: no edge anywhere): each texel's signed distance (object units, negative
-    /// inside), unit gradient (object space, +y up) and solidity.
+    /// Solves row `y`, given each texel's nearest site and foot point (`nearest`; [`NO_SITE`]:
+    /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
+    /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
+    /// each texel's signed distance (object units, negative inside), unit gradient (object
+    /// space, +y up) and solidity. `scratch` holds the row's solidity.
     #[inline(always)]
-    fn solve_row(&self, y: usize, nearest: &NearestRow, out: &mut SolvedRow) {
+    fn solve_row(
+        &self,
+        y: usize,
+        nearest: &NearestRow,
+        scratch: &mut SolvedRow,
+        mut emit: impl FnMut(usize, &SolvedChunk),
+    ) {
         let coverage = self.coverage_row(y).unwrap_or(&[]);
         let centre_y = y as f32 + 0.5;
         let width = nearest.width;
         let padded = NearestRow::padded(width);
-        out.resize(padded);
+        let solid_row = &mut scratch.solid;
+        solid_row.resize(padded, false);
         // Solidity; the padding past the profile (and past the row) is empty.
         let inside = coverage.len().min(padded);
-        for (solid, &c) in out.solid[..inside].iter_mut().zip(coverage) {
+        for (solid, &c) in solid_row[..inside].iter_mut().zip(coverage) {
             *solid = c >= SOLID_THRESHOLD;
         }
-        out.solid[inside..].fill(false);
-        if nearest.site[0] == NO_SITE {
-            for x in 0..padded {
-                let sign = if out.solid[x] { -1.0 } else { 1.0 };
-                (out.distance[x], out.gradient_r[x], out.gradient_y[x]) = (sign * self.far, 1.0, 0.0);
+        solid_row[inside..].fill(false);
+        let mut chunk = SolvedChunk::default();
+        for x in (0..width).step_by(ROW_CHUNK) {
+            let range = x..x + ROW_CHUNK;
+            chunk.solid.copy_from_slice(&solid_row[range.clone()]);
+            if nearest.site[0] == NO_SITE {
+                for k in 0..ROW_CHUNK {
+                    let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
+                    (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
+                        (sign * self.far, 1.0, 0.0);
+                }
+                emit(x, &chunk);
+                continue;
             }
-            return;
-        }
-        for x in (0..padded).step_by(ROW_CHUNK) {
-            let chunk = x..x + ROW_CHUNK;
-            let (foot_x, foot_y) = (&nearest.foot_x[chunk.clone()], &nearest.foot_y[chunk.clone()]);
-            let solid = &out.solid[chunk.clone()];
+            let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
             let mut near = false;
-            let (mut distance, mut gradient_r, mut gradient_y) =
-                ([0.0; ROW_CHUNK], [0.0; ROW_CHUNK], [0.0; ROW_CHUNK]);
             for k in 0..ROW_CHUNK {
-                let sign = if solid[k] { -1.0 } else { 1.0 };
+                let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
                 let dx = (x + k) as f32 + 0.5 - foot_x[k];
                 let dy = centre_y - foot_y[k];
                 let distance_sq = dx * dx + dy * dy;
                 near |= distance_sq <= BAND_SQ;
                 let length = distance_sq.sqrt();
                 let inverse = sign / length;
-                distance[k] = sign * length * self.unit;
+                chunk.distance[k] = sign * length * self.unit;
                 // Object space has +y up: flip the texel-space y component.
-                gradient_r[k] = dx * inverse;
-                gradient_y[k] = -dy * inverse;
+                chunk.gradient_r[k] = dx * inverse;
+                chunk.gradient_y[k] = -dy * inverse;
             }
             if near {
                 // Within 3 texels of the foot point: search the edge segments themselves.
-                for k in 0..ROW_CHUNK.min(width.saturating_sub(x)) {
+                for k in 0..ROW_CHUNK.min(width - x) {
                     let p = [(x + k) as f32 + 0.5, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
                     if dx * dx + dy * dy <= BAND_SQ {
-                        let solid = solid[k];
+                        let solid = chunk.solid[k];
                         let (length, gradient) = self.search.nearest(p, solid, nearest.site[x + k]);
                         let sign = if solid { -1.0 } else { 1.0 };
-                        distance[k] = sign * length * self.unit;
-                        (gradient_r[k], gradient_y[k]) = (gradient[0], -gradient[1]);
+                        chunk.distance[k] = sign * length * self.unit;
+                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
                     }
                 }
             }
-            out.distance[chunk.clone()].copy_from_slice(&distance);
-            out.gradient_r[chunk.clone()].copy_from_slice(&gradient_r);
-            out.gradient_y[chunk].copy_from_slice(&gradient_y);
+            emit(x, &chunk);
         }
     }
+}
+
+/// [`ROW_CHUNK`] solved texels: signed distance (object units), unit gradient (object space,
+/// +y up) and solidity.
+#[derive(Default)]
+struct SolvedChunk {
+    distance: [f32; ROW_CHUNK],
+    gradient_r: [f32; ROW_CHUNK],
+    gradient_y: [f32; ROW_CHUNK],
+    solid: [bool; ROW_CHUNK],
 }
 
 /// Lanes of the distance range kept per band of rows (the range loop vectorizes).
-const RANGE_LANES: usize = 16;
+const RANGE_LANES: usize = ROW_CHUNK;
 
-/// One row of solved texels: signed distance (object units), unit gradient (object space, +y
-/// up) and solidity, [`NearestRow::padded`] long (the padding is not part of the map).
+/// A band's scratch row: the solidity of its current row, [`NearestRow::padded`] long.
 #[derive(Default)]
 struct SolvedRow {
-    distance: Vec<f32>,
-    gradient_r: Vec<f32>,
-    gradient_y: Vec<f32>,
     solid: Vec<bool>,
-}
-
-impl SolvedRow {
-    fn resize(&mut self, len: usize) {
-        if self.distance.len() != len {
-            self.distance.resize(len, 0.0);
-            self.gradient_r.resize(len, 0.0);
-            self.gradient_y.resize(len, 0.0);
-            self.solid.resize(len, false);
-        }
-    }
 }
 
 /// Finds a texel's nearest edge segment from the site with its nearest foot point.
@@ -580,8 +584,9 @@ mod timing {
                 baker.voronoi.rows_in_bands(
                     sink.par_chunks_mut(width * ROW_BAND).zip(solved.par_iter_mut()),
                     |(band, solved), y, dy, nearest| {
-                        solver.solve_row(y, nearest, solved);
-                        band[dy * width] = solved.distance[width / 2].to_bits();
+                        solver.solve_row(y, nearest, solved, |x, chunk| {
+                            band[dy * width + x] = chunk.distance[0].to_bits();
+                        });
                     },
                 );
                 best[1] = best[1].min(start.elapsed().as_secs_f64() * 1e3);
@@ -592,6 +597,14 @@ mod timing {
                 full = full.min(baker.last_timings().distance_ms);
             }
             println!("1 thread, 1024²: walk + texel pass + packing + quantization {full:.2} ms");
+            let solver = baker.solver(&profile, domain, &sites);
+            let mut bounds = f64::INFINITY;
+            for _ in 0..15 {
+                let start = std::time::Instant::now();
+                std::hint::black_box(baker.voronoi.distance_bounds(|x, y| solver.solid(x, y)));
+                bounds = bounds.min(start.elapsed().as_secs_f64() * 1e3);
+            }
+            println!("1 thread, 1024²: distance bounds {bounds:.2} ms");
             let mut triangulation = f64::INFINITY;
             for _ in 0..15 {
                 let start = std::time::Instant::now();

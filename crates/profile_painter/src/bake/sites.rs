@@ -9,6 +9,10 @@ use crate::profile::{COVERAGE_ONE, Profile, SOLID_THRESHOLD};
 /// Half the length of a site's edge segment, in texels.
 pub(super) const SEGMENT_HALF_LENGTH: f32 = 0.5;
 
+/// Most sites gathered around a site to refine its normal (a 7 × 7 window holds about 20 on
+/// an edge; a window full of sites, 49).
+const NORMAL_CANDIDATES: usize = 64;
+
 /// Pixels per run checked at once when skipping uniform parts of a row.
 const SKIP_RUN: usize = 32;
 
@@ -27,6 +31,10 @@ pub(super) struct EdgeSite {
 
 /// Neighbouring sites whose normals turn by more than 60° (cos < ½) meet at a corner.
 const CORNER_COS: f32 = 0.5;
+
+/// Above cos 30° (rounded up, so float error never skips a corner): normals all this close to
+/// one normal turn by less than 60° pairwise.
+const NO_CORNER_COS: f32 = 0.867;
 
 /// Sharp corners: the per-pixel straight-edge model rounds a corner inside a pixel (a 57° rim
 /// by half a texel). Where two sites within two pixels of a site turn by more than 60°, their
@@ -89,6 +97,15 @@ impl DomainCoverage<'_> {
                     }
                 });
                 let around = &around[..count];
+                // Normals all within 30° of this site's turn by less than 60° pairwise: no pair
+                // can make a corner (the common case along smooth edges, tested in one pass).
+                let n = site.normal;
+                if around.iter().all(|&id| {
+                    let m = sites[id as usize].normal;
+                    n[0] * m[0] + n[1] * m[1] > NO_CORNER_COS
+                }) {
+                    return *site;
+                }
                 // Among pairs turning by more than 60°, the one farthest out (the cleanest
                 // normals), then the sharpest turn.
                 let reach = |id: u32| {
@@ -197,8 +214,11 @@ impl DomainCoverage<'_> {
                 && let Some(here) = here
             {
                 let value = here[x];
+                // Without early exits, so that the test vectorizes.
                 let uniform = |r: Option<&[u16]>| {
-                    r.map_or(value == 0, |r| r[x..x + SKIP_RUN].iter().all(|&c| c == value))
+                    r.map_or(value == 0, |r| {
+                        r[x..x + SKIP_RUN].iter().fold(0, |any, &c| any | (c ^ value)) == 0
+                    })
                 };
                 if (value == 0 || value == COVERAGE_ONE)
                     && here[x - 1] == value
@@ -309,6 +329,7 @@ pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
 }
 
 /// Squared distance (texels²) from `p` to a site's segment, and the foot point on it.
+#[inline]
 pub(super) fn distance_sq_to_site(p: [f32; 2], site: &EdgeSite) -> (f32, [f32; 2]) {
     if let Some(arms) = &site.arms {
         let first = distance_sq_to_segment(p, site.foot, arms[0]);
@@ -441,21 +462,38 @@ impl DomainCoverage<'_> {
         width: usize,
         height: usize,
     ) -> Vec<EdgeSite> {
-        let local_signed = |x: usize, y: usize| {
-            let mut best = f32::INFINITY;
-            let p = [x as f32 + 0.5, y as f32 + 0.5];
-            rows.for_each_around(x, y, 2, |id| {
-                best = best.min(distance_sq_to_site(p, &sites[id as usize]).0);
-            });
-            let solid = self.raw(x as i64, y as i64) >= SOLID_THRESHOLD;
-            if solid { -best.sqrt() } else { best.sqrt() }
-        };
         sites
             .par_iter()
             .map(|site| {
                 let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
                 let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
                 let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
+                // The sites within 2 pixels (in both axes) of each of the four pixels around,
+                // gathered once: all lie within 3 pixels of this one.
+                let mut around = [0u32; NORMAL_CANDIDATES];
+                let mut count = 0;
+                rows.for_each_around(x, y, 3, |id| {
+                    if count < NORMAL_CANDIDATES {
+                        around[count] = id;
+                        count += 1;
+                    }
+                });
+                let around = &around[..count];
+                // The first distance estimate at pixel (px, py): to the nearest of those
+                // segments, negative inside.
+                let local_signed = |px: usize, py: usize| {
+                    let mut best = f32::INFINITY;
+                    let p = [px as f32 + 0.5, py as f32 + 0.5];
+                    for &id in around {
+                        let other = &sites[id as usize];
+                        let (ox, oy) = (other.pixel.0 as usize, other.pixel.1 as usize);
+                        if ox.abs_diff(px) <= 2 && oy.abs_diff(py) <= 2 {
+                            best = best.min(distance_sq_to_site(p, other).0);
+                        }
+                    }
+                    let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
+                    if solid { -best.sqrt() } else { best.sqrt() }
+                };
                 let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
                 let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
                 let length = gx.hypot(gy);

@@ -33,12 +33,27 @@ struct Builder {
     stack: Vec<u32>,
 }
 
+/// A directed Delaunay edge between two points, and the triangles on either side of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct DelaunayEdge {
+    pub from: u32,
+    pub to: u32,
+    /// The triangle (an index into the triangles) on the left of `from` → `to` (by
+    /// `orient2d`: counterclockwise), and the one on its right; [`NO_TRIANGLE`] where that side
+    /// has none (an edge of the convex hull).
+    pub left: u32,
+    pub right: u32,
+}
+
+/// See [`DelaunayEdge`].
+pub(super) const NO_TRIANGLE: u32 = NONE;
+
 /// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and every
 /// triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both cleared
 /// first). Duplicate points are left out (they have no edges).
 pub(super) fn delaunay_triangulation(
     points: &[[f64; 2]],
-    edges: &mut Vec<(u32, u32)>,
+    edges: &mut Vec<DelaunayEdge>,
     triangles: &mut Vec<[u32; 3]>,
 ) {
     edges.clear();
@@ -74,14 +89,25 @@ pub(super) fn delaunay_triangulation(
             last = t;
         }
     }
-    for t in &builder.triangles {
-        if t.v.iter().all(|&v| (v as usize) < n) {
-            triangles.push(t.v);
-        }
+    // The triangles of real points, numbered anew.
+    let renumbered: Vec<u32> = builder
+        .triangles
+        .iter()
+        .map(|t| {
+            if t.v.iter().all(|&v| (v as usize) < n) {
+                triangles.push(t.v);
+                triangles.len() as u32 - 1
+            } else {
+                NONE
+            }
+        })
+        .collect();
+    for (index, t) in builder.triangles.iter().enumerate() {
         for k in 0..3 {
-            let (a, b) = (t.v[(k + 1) % 3], t.v[(k + 2) % 3]);
-            if (a as usize) < n && (b as usize) < n {
-                edges.push((a, b));
+            let (from, to) = (t.v[(k + 1) % 3], t.v[(k + 2) % 3]);
+            if (from as usize) < n && (to as usize) < n {
+                let right = if t.n[k] == NONE { NONE } else { renumbered[t.n[k] as usize] };
+                edges.push(DelaunayEdge { from, to, left: renumbered[index], right });
             }
         }
     }
@@ -263,10 +289,27 @@ mod tests {
         let (mut edges, mut triangles) = (Vec::new(), Vec::new());
         delaunay_triangulation(points, &mut edges, &mut triangles);
         for &[a, b, c] in &triangles {
-            let edge = |u: u32, w: u32| edges.contains(&(u, w));
+            let edge = |u: u32, w: u32| edges.iter().any(|e| (e.from, e.to) == (u, w));
             assert!(edge(a, b) && edge(b, c) && edge(c, a), "triangle {a} {b} {c} has its edges");
             assert!(orient2d(coord(points, a), coord(points, b), coord(points, c)) > 0.0, "counterclockwise");
         }
+        // Each edge's side triangles hold it, on the side named; the reverse edge has them
+        // swapped.
+        for e in &edges {
+            for (t, sign) in [(e.left, 1.0), (e.right, -1.0)] {
+                if t == NO_TRIANGLE {
+                    continue;
+                }
+                let v = triangles[t as usize];
+                assert!(v.contains(&e.from) && v.contains(&e.to), "{e:?}: triangle {v:?}");
+                let apex = v.into_iter().find(|&u| u != e.from && u != e.to).unwrap();
+                let o = orient2d(coord(points, e.from), coord(points, e.to), coord(points, apex));
+                assert!(o * sign > 0.0, "{e:?}: apex {apex} on the wrong side");
+            }
+            let reverse = edges.iter().find(|r| (r.from, r.to) == (e.to, e.from)).unwrap();
+            assert_eq!((reverse.left, reverse.right), (e.right, e.left));
+        }
+        let edges: Vec<(u32, u32)> = edges.iter().map(|e| (e.from, e.to)).collect();
         let set: std::collections::HashSet<(u32, u32)> = edges.iter().copied().collect();
         assert_eq!(set.len(), edges.len(), "each directed edge once");
         for &(a, b) in &edges {

@@ -18,7 +18,7 @@
 
 use rayon::prelude::*;
 
-use super::delaunay::delaunay_triangulation;
+use super::delaunay::{DelaunayEdge, NO_TRIANGLE, delaunay_triangulation};
 use super::edt::NO_SITE;
 
 /// The least distance bound (texels) [`FootVoronoi::distance_bounds`] gives a side: texels
@@ -83,9 +83,10 @@ pub(super) struct FootVoronoi {
     /// texels a cell's border is one multiply-add away.
     right: Vec<RightGroup>,
     /// The Voronoi vertices: the circumcentres of the triangles and their radii (texel
-    /// units).
+    /// units; NaN for a degenerate triangle).
     vertices: Vec<[f64; 3]>,
-    /// The triangulation's triangles (scratch memory kept between bakes).
+    /// The triangulation's edges and triangles (scratch memory kept between bakes).
+    edges: Vec<DelaunayEdge>,
     triangles: Vec<[u32; 3]>,
     /// A site in the triangulation (duplicate points are left out of it), [`NO_SITE`] when
     /// there are no sites.
@@ -103,12 +104,22 @@ impl FootVoronoi {
         self.points.clear();
         self.points.extend(feet.iter().map(|&[x, y]| [x as f64, y as f64]));
         let n = feet.len();
-        let mut degree = vec![0u32; n + 1];
-        let mut edges = Vec::new();
-        let mut triangles = std::mem::take(&mut self.triangles);
+        let (mut edges, mut triangles) = (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
         delaunay_triangulation(&self.points, &mut edges, &mut triangles);
-        for &(from, _) in &edges {
-            degree[from as usize + 1] += 1;
+        let points = &self.points;
+        // The Voronoi vertices: every triangle's circumcentre and radius (NaN for a degenerate
+        // one, which a Delaunay triangle of distinct points is not).
+        triangles
+            .par_iter()
+            .with_min_len(1024)
+            .map(|&[p, q, r]| {
+                let (p, q, r) = (points[p as usize], points[q as usize], points[r as usize]);
+                circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| [x, y, (x - p[0]).hypot(y - p[1])])
+            })
+            .collect_into_vec(&mut self.vertices);
+        let mut degree = vec![0u32; n + 1];
+        for edge in &edges {
+            degree[edge.from as usize + 1] += 1;
         }
         for i in 0..n {
             degree[i + 1] += degree[i];
@@ -116,19 +127,16 @@ impl FootVoronoi {
         self.neighbours.clear();
         self.neighbours.resize(edges.len(), 0);
         let mut next = degree.clone();
-        for &(from, to) in &edges {
-            self.neighbours[next[from as usize] as usize] = to;
-            next[from as usize] += 1;
+        for edge in &edges {
+            self.neighbours[next[edge.from as usize] as usize] = edge.to;
+            next[edge.from as usize] += 1;
         }
         self.start = degree;
         // The walk visits sites in increasing x: numbered that way (`by_x`), their data lie in
-        // the order a row reads them. The bisector of s and t (t.x > s.x) on the row at height
-        // y: |q − s|² = |q − t|² at x = (s.x + t.x)/2 + ((y − t.y)² − (y − s.y)²) / (2 (t.x −
-        // s.x)), linear in y.
+        // the order a row reads them.
         self.by_x.clear();
         self.by_x.extend(0..n as u32);
-        self.by_x
-            .sort_unstable_by(|&i, &j| self.points[i as usize][0].total_cmp(&self.points[j as usize][0]));
+        self.by_x.sort_unstable_by(|&i, &j| points[i as usize][0].total_cmp(&points[j as usize][0]));
         self.rank.clear();
         self.rank.resize(n, 0);
         for (rank, &id) in self.by_x.iter().enumerate() {
@@ -136,93 +144,59 @@ impl FootVoronoi {
         }
         self.foot_by_rank.clear();
         self.foot_by_rank.extend(self.by_x.iter().map(|&id| feet[id as usize]));
-        let (points, neighbours, start) = (&self.points, &self.neighbours, &self.start);
-        let bisector = |s: usize, t: usize| {
-            let ([sx, sy], [tx, ty]) = (points[s], points[t]);
-            let inverse = 1.0 / (2.0 * (tx - sx));
-            // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty)
-            let b = 2.0 * (sy - ty) * inverse;
-            let a = 0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse;
-            (a as f32, b as f32)
-        };
-        let right_of = |id: usize| {
-            let sx = points[id][0];
-            neighbours[start[id] as usize..start[id + 1] as usize]
-                .iter()
-                .filter(move |&&t| points[t as usize][0] > sx)
-        };
+        // Each site's edges to neighbours further right, in groups.
+        let is_right = |edge: &&DelaunayEdge| points[edge.to as usize][0] > points[edge.from as usize][0];
+        let mut right_count = vec![0u32; n];
+        for edge in edges.iter().filter(is_right) {
+            right_count[self.rank[edge.from as usize] as usize] += 1;
+        }
         self.group_count.clear();
         self.code_of_rank.clear();
         let mut groups = 0;
-        for &id in &self.by_x {
-            let count = right_of(id as usize).count().div_ceil(GROUP);
+        for &count in &right_count {
+            let count = (count as usize).div_ceil(GROUP);
             self.code_of_rank.push(group_code(groups, count));
             self.group_count.push(count as u32);
             groups += count;
         }
         self.right.clear();
         self.right.resize(groups, EMPTY_GROUP);
-        for (rank, &id) in self.by_x.iter().enumerate() {
-            let first = (self.code_of_rank[rank] >> 3) as usize;
-            for (k, &t) in right_of(id as usize).enumerate() {
-                let (a, b) = bisector(id as usize, t as usize);
-                let t_rank = self.rank[t as usize];
-                let group = &mut self.right[first + k / GROUP];
-                let lane = k % GROUP;
-                (group.a[lane], group.b[lane]) = (a, b);
-                group.rank[lane] = t_rank;
-            }
+        let vertices = &self.vertices;
+        let centre_y = |t: u32| if t == NO_TRIANGLE { f64::NAN } else { vertices[t as usize][1] };
+        right_count.fill(0);
+        for edge in edges.iter().filter(is_right) {
+            let (s, t) = (edge.from as usize, edge.to as usize);
+            let rank = self.rank[s] as usize;
+            let k = right_count[rank] as usize;
+            right_count[rank] += 1;
+            let group = &mut self.right[(self.code_of_rank[rank] >> 3) as usize + k / GROUP];
+            let lane = k % GROUP;
+            // The bisector of s and t (t.x > s.x) on the row at height y: |q − s|² = |q − t|²
+            // at x = (s.x + t.x)/2 + ((y − t.y)² − (y − s.y)²) / (2 (t.x − s.x)), linear in y;
+            // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty).
+            let ([sx, sy], [tx, ty]) = (points[s], points[t]);
+            let inverse = 1.0 / (2.0 * (tx - sx));
+            group.b[lane] = (2.0 * (sy - ty) * inverse) as f32;
+            group.a[lane] = (0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse) as f32;
+            group.rank[lane] = self.rank[t];
+            // The dual Voronoi edge joins the circumcentres of the triangles on either side.
+            // With only the left one (a convex-hull edge) it is a ray from that circumcentre
+            // away from the triangle: upwards (to smaller y), t lying right of s. With only the
+            // right one, or none (all feet collinear), it goes on downwards.
+            let (left, right) = (centre_y(edge.left), centre_y(edge.right));
+            group.end[lane] = match (left.is_nan(), right.is_nan()) {
+                (false, false) => left.max(right) as f32,
+                (false, true) => left as f32,
+                _ => f32::INFINITY,
+            };
         }
-        self.find_edge_ends(&triangles);
-        self.triangles = triangles;
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {
             0 => NO_SITE,
             1 => 0,
-            _ => edges.first().map_or(0, |&(from, _)| from),
+            _ => edges.first().map_or(0, |edge| edge.from),
         };
-    }
-
-    /// Fills the groups' `end`s: the Voronoi edge dual to a Delaunay edge joins the circumcentres of the
-    /// (up to two) triangles beside it; beside only one (a convex-hull edge), it is a ray from
-    /// that circumcentre away from the triangle; beside none (all feet collinear), a whole line.
-    fn find_edge_ends(&mut self, triangles: &[[u32; 3]]) {
-        // The circumcentre y of the first triangle seen beside each lane (NaN: none yet).
-        let mut first_centre_y = vec![[f64::NAN; GROUP]; self.right.len()];
-        self.vertices.clear();
-        for &[p, q, r] in triangles {
-            let Some(centre) =
-                circumcentre(self.points[p as usize], self.points[q as usize], self.points[r as usize])
-            else {
-                continue;
-            };
-            let [px, py] = self.points[p as usize];
-            self.vertices.push([centre[0], centre[1], (centre[0] - px).hypot(centre[1] - py)]);
-            let centre_y = centre[1];
-            for (u, w, apex) in [(p, q, r), (q, r, p), (r, p, q)] {
-                let (ux, wx) = (self.points[u as usize][0], self.points[w as usize][0]);
-                let (left, right) = match ux.total_cmp(&wx) {
-                    std::cmp::Ordering::Less => (u, w),
-                    std::cmp::Ordering::Greater => (w, u),
-                    // Not a right edge: a row never crosses a horizontal bisector.
-                    std::cmp::Ordering::Equal => continue,
-                };
-                let Some((group, lane)) = self.lane_of(left, right) else { continue };
-                let seen = &mut first_centre_y[group][lane];
-                let end = &mut self.right[group].end[lane];
-                if seen.is_nan() {
-                    *seen = centre_y;
-                    // For now the only triangle: the ray leaves the circumcentre away from the
-                    // apex, downwards when the apex lies on the upper (smaller y) side.
-                    let ([sx, sy], [tx, ty], [ax, ay]) =
-                        (self.points[left as usize], self.points[right as usize], self.points[apex as usize]);
-                    let cross = (tx - sx) * (ay - sy) - (ty - sy) * (ax - sx);
-                    *end = if cross < 0.0 { f32::INFINITY } else { centre_y as f32 };
-                } else {
-                    *end = seen.max(centre_y) as f32;
-                }
-            }
-        }
+        (self.edges, self.triangles) = (edges, triangles);
     }
 
     /// Bounds of the distance (texels) from the texel centres to their nearest foot, on the
@@ -265,15 +239,6 @@ impl FootVoronoi {
             count(x, y, self.distance_sq(site, centre).sqrt() + 0.5);
         }
         Some(bounds)
-    }
-
-    /// Where in `right` the edge from site `left` to site `right` (further right) lies.
-    fn lane_of(&self, left: u32, right: u32) -> Option<(usize, usize)> {
-        let rank = self.rank[left as usize] as usize;
-        let first = (self.code_of_rank[rank] >> 3) as usize;
-        let right_rank = self.rank[right as usize];
-        (first..first + self.group_count[rank] as usize)
-            .find_map(|g| self.right[g].rank.iter().position(|&r| r == right_rank).map(|lane| (g, lane)))
     }
 
     /// The Delaunay neighbours of site `id`: the sites whose Voronoi cells touch its own.

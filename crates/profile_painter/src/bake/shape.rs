@@ -404,10 +404,13 @@ impl TexelSolver<'_> {
                 continue;
             }
             let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
+            // The chunk's first texel centre; `k as f32` of the unrolled lanes are constants (a
+            // usize-to-float conversion per texel would run lane by lane).
+            let first_x = x as f32 + 0.5;
             let mut near = false;
             for k in 0..ROW_CHUNK {
                 let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
-                let dx = (x + k) as f32 + 0.5 - foot_x[k];
+                let dx = first_x + k as f32 - foot_x[k];
                 let dy = centre_y - foot_y[k];
                 let distance_sq = dx * dx + dy * dy;
                 near |= distance_sq <= BAND_SQ;
@@ -421,7 +424,7 @@ impl TexelSolver<'_> {
             if near {
                 // Within 3 texels of the foot point: search the edge segments themselves.
                 for k in 0..ROW_CHUNK.min(width - x) {
-                    let p = [(x + k) as f32 + 0.5, centre_y];
+                    let p = [first_x + k as f32, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
                     if dx * dx + dy * dy <= BAND_SQ {
                         let solid = chunk.solid[k];

@@ -49,7 +49,7 @@ pub(super) fn unorm8(value: f32) -> u8 {
 /// were most of the packing time): plain comparisons, then 2²³ added so that the float's low
 /// mantissa bits are the rounded integer.
 #[inline(always)]
-pub(super) fn unorm8_lanes(value: f32) -> u32 {
+fn unorm8_lanes(value: f32) -> u32 {
     let scaled = value * 255.0;
     // NaN fails both comparisons and becomes 0.
     let clamped = if scaled > 255.0 {
@@ -62,11 +62,21 @@ pub(super) fn unorm8_lanes(value: f32) -> u32 {
     (clamped + 8_388_608.0).to_bits() & 0xff
 }
 
-/// [`rgba8_texel`] with B = 0 as a little-endian word, vectorizable ([`unorm8_lanes`]).
+/// [`unorm8_lanes`] of a value known to lie in [0, 1] up to rounding (a unit vector's component
+/// mapped there, or a distance within the range quantized): without the clamping, in fewer
+/// instructions per lane, and the same byte for any value from −0.5/255 to 255.5/255. A value
+/// further out gives some byte, which the caller must not keep.
+#[inline(always)]
+pub(super) fn unorm8_in_range(value: f32) -> u32 {
+    (value * 255.0 + 8_388_608.0).to_bits() & 0xff
+}
+
+/// [`rgba8_texel`] of a unit gradient with B = 0, as a little-endian word ([`unorm8_in_range`]:
+/// the components of a unit vector need no clamping).
 #[inline(always)]
 pub(super) fn rg_a_word(gradient: [f32; 2], solid: bool) -> u32 {
-    unorm8_lanes(gradient[0] * 0.5 + 0.5)
-        | (unorm8_lanes(gradient[1] * 0.5 + 0.5) << 8)
+    unorm8_in_range(gradient[0] * 0.5 + 0.5)
+        | (unorm8_in_range(gradient[1] * 0.5 + 0.5) << 8)
         | if solid { 0xff00_0000 } else { 0 }
 }
 

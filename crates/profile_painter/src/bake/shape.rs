@@ -24,7 +24,7 @@
 use rayon::prelude::*;
 
 use super::edt::NO_SITE;
-use super::pack::{ShapeMapRgba8, distance_range, rg_a_word, unorm8_lanes};
+use super::pack::{ShapeMapRgba8, distance_range, rg_a_word, unorm8_in_range};
 use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, SiteRows, distance_sq_to_site};
 use super::transform::{FootVoronoi, NearestRow, ROW_BAND, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
@@ -310,7 +310,9 @@ fn pack_rows(
             let (mut low, mut high) = **range;
             solver.solve_row(y, nearest, solved, |x, chunk| {
                 let word = |k: usize| {
-                    let blue = unorm8_lanes((chunk.distance[k] - offset) * inverse_scale);
+                    // Distances outside the range give some byte: the texels are then packed
+                    // again with a range holding them.
+                    let blue = unorm8_in_range((chunk.distance[k] - offset) * inverse_scale);
                     (rg_a_word([chunk.gradient_r[k], chunk.gradient_y[k]], chunk.solid[k]) | (blue << 16))
                         .to_le_bytes()
                 };

@@ -104,9 +104,27 @@ impl FootVoronoi {
         self.points.clear();
         self.points.extend(feet.iter().map(|&[x, y]| [x as f64, y as f64]));
         let n = feet.len();
-        let (mut edges, mut triangles) = (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
-        delaunay_triangulation(&self.points, &mut edges, &mut triangles);
-        let points = &self.points;
+        let (mut edges, mut triangles) =
+            (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
+        let Self { points, by_x, rank, foot_by_rank, .. } = self;
+        let points = &*points;
+        rayon::join(
+            || delaunay_triangulation(points, &mut edges, &mut triangles),
+            || {
+                // The walk visits sites in increasing x: numbered that way (`by_x`), their data
+                // lie in the order a row reads them.
+                by_x.clear();
+                by_x.extend(0..n as u32);
+                by_x.sort_unstable_by(|&i, &j| points[i as usize][0].total_cmp(&points[j as usize][0]));
+                rank.clear();
+                rank.resize(n, 0);
+                for (place, &id) in by_x.iter().enumerate() {
+                    rank[id as usize] = place as u32;
+                }
+                foot_by_rank.clear();
+                foot_by_rank.extend(by_x.iter().map(|&id| feet[id as usize]));
+            },
+        );
         // The Voronoi vertices: every triangle's circumcentre and radius (NaN for a degenerate
         // one, which a Delaunay triangle of distinct points is not).
         triangles
@@ -117,6 +135,7 @@ impl FootVoronoi {
                 circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| [x, y, (x - p[0]).hypot(y - p[1])])
             })
             .collect_into_vec(&mut self.vertices);
+        let points = &self.points;
         let mut degree = vec![0u32; n + 1];
         for edge in &edges {
             degree[edge.from as usize + 1] += 1;
@@ -132,18 +151,6 @@ impl FootVoronoi {
             next[edge.from as usize] += 1;
         }
         self.start = degree;
-        // The walk visits sites in increasing x: numbered that way (`by_x`), their data lie in
-        // the order a row reads them.
-        self.by_x.clear();
-        self.by_x.extend(0..n as u32);
-        self.by_x.sort_unstable_by(|&i, &j| points[i as usize][0].total_cmp(&points[j as usize][0]));
-        self.rank.clear();
-        self.rank.resize(n, 0);
-        for (rank, &id) in self.by_x.iter().enumerate() {
-            self.rank[id as usize] = rank as u32;
-        }
-        self.foot_by_rank.clear();
-        self.foot_by_rank.extend(self.by_x.iter().map(|&id| feet[id as usize]));
         // Each site's edges to neighbours further right, in groups.
         let is_right = |edge: &&DelaunayEdge| points[edge.to as usize][0] > points[edge.from as usize][0];
         let mut right_count = vec![0u32; n];

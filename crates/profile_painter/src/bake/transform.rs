@@ -217,35 +217,51 @@ impl FootVoronoi {
     /// within a texel or two of the edge can be counted on the wrong side; both bounds are at
     /// least [`MIN_DISTANCE_BOUND`] texels. `None` without feet. The bounds are only an estimate
     /// where the feet are not a real edge's: the caller checks them.
-    pub fn distance_bounds(&self, solid: impl Fn(usize, usize) -> bool) -> Option<[f64; 2]> {
+    pub fn distance_bounds(&self, solid: impl Fn(usize, usize) -> bool + Sync) -> Option<[f64; 2]> {
         let (width, height) = (self.width, self.height);
         if self.entry == NO_SITE || width == 0 || height == 0 {
             return None;
         }
-        let mut bounds = [MIN_DISTANCE_BOUND; 2];
-        let mut count = |x: usize, y: usize, distance: f64| {
+        let count = |mut bounds: [f64; 2], (x, y, distance): (usize, usize, f64)| {
             let side = usize::from(!solid(x, y));
             bounds[side] = bounds[side].max(distance);
+            bounds
         };
+        let merge = |a: [f64; 2], b: [f64; 2]| [a[0].max(b[0]), a[1].max(b[1])];
         let (right, bottom) = (width as f64 - 0.5, height as f64 - 0.5);
-        for &[x, y, radius] in &self.vertices {
-            if (0.5..=right).contains(&x) && (0.5..=bottom).contains(&y) {
-                count(x as usize, y as usize, radius);
-            }
-        }
-        // The border's texels, each from its neighbour's nearest site.
-        let border = (0..width)
-            .map(|x| (x, 0))
-            .chain((1..height).map(|y| (width - 1, y)))
-            .chain((0..width - 1).rev().map(|x| (x, height - 1)))
-            .chain((1..height - 1).rev().map(|y| (0, y)));
-        let mut site = self.entry;
-        for (x, y) in border {
-            let centre = [x as f64 + 0.5, y as f64 + 0.5];
-            site = self.nearest_from(site, centre);
-            count(x, y, self.distance_sq(site, centre).sqrt() + 0.5);
-        }
-        Some(bounds)
+        let vertices = || {
+            self.vertices
+                .iter()
+                .filter(|&&[x, y, _]| (0.5..=right).contains(&x) && (0.5..=bottom).contains(&y))
+                .map(|&[x, y, radius]| (x as usize, y as usize, radius))
+                .fold([MIN_DISTANCE_BOUND; 2], count)
+        };
+        // The border's texels, each side walked from one texel's nearest site to the next's.
+        let side = |texels: &mut dyn Iterator<Item = (usize, usize)>| {
+            let mut site = self.entry;
+            texels
+                .map(|(x, y)| {
+                    let centre = [x as f64 + 0.5, y as f64 + 0.5];
+                    site = self.nearest_from(site, centre);
+                    (x, y, self.distance_sq(site, centre).sqrt() + 0.5)
+                })
+                .fold([MIN_DISTANCE_BOUND; 2], count)
+        };
+        let ((inner, top), (bottom_row, (left, right_column))) = rayon::join(
+            || rayon::join(vertices, || side(&mut (0..width).map(|x| (x, 0)))),
+            || {
+                rayon::join(
+                    || side(&mut (0..width).map(|x| (x, height - 1))),
+                    || {
+                        rayon::join(
+                            || side(&mut (0..height).map(|y| (0, y))),
+                            || side(&mut (0..height).map(|y| (width - 1, y))),
+                        )
+                    },
+                )
+            },
+        );
+        Some([inner, top, bottom_row, left, right_column].into_iter().fold([MIN_DISTANCE_BOUND; 2], merge))
     }
 
     /// The Delaunay neighbours of site `id`: the sites whose Voronoi cells touch its own.

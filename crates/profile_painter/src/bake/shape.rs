@@ -9,14 +9,16 @@
 //!    is a short edge segment.
 //! 2. Each site's normal is re-estimated from the distance to the segments around it, which is
 //!    smooth where the coverage gradient is poor (barely touched pixels).
-//! 3. Every texel's nearest site foot point, exactly: each row of texels is walked through the
-//!    Voronoi diagram of the feet (`bake::transform`, from their Delaunay triangulation in
-//!    `bake::delaunay`).
+//! 3. Every texel's nearest site foot point, exactly: each row of texels follows the cells of
+//!    the Voronoi diagram of the feet it crosses (`bake::transform`, from their Delaunay
+//!    triangulation in `bake::delaunay`).
 //! 4. Within 3 texels of the edge, the texel searches the edge segments themselves (its site's
 //!    Voronoi neighbours, then a walk along the edge); beyond, the foot point is accurate to
 //!    ≈ 1/(8 × distance) texel. The gradient is the unit vector from the foot point, so it is
 //!    unit length by construction; the sign comes from the texel's own solidity (negative
 //!    inside).
+//! 5. The RGBA8 layout is packed in the same pass, its distance range bounded beforehand from
+//!    the Voronoi vertices ([`ShapeBaker::bake_rgba8_into`]).
 //!
 //! The axis (column 0's left edge) is not an edge: coverage is mirrored across it, so a solid
 //! touching the axis continues through it, as the solid of revolution does.
@@ -601,7 +603,7 @@ mod timing {
                 baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
                 full = full.min(baker.last_timings().distance_ms);
             }
-            println!("1 thread, 1024²: walk + texel pass + packing + quantization {full:.2} ms");
+            println!("1 thread, 1024²: distance bounds + walk + texel pass + packing {full:.2} ms");
             let solver = baker.solver(&profile, domain, &sites);
             let mut bounds = f64::INFINITY;
             for _ in 0..15 {

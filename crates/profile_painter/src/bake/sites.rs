@@ -220,15 +220,23 @@ impl DomainCoverage<'_> {
                         r[x..x + SKIP_RUN].iter().fold(0, |any, &c| any | (c ^ value)) == 0
                     })
                 };
-                if (value == 0 || value == COVERAGE_ONE)
-                    && here[x - 1] == value
-                    && here[x + SKIP_RUN] == value
-                    && uniform(Some(here))
-                    && uniform(above)
-                    && uniform(below)
-                {
-                    x += SKIP_RUN;
-                    continue;
+                if (value == 0 || value == COVERAGE_ONE) && here[x - 1] == value {
+                    if here[x + SKIP_RUN] == value && uniform(Some(here)) && uniform(above) && uniform(below)
+                    {
+                        x += SKIP_RUN;
+                        continue;
+                    }
+                    // Not the whole run: skip the pixels before the first one that differs in
+                    // any of the three rows (their 4-neighbours all equal theirs), less the last
+                    // (its right neighbour differs).
+                    let differs = |r: Option<&[u16]>, k: usize| r.map_or(value != 0, |r| r[x + k] != value);
+                    let uniform_length = (0..SKIP_RUN)
+                        .position(|k| differs(Some(here), k) || differs(above, k) || differs(below, k))
+                        .unwrap_or(SKIP_RUN);
+                    if uniform_length >= 2 {
+                        x += uniform_length - 1;
+                        continue;
+                    }
                 }
             }
             if self.is_site_in_rows(x, above, here, below) {

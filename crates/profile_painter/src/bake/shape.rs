@@ -114,8 +114,9 @@ pub struct BakeTimings {
     /// The Delaunay triangulation of the sites' feet and the Voronoi walk's tables (beside the
     /// sites' neighbour lists).
     pub triangulation_ms: f64,
-    /// The walk of every row through the feet's Voronoi diagram fused with every texel's
-    /// sub-texel distance, gradient and packing.
+    /// Every row through the feet's Voronoi diagram, fused with every texel's sub-texel
+    /// distance, gradient and packing (for RGBA8 with the distance bounds before, and both
+    /// passes where it packs twice).
     pub distance_ms: f64,
     /// How many times the RGBA8 bake packed the texels: 1, or 2 where a distance fell outside
     /// the range bounded beforehand.
@@ -131,8 +132,8 @@ pub struct ShapeBaker {
     feet: Vec<[f32; 2]>,
     neighbours: SiteNeighbours,
     voronoi: FootVoronoi,
-    /// Per band of rows, the solved texels of its current row.
-    solved_rows: Vec<SolvedRow>,
+    /// Per band of rows, the scratch of its current row.
+    row_scratch: Vec<RowScratch>,
     /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
     band_ranges: Vec<([f32; RANGE_LANES], [f32; RANGE_LANES])>,
 }
@@ -154,14 +155,14 @@ impl ShapeBaker {
         map.domain = domain;
         // Every texel is written below: resizing without clearing saves a pass over memory.
         map.texels.resize(width * domain.height as usize, [0.0; 4]);
-        let mut solved_rows = std::mem::take(&mut self.solved_rows);
-        solved_rows.resize_with(map.texels.len().div_ceil(width * ROW_BAND), SolvedRow::default);
+        let mut row_scratch = std::mem::take(&mut self.row_scratch);
+        row_scratch.resize_with(map.texels.len().div_ceil(width * ROW_BAND), RowScratch::default);
         let solver = self.solver(profile, domain, &sites);
         self.voronoi.rows_in_bands(
-            map.texels.par_chunks_mut(width * ROW_BAND).zip(solved_rows.par_iter_mut()),
-            |(band, solved), y, dy, nearest| {
+            map.texels.par_chunks_mut(width * ROW_BAND).zip(row_scratch.par_iter_mut()),
+            |(band, scratch), y, dy, nearest| {
                 let row = &mut band[dy * width..(dy + 1) * width];
-                solver.solve_row(y, nearest, solved, |x, chunk| {
+                solver.solve_row(y, nearest, scratch, |x, chunk| {
                     for (k, texel) in row[x..].iter_mut().take(ROW_CHUNK).enumerate() {
                         let solid = if chunk.solid[k] { 1.0 } else { 0.0 };
                         *texel = [chunk.gradient_r[k], chunk.gradient_y[k], chunk.distance[k], solid];
@@ -169,7 +170,7 @@ impl ShapeBaker {
                 });
             },
         );
-        self.solved_rows = solved_rows;
+        self.row_scratch = row_scratch;
         self.timings.distance_ms = lap();
     }
 
@@ -186,7 +187,7 @@ impl ShapeBaker {
         map.domain = domain;
         map.texels.resize(domain.width as usize * domain.height as usize, [0; 4]);
         let mut band_ranges = std::mem::take(&mut self.band_ranges);
-        let mut solved_rows = std::mem::take(&mut self.solved_rows);
+        let mut row_scratch = std::mem::take(&mut self.row_scratch);
         let solver = self.solver(profile, domain, &sites);
         let unit = solver.unit as f64;
         let predicted = self
@@ -195,12 +196,12 @@ impl ShapeBaker {
             .map(|[inside, outside]| ((-inside * unit) as f32, (outside * unit) as f32));
         let (offset, scale) = predicted.map_or((0.0, 1.0), |(low, high)| distance_range(low, high));
         let (min, max) =
-            pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut solved_rows, offset, scale);
+            pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut row_scratch, offset, scale);
         let (offset, scale, passes) = match predicted {
             Some((low, high)) if low <= min && max <= high => (offset, scale, 1),
             _ => {
                 let (offset, scale) = distance_range(min, max);
-                pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut solved_rows, offset, scale);
+                pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut row_scratch, offset, scale);
                 (offset, scale, 2)
             }
         };
@@ -208,7 +209,7 @@ impl ShapeBaker {
         map.distance_offset = offset;
         map.distance_scale = scale;
         self.band_ranges = band_ranges;
-        self.solved_rows = solved_rows;
+        self.row_scratch = row_scratch;
         self.timings.distance_ms = lap();
     }
 
@@ -292,7 +293,7 @@ fn pack_rows(
     solver: &TexelSolver,
     map: &mut ShapeMapRgba8,
     band_ranges: &mut Vec<([f32; RANGE_LANES], [f32; RANGE_LANES])>,
-    solved_rows: &mut Vec<SolvedRow>,
+    row_scratch: &mut Vec<RowScratch>,
     offset: f32,
     scale: f32,
 ) -> (f32, f32) {
@@ -300,17 +301,17 @@ fn pack_rows(
     let bands = map.texels.len().div_ceil(width * ROW_BAND);
     band_ranges.clear();
     band_ranges.resize(bands, ([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]));
-    solved_rows.resize_with(bands, SolvedRow::default);
+    row_scratch.resize_with(bands, RowScratch::default);
     let inverse_scale = 1.0 / scale;
     voronoi.rows_in_bands(
         map.texels
             .par_chunks_mut(width * ROW_BAND)
             .zip(band_ranges.par_iter_mut())
-            .zip(solved_rows.par_iter_mut()),
-        |((texels, range), solved), y, dy, nearest| {
+            .zip(row_scratch.par_iter_mut()),
+        |((texels, range), scratch), y, dy, nearest| {
             let texels = &mut texels[dy * width..(dy + 1) * width];
             let (mut low, mut high) = **range;
-            solver.solve_row(y, nearest, solved, |x, chunk| {
+            solver.solve_row(y, nearest, scratch, |x, chunk| {
                 let word = |k: usize| {
                     // Distances outside the range give some byte: the texels are then packed
                     // again with a range holding them.
@@ -379,7 +380,7 @@ impl TexelSolver<'_> {
         &self,
         y: usize,
         nearest: &NearestRow,
-        scratch: &mut SolvedRow,
+        scratch: &mut RowScratch,
         mut emit: impl FnMut(usize, &SolvedChunk),
     ) {
         let coverage = self.coverage_row(y).unwrap_or(&[]);
@@ -457,9 +458,9 @@ struct SolvedChunk {
 /// Lanes of the distance range kept per band of rows (the range loop vectorizes).
 const RANGE_LANES: usize = ROW_CHUNK;
 
-/// A band's scratch row: the solidity of its current row, [`NearestRow::padded`] long.
+/// A band's scratch for its current row: the row's solidity, [`NearestRow::padded`] long.
 #[derive(Default)]
-struct SolvedRow {
+struct RowScratch {
     solid: Vec<bool>,
 }
 
@@ -586,12 +587,12 @@ mod timing {
                 best[0] = best[0].min(start.elapsed().as_secs_f64() * 1e3);
                 let solver = baker.solver(&profile, domain, &sites);
                 let start = std::time::Instant::now();
-                let mut solved: Vec<SolvedRow> = Vec::new();
-                solved.resize_with(sink.len().div_ceil(width * ROW_BAND), SolvedRow::default);
+                let mut scratch: Vec<RowScratch> = Vec::new();
+                scratch.resize_with(sink.len().div_ceil(width * ROW_BAND), RowScratch::default);
                 baker.voronoi.rows_in_bands(
-                    sink.par_chunks_mut(width * ROW_BAND).zip(solved.par_iter_mut()),
-                    |(band, solved), y, dy, nearest| {
-                        solver.solve_row(y, nearest, solved, |x, chunk| {
+                    sink.par_chunks_mut(width * ROW_BAND).zip(scratch.par_iter_mut()),
+                    |(band, scratch), y, dy, nearest| {
+                        solver.solve_row(y, nearest, scratch, |x, chunk| {
                             band[dy * width + x] = chunk.distance[0].to_bits();
                         });
                     },

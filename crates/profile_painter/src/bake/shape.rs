@@ -176,10 +176,10 @@ impl ShapeBaker {
 
     /// Bakes straight into the paper's RGBA8 layout, reusing `map`'s memory. R, G and A are
     /// those of [`ShapeMap::to_rgba8`] of the float map; B is quantized in one pass with the
-    /// distance range bounded beforehand from the Voronoi diagram
-    /// ([`FootVoronoi::distance_bounds`]): it contains the field's own range and is at most a
-    /// texel or two wider at either end (and reaches at least 2 texels to either side). Where
-    /// a texel falls outside it, the texels are packed again with the field's own range
+    /// distance range bounded beforehand from the Voronoi diagram (the circumradii of its
+    /// vertices and the border texels' distances): it contains the field's own range and is at
+    /// most a texel or two wider at either end (and reaches at least 2 texels to either side).
+    /// Where a texel falls outside it, the texels are packed again with the field's own range
     /// ([`BakeTimings::rgba8_passes`] is then 2).
     pub fn bake_rgba8_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMapRgba8) {
         let mut lap = stopwatch();

@@ -3,10 +3,11 @@
 //! multi-threaded.
 //!
 //! Each site belongs to one pixel and sits at a point of its own (texel coordinates, y down):
-//! the pixel centre for the exact binary EDT (the anti-aliased bake walks the Voronoi diagram
-//! of its sub-texel edge points instead, see `bake::transform`). Phase 1 runs down every column in vertical strips (one strip per task, memory read row
-//! by row) and keeps, per pixel, the column's site nearest in y; phase 2 takes the lower
-//! envelope of the parabolas `(x − site.x)² + dy²` along every row, one row per task.
+//! the pixel centre for the exact binary EDT (the anti-aliased bake follows the Voronoi diagram
+//! of its sub-texel edge points instead, see `bake::transform`). Phase 1 runs down every column
+//! in vertical strips (one strip per task, memory read row by row) and keeps, per pixel, the
+//! column's site nearest in y; phase 2 takes the lower envelope of the parabolas
+//! `(x − site.x)² + dy²` along every row, one row per task.
 //!
 //! With sites at pixel centres the result is exact (every quantity is an integer or half
 //! integer held exactly in `f64`): [`distance_sq_to_mask`] is the exact EDT. With sub-texel

@@ -396,10 +396,11 @@ impl TexelSolver<'_> {
         }
         solid_row[inside..].fill(false);
         let mut chunk = SolvedChunk::default();
+        let no_edge = nearest.site[0] == NO_SITE;
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
             chunk.solid.copy_from_slice(&solid_row[range.clone()]);
-            if nearest.site[0] == NO_SITE {
+            if no_edge {
                 for k in 0..ROW_CHUNK {
                     let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
                     (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =

@@ -72,12 +72,13 @@ pub(super) fn unorm8_in_range(value: f32) -> u32 {
 }
 
 /// [`rgba8_texel`] of a unit gradient with B = 0, as a little-endian word ([`unorm8_in_range`]:
-/// the components of a unit vector need no clamping).
+/// the components of a unit vector need no clamping); A is 255 where `sign` is negative (a
+/// solid texel), from its sign bit.
 #[inline(always)]
-pub(super) fn rg_a_word(gradient: [f32; 2], solid: bool) -> u32 {
+pub(super) fn rg_a_word(gradient: [f32; 2], sign: f32) -> u32 {
     unorm8_in_range(gradient[0] * 0.5 + 0.5)
         | (unorm8_in_range(gradient[1] * 0.5 + 0.5) << 8)
-        | if solid { 0xff00_0000 } else { 0 }
+        | (((sign.to_bits() as i32) >> 31) as u32 & 0xff00_0000)
 }
 
 /// One texel of the paper's layout: gradient in R, G, the quantized distance `blue` in B, the

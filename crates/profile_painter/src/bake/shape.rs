@@ -164,7 +164,8 @@ impl ShapeBaker {
                 let row = &mut band[dy * width..(dy + 1) * width];
                 solver.solve_row(y, nearest, scratch, |x, chunk| {
                     for (k, texel) in row[x..].iter_mut().take(ROW_CHUNK).enumerate() {
-                        let solid = if chunk.solid[k] { 1.0 } else { 0.0 };
+                        // −1 (solid) → 1, +1 (empty) → 0, exactly.
+                        let solid = (1.0 - chunk.sign[k]) * 0.5;
                         *texel = [chunk.gradient_r[k], chunk.gradient_y[k], chunk.distance[k], solid];
                     }
                 });
@@ -316,7 +317,7 @@ fn pack_rows(
                     // Distances outside the range give some byte: the texels are then packed
                     // again with a range holding them.
                     let blue = unorm8_in_range((chunk.distance[k] - offset) * inverse_scale);
-                    (rg_a_word([chunk.gradient_r[k], chunk.gradient_y[k]], chunk.solid[k]) | (blue << 16))
+                    (rg_a_word([chunk.gradient_r[k], chunk.gradient_y[k]], chunk.sign[k]) | (blue << 16))
                         .to_le_bytes()
                 };
                 if let Some(out) = texels.get_mut(x..x + ROW_CHUNK) {
@@ -374,7 +375,7 @@ impl TexelSolver<'_> {
     /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
     /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
     /// each texel's signed distance (object units, negative inside), unit gradient (object
-    /// space, +y up) and solidity. `scratch` holds the row's solidity.
+    /// space, +y up) and sign (−1 solid, +1 empty). `scratch` holds the row's signs.
     #[inline(always)]
     fn solve_row(
         &self,
@@ -387,22 +388,23 @@ impl TexelSolver<'_> {
         let centre_y = y as f32 + 0.5;
         let width = nearest.width;
         let padded = NearestRow::padded(width);
-        let solid_row = &mut scratch.solid;
-        solid_row.resize(padded, false);
-        // Solidity; the padding past the profile (and past the row) is empty.
+        let sign_row = &mut scratch.sign;
+        sign_row.resize(padded, 1.0);
+        // Signs (a float per texel: the texel pass multiplies by it, and the compare-and-select
+        // vectorizes); the padding past the profile (and past the row) is empty.
         let inside = coverage.len().min(padded);
-        for (solid, &c) in solid_row[..inside].iter_mut().zip(coverage) {
-            *solid = c >= SOLID_THRESHOLD;
+        for (sign, &c) in sign_row[..inside].iter_mut().zip(coverage) {
+            *sign = if c >= SOLID_THRESHOLD { -1.0 } else { 1.0 };
         }
-        solid_row[inside..].fill(false);
+        sign_row[inside..].fill(1.0);
         let mut chunk = SolvedChunk::default();
         let no_edge = nearest.site[0] == NO_SITE;
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
-            chunk.solid.copy_from_slice(&solid_row[range.clone()]);
+            chunk.sign.copy_from_slice(&sign_row[range.clone()]);
             if no_edge {
                 for k in 0..ROW_CHUNK {
-                    let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
+                    let sign = chunk.sign[k];
                     (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
                         (sign * self.far, 1.0, 0.0);
                 }
@@ -415,7 +417,7 @@ impl TexelSolver<'_> {
             let first_x = x as f32 + 0.5;
             let mut near = false;
             for k in 0..ROW_CHUNK {
-                let sign = if chunk.solid[k] { -1.0 } else { 1.0 };
+                let sign = chunk.sign[k];
                 let dx = first_x + k as f32 - foot_x[k];
                 let dy = centre_y - foot_y[k];
                 let distance_sq = dx * dx + dy * dy;
@@ -433,9 +435,8 @@ impl TexelSolver<'_> {
                     let p = [first_x + k as f32, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
                     if dx * dx + dy * dy <= BAND_SQ {
-                        let solid = chunk.solid[k];
-                        let (length, gradient) = self.search.nearest(p, solid, nearest.site[x + k]);
-                        let sign = if solid { -1.0 } else { 1.0 };
+                        let sign = chunk.sign[k];
+                        let (length, gradient) = self.search.nearest(p, sign < 0.0, nearest.site[x + k]);
                         chunk.distance[k] = sign * length * self.unit;
                         (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
                     }
@@ -447,22 +448,23 @@ impl TexelSolver<'_> {
 }
 
 /// [`ROW_CHUNK`] solved texels: signed distance (object units), unit gradient (object space,
-/// +y up) and solidity.
+/// +y up) and sign (−1 solid, +1 empty).
 #[derive(Default)]
 struct SolvedChunk {
     distance: [f32; ROW_CHUNK],
     gradient_r: [f32; ROW_CHUNK],
     gradient_y: [f32; ROW_CHUNK],
-    solid: [bool; ROW_CHUNK],
+    sign: [f32; ROW_CHUNK],
 }
 
 /// Lanes of the distance range kept per band of rows (the range loop vectorizes).
 const RANGE_LANES: usize = ROW_CHUNK;
 
-/// A band's scratch for its current row: the row's solidity, [`NearestRow::padded`] long.
+/// A band's scratch for its current row: the row's signs (−1 solid, +1 empty),
+/// [`NearestRow::padded`] long.
 #[derive(Default)]
 struct RowScratch {
-    solid: Vec<bool>,
+    sign: Vec<f32>,
 }
 
 /// Finds a texel's nearest edge segment from the site with its nearest foot point.

@@ -73,8 +73,9 @@ pub(super) struct FootVoronoi {
     /// Site ids in increasing foot x, and each site's place in that order.
     by_x: Vec<u32>,
     rank: Vec<u32>,
-    /// The feet in x order (f32, as the texel pass uses them).
-    foot_by_rank: Vec<[f32; 2]>,
+    /// The site and foot (f32, as the texel pass uses it) of each rank, one load for a row's
+    /// run of texels.
+    cell_by_rank: Vec<CellSite>,
     /// The groups of right neighbours (larger x) of the site of rank `r`, as [`group_code`],
     /// and how many groups it has.
     code_of_rank: Vec<u32>,
@@ -106,7 +107,7 @@ impl FootVoronoi {
         let n = feet.len();
         let (mut edges, mut triangles) =
             (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
-        let Self { points, by_x, rank, foot_by_rank, .. } = self;
+        let Self { points, by_x, rank, cell_by_rank, .. } = self;
         let points = &*points;
         rayon::join(
             || delaunay_triangulation(points, &mut edges, &mut triangles),
@@ -121,8 +122,8 @@ impl FootVoronoi {
                 for (place, &id) in by_x.iter().enumerate() {
                     rank[id as usize] = place as u32;
                 }
-                foot_by_rank.clear();
-                foot_by_rank.extend(by_x.iter().map(|&id| feet[id as usize]));
+                cell_by_rank.clear();
+                cell_by_rank.extend(by_x.iter().map(|&id| CellSite { foot: feet[id as usize], id }));
             },
         );
         // The Voronoi vertices: every triangle's circumcentre and radius (NaN for a degenerate
@@ -443,10 +444,15 @@ impl FootVoronoi {
         }));
         ends.push(width as u32);
         let NearestRow { site, foot_x, foot_y, .. } = nearest;
+        // Slices of the padded length and runs that start at most at `width`: the compiler
+        // drops the bounds checks of the fixed-size writes.
+        let padded = width + FILL;
+        let (site, foot_x, foot_y) = (&mut site[..padded], &mut foot_x[..padded], &mut foot_y[..padded]);
+        let cell_by_rank = &self.cell_by_rank[..];
         let mut x = 0;
         for (&rank, &end) in cells.rank.iter().zip(ends.iter()) {
-            let end = end as usize;
-            let (id, [fx, fy]) = (self.by_x[rank as usize], self.foot_by_rank[rank as usize]);
+            let end = (end as usize).min(width);
+            let CellSite { foot: [fx, fy], id } = cell_by_rank[rank as usize];
             // Most runs are a few texels: write FILL at once (the next run, or nothing, is
             // beyond; a cell without texels is overwritten by the next), then the rest.
             site[x..x + FILL].fill(id);
@@ -464,6 +470,14 @@ impl FootVoronoi {
             (site[t], foot_x[t], foot_y[t]) = last;
         }
     }
+}
+
+/// A cell's site and its foot (texel coordinates, y down).
+#[derive(Clone, Copy)]
+#[repr(C, align(16))]
+struct CellSite {
+    foot: [f32; 2],
+    id: u32,
 }
 
 /// A row's crossing from one cell into the next.

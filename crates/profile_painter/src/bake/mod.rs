@@ -6,6 +6,7 @@ pub mod edt;
 pub mod pack;
 pub mod shape;
 mod sites;
+mod texel;
 mod transform;
 
 pub use depth::{DepthMap, DepthMapRgba8, bake_depth_map};

@@ -32,25 +32,26 @@ impl ShapeMapRgba8 {
     }
 }
 
-/// Maps [−1, 1] to [0, 255], rounding to nearest.
+/// Maps [−1, 1] to [0, 255] as `127.5 × value + 127.5`, rounding to nearest (ties to even);
+/// values outside saturate.
 fn unorm8_signed(value: f32) -> u8 {
-    unorm8(value * 0.5 + 0.5)
+    unorm8_of_scaled(value * 127.5 + 127.5) as u8
 }
 
 /// Maps [0, 1] to [0, 255], rounding to nearest (ties to even); values outside saturate and NaN
 /// maps to 0.
 #[inline(always)]
 pub(super) fn unorm8(value: f32) -> u8 {
-    unorm8_lanes(value) as u8
+    unorm8_of_scaled(value * 255.0) as u8
 }
 
-/// [`unorm8`] as a word, written so that loops over many values vectorize on baseline x86-64,
+/// A value already scaled to [0, 255], saturated and rounded to a byte, as a word: the
+/// rounding of [`unorm8`], written so that loops over many values vectorize on baseline x86-64,
 /// where saturating float-to-integer casts, `f32::clamp` and libm `round` go lane by lane (they
 /// were most of the packing time): plain comparisons, then 2²³ added so that the float's low
 /// mantissa bits are the rounded integer.
 #[inline(always)]
-fn unorm8_lanes(value: f32) -> u32 {
-    let scaled = value * 255.0;
+fn unorm8_of_scaled(scaled: f32) -> u32 {
     // NaN fails both comparisons and becomes 0.
     let clamped = if scaled > 255.0 {
         255.0
@@ -62,22 +63,22 @@ fn unorm8_lanes(value: f32) -> u32 {
     (clamped + 8_388_608.0).to_bits() & 0xff
 }
 
-/// [`unorm8_lanes`] of a value known to lie in [0, 1] up to rounding (a unit vector's component
-/// mapped there, or a distance within the range quantized): without the clamping, in fewer
-/// instructions per lane, and the same byte for any value from −0.5/255 to 255.5/255. A value
-/// further out gives some byte, which the caller must not keep.
+/// [`unorm8_of_scaled`] of a value already scaled and known to lie in [0, 255] up to rounding:
+/// without the clamping, in fewer instructions per lane, and the same byte for any value from
+/// −0.25 to 255.5 (just below 2²³ the float's step is ½, so a value under −0.25 would round
+/// into the lower binade). A value further out gives some byte, which the caller must not keep.
 #[inline(always)]
-pub(super) fn unorm8_in_range(value: f32) -> u32 {
-    (value * 255.0 + 8_388_608.0).to_bits() & 0xff
+pub(super) fn byte_in_range(scaled: f32) -> u32 {
+    (scaled + 8_388_608.0).to_bits() & 0xff
 }
 
-/// [`rgba8_texel`] of a unit gradient with B = 0, as a little-endian word ([`unorm8_in_range`]:
-/// the components of a unit vector need no clamping); A is 255 where `sign` is negative (a
-/// solid texel), from its sign bit.
+/// [`rgba8_texel`] of a unit gradient with B = 0, as a little-endian word (the components of a
+/// unit vector need no clamping: [`byte_in_range`]); A is 255 where `sign` is negative (a solid
+/// texel), from its sign bit.
 #[inline(always)]
 pub(super) fn rg_a_word(gradient: [f32; 2], sign: f32) -> u32 {
-    unorm8_in_range(gradient[0] * 0.5 + 0.5)
-        | (unorm8_in_range(gradient[1] * 0.5 + 0.5) << 8)
+    byte_in_range(gradient[0] * 127.5 + 127.5)
+        | (byte_in_range(gradient[1] * 127.5 + 127.5) << 8)
         | (((sign.to_bits() as i32) >> 31) as u32 & 0xff00_0000)
 }
 

@@ -25,19 +25,11 @@
 
 use rayon::prelude::*;
 
-use super::edt::NO_SITE;
-use super::pack::{ShapeMapRgba8, distance_range, rg_a_word, unorm8_in_range};
-use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, SiteRows, distance_sq_to_site};
-use super::transform::{FootVoronoi, NearestRow, ROW_BAND, ROW_CHUNK};
-use crate::profile::{Profile, SOLID_THRESHOLD};
-
-/// Most steps taken along the edge from the transform's nearest edge point towards the nearest
-/// segment.
-const MAX_EDGE_WALK: usize = 8;
-
-/// Squared distance (texels²) to the nearest edge point within which texels search the edge
-/// segments themselves.
-const BAND_SQ: f32 = 3.0 * 3.0;
+use super::pack::{ShapeMapRgba8, distance_range};
+use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, SiteRows};
+use super::texel::{BlueMapping, EdgeSearch, RANGE_LANES, RowScratch, TexelSolver};
+use super::transform::{FootVoronoi, ROW_BAND, ROW_CHUNK};
+use crate::profile::Profile;
 
 /// Largest padding a bake adds, texels (larger requests are clamped).
 pub const MAX_PAD_TEXELS: u32 = 16_384;
@@ -265,7 +257,7 @@ impl ShapeBaker {
             profile,
             pad: width - profile.width() as usize,
             unit: 1.0 / profile.width() as f32,
-            far: (width as f32).hypot(height as f32) * 2.0 / profile.width() as f32,
+            far_texels: (width as f32).hypot(height as f32) * 2.0,
             search: EdgeSearch { voronoi: &self.voronoi, sites, neighbours: &self.neighbours },
         }
     }
@@ -288,7 +280,7 @@ fn stopwatch() -> impl FnMut() -> f64 {
 }
 
 /// Solves and packs every texel of `map` (its domain and size set) with B quantized as
-/// `(d − offset) / scale`; returns the lowest and highest distance solved.
+/// `(d − offset) / scale`; returns the lowest and highest distance solved (object units).
 fn pack_rows(
     voronoi: &FootVoronoi,
     solver: &TexelSolver,
@@ -303,221 +295,23 @@ fn pack_rows(
     band_ranges.clear();
     band_ranges.resize(bands, ([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]));
     row_scratch.resize_with(bands, RowScratch::default);
-    let inverse_scale = 1.0 / scale;
+    let blue = BlueMapping::new(offset, scale, solver.unit);
     voronoi.rows_in_bands(
         map.texels
             .par_chunks_mut(width * ROW_BAND)
             .zip(band_ranges.par_iter_mut())
             .zip(row_scratch.par_iter_mut()),
-        |((texels, range), scratch), y, dy, nearest| {
+        |((texels, (low, high)), scratch), y, dy, nearest| {
             let texels = &mut texels[dy * width..(dy + 1) * width];
-            let (mut low, mut high) = **range;
-            solver.solve_row(y, nearest, scratch, |x, chunk| {
-                let word = |k: usize| {
-                    // Distances outside the range give some byte: the texels are then packed
-                    // again with a range holding them.
-                    let blue = unorm8_in_range((chunk.distance[k] - offset) * inverse_scale);
-                    (rg_a_word([chunk.gradient_r[k], chunk.gradient_y[k]], chunk.sign[k]) | (blue << 16))
-                        .to_le_bytes()
-                };
-                if let Some(out) = texels.get_mut(x..x + ROW_CHUNK) {
-                    // A whole chunk: fixed-length loops vectorize.
-                    for k in 0..ROW_CHUNK {
-                        out[k] = word(k);
-                        let d = chunk.distance[k];
-                        // Plain comparisons: `f32::min` / `max` carry NaN handling that does not
-                        // vectorize.
-                        low[k] = if d < low[k] { d } else { low[k] };
-                        high[k] = if d > high[k] { d } else { high[k] };
-                    }
-                } else {
-                    for (k, texel) in texels[x..].iter_mut().enumerate() {
-                        *texel = word(k);
-                        (low[k], high[k]) = (low[k].min(chunk.distance[k]), high[k].max(chunk.distance[k]));
-                    }
-                }
-            });
-            **range = (low, high);
+            solver.pack_row(y, nearest, scratch, blue, texels, [low, high]);
         },
     );
-    band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
+    // Signed texels to object units: multiplying by a positive factor keeps the order, so this
+    // is the extreme of the texels' distances in object units.
+    let (low, high) = band_ranges.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |range, (low, high)| {
         (low.iter().fold(range.0, |a, &b| a.min(b)), high.iter().fold(range.1, |a, &b| a.max(b)))
-    })
-}
-
-/// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
-/// foot point.
-struct TexelSolver<'a> {
-    profile: &'a Profile,
-    pad: usize,
-    /// Object units per texel.
-    unit: f32,
-    /// The distance (object units) reported where there is no edge at all.
-    far: f32,
-    search: EdgeSearch<'a>,
-}
-
-impl TexelSolver<'_> {
-    /// Whether texel (x, y) of the domain is solid.
-    fn solid(&self, x: usize, y: usize) -> bool {
-        self.coverage_row(y).and_then(|row| row.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
-    }
-
-    /// The profile's coverage along domain row `y` (`None` in the padding).
-    fn coverage_row(&self, y: usize) -> Option<&[u16]> {
-        let (width, height) = (self.profile.width() as usize, self.profile.height() as usize);
-        y.checked_sub(self.pad)
-            .filter(|&j| j < height)
-            .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
-    }
-
-    /// Solves row `y`, given each texel's nearest site and foot point (`nearest`; [`NO_SITE`]:
-    /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
-    /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
-    /// each texel's signed distance (object units, negative inside), unit gradient (object
-    /// space, +y up) and sign (−1 solid, +1 empty). `scratch` holds the row's signs.
-    #[inline(always)]
-    fn solve_row(
-        &self,
-        y: usize,
-        nearest: &NearestRow,
-        scratch: &mut RowScratch,
-        mut emit: impl FnMut(usize, &SolvedChunk),
-    ) {
-        let coverage = self.coverage_row(y).unwrap_or(&[]);
-        let centre_y = y as f32 + 0.5;
-        let width = nearest.width;
-        let padded = NearestRow::padded(width);
-        let sign_row = &mut scratch.sign;
-        sign_row.resize(padded, 1.0);
-        // Signs (a float per texel: the texel pass multiplies by it, and the compare-and-select
-        // vectorizes); the padding past the profile (and past the row) is empty.
-        let inside = coverage.len().min(padded);
-        for (sign, &c) in sign_row[..inside].iter_mut().zip(coverage) {
-            *sign = if c >= SOLID_THRESHOLD { -1.0 } else { 1.0 };
-        }
-        sign_row[inside..].fill(1.0);
-        let mut chunk = SolvedChunk::default();
-        let no_edge = nearest.site[0] == NO_SITE;
-        for x in (0..width).step_by(ROW_CHUNK) {
-            let range = x..x + ROW_CHUNK;
-            chunk.sign.copy_from_slice(&sign_row[range.clone()]);
-            if no_edge {
-                for k in 0..ROW_CHUNK {
-                    let sign = chunk.sign[k];
-                    (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
-                        (sign * self.far, 1.0, 0.0);
-                }
-                emit(x, &chunk);
-                continue;
-            }
-            let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
-            // The chunk's first texel centre; `k as f32` of the unrolled lanes are constants (a
-            // usize-to-float conversion per texel would run lane by lane).
-            let first_x = x as f32 + 0.5;
-            let mut near = false;
-            for k in 0..ROW_CHUNK {
-                let sign = chunk.sign[k];
-                let dx = first_x + k as f32 - foot_x[k];
-                let dy = centre_y - foot_y[k];
-                let distance_sq = dx * dx + dy * dy;
-                near |= distance_sq <= BAND_SQ;
-                let length = distance_sq.sqrt();
-                let inverse = sign / length;
-                chunk.distance[k] = sign * length * self.unit;
-                // Object space has +y up: flip the texel-space y component.
-                chunk.gradient_r[k] = dx * inverse;
-                chunk.gradient_y[k] = -dy * inverse;
-            }
-            if near {
-                // Within 3 texels of the foot point: search the edge segments themselves.
-                for k in 0..ROW_CHUNK.min(width - x) {
-                    let p = [first_x + k as f32, centre_y];
-                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
-                    if dx * dx + dy * dy <= BAND_SQ {
-                        let sign = chunk.sign[k];
-                        let (length, gradient) = self.search.nearest(p, sign < 0.0, nearest.site[x + k]);
-                        chunk.distance[k] = sign * length * self.unit;
-                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], -gradient[1]);
-                    }
-                }
-            }
-            emit(x, &chunk);
-        }
-    }
-}
-
-/// [`ROW_CHUNK`] solved texels: signed distance (object units), unit gradient (object space,
-/// +y up) and sign (−1 solid, +1 empty).
-#[derive(Default)]
-struct SolvedChunk {
-    distance: [f32; ROW_CHUNK],
-    gradient_r: [f32; ROW_CHUNK],
-    gradient_y: [f32; ROW_CHUNK],
-    sign: [f32; ROW_CHUNK],
-}
-
-/// Lanes of the distance range kept per band of rows (the range loop vectorizes).
-const RANGE_LANES: usize = ROW_CHUNK;
-
-/// A band's scratch for its current row: the row's signs (−1 solid, +1 empty),
-/// [`NearestRow::padded`] long.
-#[derive(Default)]
-struct RowScratch {
-    sign: Vec<f32>,
-}
-
-/// Finds a texel's nearest edge segment from the site with its nearest foot point.
-struct EdgeSearch<'a> {
-    voronoi: &'a FootVoronoi,
-    sites: &'a [EdgeSite],
-    neighbours: &'a SiteNeighbours,
-}
-
-impl EdgeSearch<'_> {
-    /// Unsigned distance (texels) from the texel centre `p` to the nearest edge segment, and
-    /// the unit gradient of the signed distance there (texel space, y down): away from the foot
-    /// point outside, towards it inside, the site's outward normal on the edge itself. `own` is
-    /// the site with the nearest foot point.
-    fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
-        let evaluate = |id: u32| {
-            let (d2, foot) = distance_sq_to_site(p, &self.sites[id as usize]);
-            (d2, foot, id)
-        };
-        let mut best = evaluate(own);
-        // The sites of the neighbouring Voronoi cells (another part of the edge may hold the
-        // nearest segment point though not the nearest foot), ...
-        for &id in self.voronoi.neighbours(own) {
-            let candidate = evaluate(id);
-            if candidate.0 < best.0 {
-                best = candidate;
-            }
-        }
-        // ... then walk along the edge while a neighbouring site's segment is nearer: the
-        // nearest edge point need not lie on the segment holding the true foot point.
-        for _ in 0..MAX_EDGE_WALK {
-            let from = best.2;
-            for &id in self.neighbours.of(from) {
-                let candidate = evaluate(id);
-                if candidate.0 < best.0 {
-                    best = candidate;
-                }
-            }
-            if best.2 == from {
-                break;
-            }
-        }
-        let (distance_sq, foot, id) = best;
-        let distance = distance_sq.sqrt();
-        let gradient = if distance > 1e-4 {
-            // One division: packed divisions with idle lanes are very slow on some CPUs.
-            let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
-            [(p[0] - foot[0]) * inverse, (p[1] - foot[1]) * inverse]
-        } else {
-            self.sites[id as usize].normal
-        };
-        (distance, gradient)
-    }
+    });
+    (low * solver.unit, high * solver.unit)
 }
 
 #[cfg(test)]

@@ -1,0 +1,318 @@
+//! Step 4 of the shape bake: each texel's signed distance (sub-texel, from the edge segments
+//! near the edge and the nearest foot point beyond) and unit gradient, a row at a time, into
+//! the float layout ([`TexelSolver::solve_row`]) or straight into RGBA8 words
+//! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
+
+use super::edt::NO_SITE;
+use super::pack::{byte_in_range, rg_a_word};
+use super::sites::{EdgeSite, SiteNeighbours, distance_sq_to_site};
+use super::transform::{FootVoronoi, NearestRow, ROW_CHUNK};
+use crate::profile::{Profile, SOLID_THRESHOLD};
+
+/// Most steps taken along the edge from the transform's nearest edge point towards the nearest
+/// segment.
+const MAX_EDGE_WALK: usize = 8;
+
+/// Squared distance (texels²) to the nearest edge point within which texels search the edge
+/// segments themselves.
+const BAND_SQ: f32 = 3.0 * 3.0;
+
+/// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
+/// foot point.
+pub(super) struct TexelSolver<'a> {
+    pub profile: &'a Profile,
+    pub pad: usize,
+    /// Object units per texel.
+    pub unit: f32,
+    /// The distance (texels) reported where there is no edge at all.
+    pub far_texels: f32,
+    pub search: EdgeSearch<'a>,
+}
+
+impl TexelSolver<'_> {
+    /// Whether texel (x, y) of the domain is solid.
+    pub fn solid(&self, x: usize, y: usize) -> bool {
+        self.coverage_row(y).and_then(|row| row.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
+    }
+
+    /// The profile's coverage along domain row `y` (`None` in the padding).
+    fn coverage_row(&self, y: usize) -> Option<&[u16]> {
+        let (width, height) = (self.profile.width() as usize, self.profile.height() as usize);
+        y.checked_sub(self.pad)
+            .filter(|&j| j < height)
+            .map(|j| &self.profile.coverage()[j * width..(j + 1) * width])
+    }
+
+    /// Row `y`'s signs (−1 solid, +1 empty; the padding past the profile, and past the row, is
+    /// empty), [`NearestRow::padded`]`(width)` long: a float per texel, as the texel pass
+    /// multiplies by it, and the compare-and-select vectorizes.
+    #[inline(always)]
+    fn row_signs<'s>(&self, y: usize, width: usize, scratch: &'s mut RowScratch) -> &'s [f32] {
+        let coverage = self.coverage_row(y).unwrap_or(&[]);
+        let padded = NearestRow::padded(width);
+        let sign_row = &mut scratch.sign;
+        sign_row.resize(padded, 1.0);
+        let inside = coverage.len().min(padded);
+        // Solid is the coverage's top bit: it becomes the float's sign bit (a compare of
+        // unsigned 16-bit lanes does not vectorize on baseline x86-64).
+        const _: () = assert!(SOLID_THRESHOLD == 0x8000);
+        for (sign, &c) in sign_row[..inside].iter_mut().zip(coverage) {
+            *sign = f32::from_bits(1.0f32.to_bits() | (u32::from(c & 0x8000) << 16));
+        }
+        sign_row[inside..].fill(1.0);
+        sign_row
+    }
+
+    /// A texel within [`BAND_SQ`] of its foot point (`p`: its centre, texels): the signed
+    /// distance (texels) to the nearest edge segment and the unit gradient (object space).
+    #[inline(always)]
+    fn near_texel(&self, p: [f32; 2], sign: f32, site: u32) -> (f32, [f32; 2]) {
+        let (length, gradient) = self.search.nearest(p, sign < 0.0, site);
+        // Object space has +y up: flip the texel-space y component.
+        (sign * length, [gradient[0], -gradient[1]])
+    }
+
+    /// Solves row `y`, given each texel's nearest site and foot point (`nearest`; [`NO_SITE`]:
+    /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
+    /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
+    /// each texel's signed distance (object units, negative inside), unit gradient (object
+    /// space, +y up) and sign (−1 solid, +1 empty). `scratch` holds the row's signs.
+    #[inline(always)]
+    pub fn solve_row(
+        &self,
+        y: usize,
+        nearest: &NearestRow,
+        scratch: &mut RowScratch,
+        mut emit: impl FnMut(usize, &SolvedChunk),
+    ) {
+        let centre_y = y as f32 + 0.5;
+        let width = nearest.width;
+        let signs = self.row_signs(y, width, scratch);
+        let mut chunk = SolvedChunk::default();
+        let no_edge = nearest.site[0] == NO_SITE;
+        for x in (0..width).step_by(ROW_CHUNK) {
+            let range = x..x + ROW_CHUNK;
+            chunk.sign.copy_from_slice(&signs[range.clone()]);
+            if no_edge {
+                for k in 0..ROW_CHUNK {
+                    let sign = chunk.sign[k];
+                    (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
+                        (sign * self.far_texels * self.unit, 1.0, 0.0);
+                }
+                emit(x, &chunk);
+                continue;
+            }
+            let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
+            // The chunk's first texel centre; `k as f32` of the unrolled lanes are constants (a
+            // usize-to-float conversion per texel would run lane by lane).
+            let first_x = x as f32 + 0.5;
+            let mut near = false;
+            for k in 0..ROW_CHUNK {
+                let (dx, dy) = (first_x + k as f32 - foot_x[k], centre_y - foot_y[k]);
+                let distance_sq = dx * dx + dy * dy;
+                near |= distance_sq <= BAND_SQ;
+                let (signed, gradient) = far_texel(dx, dy, distance_sq, chunk.sign[k]);
+                chunk.distance[k] = signed * self.unit;
+                (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
+            }
+            if near {
+                // Within 3 texels of the foot point: search the edge segments themselves.
+                for k in 0..ROW_CHUNK.min(width - x) {
+                    let p = [first_x + k as f32, centre_y];
+                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
+                    if dx * dx + dy * dy <= BAND_SQ {
+                        let (signed, gradient) = self.near_texel(p, chunk.sign[k], nearest.site[x + k]);
+                        chunk.distance[k] = signed * self.unit;
+                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
+                    }
+                }
+            }
+            emit(x, &chunk);
+        }
+    }
+
+    /// Solves row `y` as [`Self::solve_row`] does (the same distances and gradients) and packs
+    /// it straight into the RGBA8 words of `out` (the row's texels): R, G and A as
+    /// [`super::ShapeMap::to_rgba8`] packs them, B by `blue`. Keeps per lane the lowest and
+    /// highest signed distance (texels) of the row's texels in `low` and `high`.
+    #[inline(always)]
+    pub fn pack_row(
+        &self,
+        y: usize,
+        nearest: &NearestRow,
+        scratch: &mut RowScratch,
+        blue: BlueMapping,
+        out: &mut [[u8; 4]],
+        [low, high]: [&mut [f32; RANGE_LANES]; 2],
+    ) {
+        let centre_y = y as f32 + 0.5;
+        let width = nearest.width;
+        let signs = self.row_signs(y, width, scratch);
+        let no_edge = nearest.site[0] == NO_SITE;
+        let (mut words, mut signed) = ([0u32; ROW_CHUNK], [0f32; ROW_CHUNK]);
+        for x in (0..width).step_by(ROW_CHUNK) {
+            let range = x..x + ROW_CHUNK;
+            let (foot_x, foot_y, sign) =
+                (&nearest.foot_x[range.clone()], &nearest.foot_y[range.clone()], &signs[range]);
+            let first_x = x as f32 + 0.5;
+            let mut near = false;
+            if no_edge {
+                for k in 0..ROW_CHUNK {
+                    signed[k] = sign[k] * self.far_texels;
+                    words[k] = texel_word(signed[k], [1.0, 0.0], sign[k], blue);
+                }
+            } else {
+                for k in 0..ROW_CHUNK {
+                    let (dx, dy) = (first_x + k as f32 - foot_x[k], centre_y - foot_y[k]);
+                    let distance_sq = dx * dx + dy * dy;
+                    near |= distance_sq <= BAND_SQ;
+                    let gradient;
+                    (signed[k], gradient) = far_texel(dx, dy, distance_sq, sign[k]);
+                    words[k] = texel_word(signed[k], gradient, sign[k], blue);
+                }
+            }
+            let texels = ROW_CHUNK.min(width - x);
+            if near {
+                for k in 0..texels {
+                    let p = [first_x + k as f32, centre_y];
+                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
+                    if dx * dx + dy * dy <= BAND_SQ {
+                        let gradient;
+                        (signed[k], gradient) = self.near_texel(p, sign[k], nearest.site[x + k]);
+                        words[k] = texel_word(signed[k], gradient, sign[k], blue);
+                    }
+                }
+            }
+            if let Some(out) = out.get_mut(x..x + ROW_CHUNK) {
+                // A whole chunk: fixed-length loops vectorize.
+                for k in 0..ROW_CHUNK {
+                    out[k] = words[k].to_le_bytes();
+                    // Plain comparisons: `f32::min` / `max` carry NaN handling that does not
+                    // vectorize.
+                    low[k] = if signed[k] < low[k] { signed[k] } else { low[k] };
+                    high[k] = if signed[k] > high[k] { signed[k] } else { high[k] };
+                }
+            } else {
+                for (k, texel) in out[x..].iter_mut().enumerate().take(texels) {
+                    *texel = words[k].to_le_bytes();
+                    (low[k], high[k]) = (low[k].min(signed[k]), high[k].max(signed[k]));
+                }
+            }
+        }
+    }
+}
+
+/// A texel beyond the band, `(dx, dy)` (texels, y down) from its foot point at `distance_sq`:
+/// its signed distance (texels) and unit gradient (object space, +y up).
+#[inline(always)]
+fn far_texel(dx: f32, dy: f32, distance_sq: f32, sign: f32) -> (f32, [f32; 2]) {
+    let length = distance_sq.sqrt();
+    let inverse = sign / length;
+    (sign * length, [dx * inverse, -dy * inverse])
+}
+
+/// How B quantizes a signed distance given in texels: `255 × (distance − offset) / scale` with
+/// the distance in object units, as one multiply and one subtraction per texel (to within
+/// 10⁻⁵ of a step of quantizing the distance in object units).
+#[derive(Clone, Copy)]
+pub(super) struct BlueMapping {
+    /// B steps per texel of distance.
+    per_texel: f32,
+    /// B of distance 0, negated.
+    offset_steps: f32,
+}
+
+impl BlueMapping {
+    /// B for the range `offset … offset + scale` (object units, `scale` > 0) with `unit` object
+    /// units per texel.
+    pub fn new(offset: f32, scale: f32, unit: f32) -> Self {
+        let steps_per_unit = 255.0 / scale;
+        Self { per_texel: unit * steps_per_unit, offset_steps: offset * steps_per_unit }
+    }
+
+    /// B of signed distance `signed` (texels), as a word; a distance outside the range gives
+    /// some byte, which the caller must not keep.
+    #[inline(always)]
+    fn byte(self, signed: f32) -> u32 {
+        byte_in_range(signed * self.per_texel - self.offset_steps)
+    }
+}
+
+/// A texel's RGBA8 word (little-endian R, G, B, A).
+#[inline(always)]
+fn texel_word(signed: f32, gradient: [f32; 2], sign: f32, blue: BlueMapping) -> u32 {
+    rg_a_word(gradient, sign) | (blue.byte(signed) << 16)
+}
+
+/// [`ROW_CHUNK`] solved texels: signed distance (object units), unit gradient (object space,
+/// +y up) and sign (−1 solid, +1 empty).
+#[derive(Default)]
+pub(super) struct SolvedChunk {
+    pub distance: [f32; ROW_CHUNK],
+    pub gradient_r: [f32; ROW_CHUNK],
+    pub gradient_y: [f32; ROW_CHUNK],
+    pub sign: [f32; ROW_CHUNK],
+}
+
+/// Lanes of the distance range kept per band of rows (the range loop vectorizes).
+pub(super) const RANGE_LANES: usize = ROW_CHUNK;
+
+/// A band's scratch for its current row: the row's signs (−1 solid, +1 empty),
+/// [`NearestRow::padded`] long.
+#[derive(Default)]
+pub(super) struct RowScratch {
+    sign: Vec<f32>,
+}
+
+/// Finds a texel's nearest edge segment from the site with its nearest foot point.
+pub(super) struct EdgeSearch<'a> {
+    pub voronoi: &'a FootVoronoi,
+    pub sites: &'a [EdgeSite],
+    pub neighbours: &'a SiteNeighbours,
+}
+
+impl EdgeSearch<'_> {
+    /// Unsigned distance (texels) from the texel centre `p` to the nearest edge segment, and
+    /// the unit gradient of the signed distance there (texel space, y down): away from the foot
+    /// point outside, towards it inside, the site's outward normal on the edge itself. `own` is
+    /// the site with the nearest foot point.
+    fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
+        let evaluate = |id: u32| {
+            let (d2, foot) = distance_sq_to_site(p, &self.sites[id as usize]);
+            (d2, foot, id)
+        };
+        let mut best = evaluate(own);
+        // The sites of the neighbouring Voronoi cells (another part of the edge may hold the
+        // nearest segment point though not the nearest foot), ...
+        for &id in self.voronoi.neighbours(own) {
+            let candidate = evaluate(id);
+            if candidate.0 < best.0 {
+                best = candidate;
+            }
+        }
+        // ... then walk along the edge while a neighbouring site's segment is nearer: the
+        // nearest edge point need not lie on the segment holding the true foot point.
+        for _ in 0..MAX_EDGE_WALK {
+            let from = best.2;
+            for &id in self.neighbours.of(from) {
+                let candidate = evaluate(id);
+                if candidate.0 < best.0 {
+                    best = candidate;
+                }
+            }
+            if best.2 == from {
+                break;
+            }
+        }
+        let (distance_sq, foot, id) = best;
+        let distance = distance_sq.sqrt();
+        let gradient = if distance > 1e-4 {
+            // One division: packed divisions with idle lanes are very slow on some CPUs.
+            let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
+            [(p[0] - foot[0]) * inverse, (p[1] - foot[1]) * inverse]
+        } else {
+            self.sites[id as usize].normal
+        };
+        (distance, gradient)
+    }
+}

@@ -2,6 +2,7 @@
 
 mod delaunay;
 pub mod depth;
+mod edge_search;
 pub mod edt;
 pub mod pack;
 pub mod shape;

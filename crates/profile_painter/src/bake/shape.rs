@@ -25,9 +25,10 @@
 
 use rayon::prelude::*;
 
+use super::edge_search::{EdgeCandidates, EdgeSearch};
 use super::pack::{ShapeMapRgba8, distance_range};
-use super::sites::{DomainCoverage, EdgeSite, SiteNeighbours, SiteRows};
-use super::texel::{BlueMapping, EdgeSearch, RANGE_LANES, RowScratch, TexelSolver};
+use super::sites::{DomainCoverage, EdgeSite, SiteRows};
+use super::texel::{BlueMapping, RANGE_LANES, RowScratch, TexelSolver};
 use super::transform::{FootVoronoi, ROW_BAND, ROW_CHUNK};
 use crate::profile::Profile;
 
@@ -122,8 +123,9 @@ pub struct ShapeBaker {
     timings: BakeTimings,
     site_rows: SiteRows,
     feet: Vec<[f32; 2]>,
-    neighbours: SiteNeighbours,
     voronoi: FootVoronoi,
+    /// Each site's candidate segments for the texels near the edge.
+    candidates: EdgeCandidates,
     /// Per band of rows, the scratch of its current row.
     row_scratch: Vec<RowScratch>,
     /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
@@ -239,9 +241,8 @@ impl ShapeBaker {
         // beside each site's neighbouring sites (the steps of step 4's walks along the edge).
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
-        let (voronoi, neighbours, feet, rows) =
-            (&mut self.voronoi, &mut self.neighbours, &self.feet, &self.site_rows);
-        rayon::join(|| voronoi.prepare(feet, width, height), || neighbours.rebuild(&sites, rows));
+        let (candidates, rows, site_list) = (&mut self.candidates, &self.site_rows, &sites[..]);
+        self.voronoi.prepare(&self.feet, width, height, || candidates.rebuild(site_list, rows));
         self.timings.triangulation_ms = lap();
         (domain, sites)
     }
@@ -258,7 +259,7 @@ impl ShapeBaker {
             pad: width - profile.width() as usize,
             unit: 1.0 / profile.width() as f32,
             far_texels: (width as f32).hypot(height as f32) * 2.0,
-            search: EdgeSearch { voronoi: &self.voronoi, sites, neighbours: &self.neighbours },
+            search: EdgeSearch { candidates: &self.candidates, sites },
         }
     }
 
@@ -353,6 +354,54 @@ mod nearest_foot {
             let wrong = baker.voronoi.first_wrong_texel(&baker.feet, 1e-3);
             prop_assert!(wrong.is_none(), "{}×{}: {:?}", domain.width, domain.height, wrong);
         }
+
+        /// On the same kinds of profiles, every texel within the band of the edge finds the
+        /// nearest edge segment of all sites (its own site's candidates, then the walk along
+        /// the edge), against a brute-force search over all segments.
+        #[test]
+        fn texels_near_the_edge_find_the_nearest_segment(
+            width in 1u32..40,
+            height in 1u32..40,
+            shapes in prop::collection::vec((0.0f32..40.0, 0.0f32..40.0, 0.5f32..12.0, 0u8..3), 1..4),
+        ) {
+            let profile = Profile::from_fn(width, height, |i, j| {
+                let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+                let mut coverage: f32 = 0.0;
+                for &(cx, cy, r, kind) in &shapes {
+                    coverage = coverage.max(match kind {
+                        0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
+                        1 => if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 { 1.0 } else { 0.0 },
+                        _ => if (x - cx).abs() < 0.6 { 1.0 } else { 0.0 },
+                    });
+                }
+                coverage
+            })
+            .unwrap();
+            let mut baker = ShapeBaker::default();
+            let mut lap = stopwatch();
+            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
+            let search = EdgeSearch { candidates: &baker.candidates, sites: &sites };
+            for y in 0..domain.height {
+                for x in 0..domain.width {
+                    let p = [x as f32 + 0.5, y as f32 + 0.5];
+                    let distance_sq = |f: &[f32; 2]| (p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2);
+                    let Some((own, foot)) =
+                        baker.feet.iter().enumerate().min_by(|a, b| distance_sq(a.1).total_cmp(&distance_sq(b.1)))
+                    else {
+                        continue;
+                    };
+                    if distance_sq(foot) > 9.0 {
+                        continue;
+                    }
+                    let (found, _) = search.nearest(p, false, own as u32);
+                    let best = baker.candidates.brute_force_distance(p);
+                    prop_assert!(
+                        found - best <= 1e-4,
+                        "texel ({x}, {y}) of {}×{}: {found} against {best}", domain.width, domain.height
+                    );
+                }
+            }
+        }
     }
 }
 
@@ -413,7 +462,7 @@ mod timing {
             let mut triangulation = f64::INFINITY;
             for _ in 0..15 {
                 let start = std::time::Instant::now();
-                baker.voronoi.prepare(&baker.feet, width, domain.height as usize);
+                baker.voronoi.prepare(&baker.feet, width, domain.height as usize, || ());
                 triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
             }
             let points: Vec<[f64; 2]> = baker.feet.iter().map(|&[x, y]| [x as f64, y as f64]).collect();

@@ -411,36 +411,6 @@ impl SiteRows {
     }
 }
 
-#[derive(Default)]
-/// For every site, the other sites among its 8 neighbouring pixels (compressed rows): the
-/// steps of a walk along the edge.
-pub(super) struct SiteNeighbours {
-    start: Vec<u32>,
-    ids: Vec<u32>,
-}
-
-impl SiteNeighbours {
-    pub fn rebuild(&mut self, sites: &[EdgeSite], rows: &SiteRows) {
-        let Self { start, ids } = self;
-        start.clear();
-        ids.clear();
-        for site in sites {
-            start.push(ids.len() as u32);
-            let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
-            rows.for_each_around(x, y, 1, |id| {
-                if sites[id as usize].pixel != site.pixel {
-                    ids.push(id);
-                }
-            });
-        }
-        start.push(ids.len() as u32);
-    }
-
-    pub fn of(&self, site: u32) -> &[u32] {
-        &self.ids[self.start[site as usize] as usize..self.start[site as usize + 1] as usize]
-    }
-}
-
 impl DomainCoverage<'_> {
     /// Every edge site of a `width × height` domain, in row order.
     pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {

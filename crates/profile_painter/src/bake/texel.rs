@@ -3,19 +3,15 @@
 //! the float layout ([`TexelSolver::solve_row`]) or straight into RGBA8 words
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
+use super::edge_search::{BAND, EdgeSearch};
 use super::edt::NO_SITE;
 use super::pack::{byte_in_range, rg_a_word};
-use super::sites::{EdgeSite, SiteNeighbours, distance_sq_to_site};
-use super::transform::{FootVoronoi, NearestRow, ROW_CHUNK};
+use super::transform::{NearestRow, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
-/// Most steps taken along the edge from the transform's nearest edge point towards the nearest
-/// segment.
-const MAX_EDGE_WALK: usize = 8;
-
-/// Squared distance (texels²) to the nearest edge point within which texels search the edge
+/// Squared distance (texels²) to the nearest foot point within which texels search the edge
 /// segments themselves.
-const BAND_SQ: f32 = 3.0 * 3.0;
+const BAND_SQ: f32 = BAND * BAND;
 
 /// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
 /// foot point.
@@ -262,57 +258,4 @@ pub(super) const RANGE_LANES: usize = ROW_CHUNK;
 #[derive(Default)]
 pub(super) struct RowScratch {
     sign: Vec<f32>,
-}
-
-/// Finds a texel's nearest edge segment from the site with its nearest foot point.
-pub(super) struct EdgeSearch<'a> {
-    pub voronoi: &'a FootVoronoi,
-    pub sites: &'a [EdgeSite],
-    pub neighbours: &'a SiteNeighbours,
-}
-
-impl EdgeSearch<'_> {
-    /// Unsigned distance (texels) from the texel centre `p` to the nearest edge segment, and
-    /// the unit gradient of the signed distance there (texel space, y down): away from the foot
-    /// point outside, towards it inside, the site's outward normal on the edge itself. `own` is
-    /// the site with the nearest foot point.
-    fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
-        let evaluate = |id: u32| {
-            let (d2, foot) = distance_sq_to_site(p, &self.sites[id as usize]);
-            (d2, foot, id)
-        };
-        let mut best = evaluate(own);
-        // The sites of the neighbouring Voronoi cells (another part of the edge may hold the
-        // nearest segment point though not the nearest foot), ...
-        for &id in self.voronoi.neighbours(own) {
-            let candidate = evaluate(id);
-            if candidate.0 < best.0 {
-                best = candidate;
-            }
-        }
-        // ... then walk along the edge while a neighbouring site's segment is nearer: the
-        // nearest edge point need not lie on the segment holding the true foot point.
-        for _ in 0..MAX_EDGE_WALK {
-            let from = best.2;
-            for &id in self.neighbours.of(from) {
-                let candidate = evaluate(id);
-                if candidate.0 < best.0 {
-                    best = candidate;
-                }
-            }
-            if best.2 == from {
-                break;
-            }
-        }
-        let (distance_sq, foot, id) = best;
-        let distance = distance_sq.sqrt();
-        let gradient = if distance > 1e-4 {
-            // One division: packed divisions with idle lanes are very slow on some CPUs.
-            let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
-            [(p[0] - foot[0]) * inverse, (p[1] - foot[1]) * inverse]
-        } else {
-            self.sites[id as usize].normal
-        };
-        (distance, gradient)
-    }
 }

@@ -67,9 +67,8 @@ fn group_code(first: usize, count: usize) -> u32 {
 pub(super) struct FootVoronoi {
     /// The feet, texel coordinates (y down).
     points: Vec<[f64; 2]>,
-    /// `start[id]..start[id + 1]` indexes site `id`'s neighbours in `neighbours`.
-    start: Vec<u32>,
-    neighbours: Vec<u32>,
+    /// Each site's Delaunay neighbours.
+    graph: NeighbourLists,
     /// Site ids in increasing foot x, and each site's place in that order.
     by_x: Vec<u32>,
     rank: Vec<u32>,
@@ -98,8 +97,9 @@ pub(super) struct FootVoronoi {
 
 impl FootVoronoi {
     /// Triangulates the feet (texel coordinates, y down) of the sites of a `width × height`
-    /// grid.
-    pub fn prepare(&mut self, feet: &[[f32; 2]], width: usize, height: usize) {
+    /// grid, running the caller's `beside` on the other thread meanwhile (the triangulation
+    /// runs on one).
+    pub fn prepare(&mut self, feet: &[[f32; 2]], width: usize, height: usize, beside: impl FnOnce() + Send) {
         self.width = width;
         self.height = height;
         self.points.clear();
@@ -124,80 +124,17 @@ impl FootVoronoi {
                 }
                 cell_by_rank.clear();
                 cell_by_rank.extend(by_x.iter().map(|&id| CellSite { foot: feet[id as usize], id }));
+                beside()
             },
         );
-        // The Voronoi vertices: every triangle's circumcentre and radius (NaN for a degenerate
-        // one, which a Delaunay triangle of distinct points is not).
-        triangles
-            .par_iter()
-            .with_min_len(1024)
-            .map(|&[p, q, r]| {
-                let (p, q, r) = (points[p as usize], points[q as usize], points[r as usize]);
-                circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| [x, y, (x - p[0]).hypot(y - p[1])])
-            })
-            .collect_into_vec(&mut self.vertices);
-        let points = &self.points;
-        let mut degree = vec![0u32; n + 1];
-        for edge in &edges {
-            degree[edge.from as usize + 1] += 1;
-        }
-        for i in 0..n {
-            degree[i + 1] += degree[i];
-        }
-        self.neighbours.clear();
-        self.neighbours.resize(edges.len(), 0);
-        let mut next = degree.clone();
-        for edge in &edges {
-            self.neighbours[next[edge.from as usize] as usize] = edge.to;
-            next[edge.from as usize] += 1;
-        }
-        self.start = degree;
-        // Each site's edges to neighbours further right, in groups.
-        let is_right = |edge: &&DelaunayEdge| points[edge.to as usize][0] > points[edge.from as usize][0];
-        let mut right_count = vec![0u32; n];
-        for edge in edges.iter().filter(is_right) {
-            right_count[self.rank[edge.from as usize] as usize] += 1;
-        }
-        self.group_count.clear();
-        self.code_of_rank.clear();
-        let mut groups = 0;
-        for &count in &right_count {
-            let count = (count as usize).div_ceil(GROUP);
-            self.code_of_rank.push(group_code(groups, count));
-            self.group_count.push(count as u32);
-            groups += count;
-        }
-        self.right.clear();
-        self.right.resize(groups, EMPTY_GROUP);
-        let vertices = &self.vertices;
-        let centre_y = |t: u32| if t == NO_TRIANGLE { f64::NAN } else { vertices[t as usize][1] };
-        right_count.fill(0);
-        for edge in edges.iter().filter(is_right) {
-            let (s, t) = (edge.from as usize, edge.to as usize);
-            let rank = self.rank[s] as usize;
-            let k = right_count[rank] as usize;
-            right_count[rank] += 1;
-            let group = &mut self.right[(self.code_of_rank[rank] >> 3) as usize + k / GROUP];
-            let lane = k % GROUP;
-            // The bisector of s and t (t.x > s.x) on the row at height y: |q − s|² = |q − t|²
-            // at x = (s.x + t.x)/2 + ((y − t.y)² − (y − s.y)²) / (2 (t.x − s.x)), linear in y;
-            // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty).
-            let ([sx, sy], [tx, ty]) = (points[s], points[t]);
-            let inverse = 1.0 / (2.0 * (tx - sx));
-            group.b[lane] = (2.0 * (sy - ty) * inverse) as f32;
-            group.a[lane] = (0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse) as f32;
-            group.rank[lane] = self.rank[t];
-            // The dual Voronoi edge joins the circumcentres of the triangles on either side.
-            // With only the left one (a convex-hull edge) it is a ray from that circumcentre
-            // away from the triangle: upwards (to smaller y), t lying right of s. With only the
-            // right one, or none (all feet collinear), it goes on downwards.
-            let (left, right) = (centre_y(edge.left), centre_y(edge.right));
-            group.end[lane] = match (left.is_nan(), right.is_nan()) {
-                (false, false) => left.max(right) as f32,
-                (false, true) => left as f32,
-                _ => f32::INFINITY,
-            };
-        }
+        // The neighbour lists beside the walk's tables.
+        let Self { graph, vertices, right, code_of_rank, group_count, rank, points, .. } = self;
+        rayon::join(
+            || {
+                graph.rebuild(n, &edges);
+            },
+            || walk_tables(points, rank, &edges, &triangles, vertices, [code_of_rank, group_count], right),
+        );
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {
             0 => NO_SITE,
@@ -267,7 +204,7 @@ impl FootVoronoi {
 
     /// The Delaunay neighbours of site `id`: the sites whose Voronoi cells touch its own.
     pub fn neighbours(&self, id: u32) -> &[u32] {
-        &self.neighbours[self.start[id as usize] as usize..self.start[id as usize + 1] as usize]
+        self.graph.of(id)
     }
 
     #[inline(always)]
@@ -480,6 +417,108 @@ struct CellSite {
     id: u32,
 }
 
+/// The walk's tables: the Voronoi vertices (every triangle's circumcentre and radius, NaN for a
+/// degenerate one, which a Delaunay triangle of distinct points is not) and, per site in x
+/// order, its groups of right neighbours with their bisectors and edge ends.
+fn walk_tables(
+    points: &[[f64; 2]],
+    rank: &[u32],
+    edges: &[DelaunayEdge],
+    triangles: &[[u32; 3]],
+    vertices: &mut Vec<[f64; 3]>,
+    [code_of_rank, group_count]: [&mut Vec<u32>; 2],
+    right: &mut Vec<RightGroup>,
+) {
+    triangles
+        .par_iter()
+        .with_min_len(1024)
+        .map(|&[p, q, r]| {
+            let (p, q, r) = (points[p as usize], points[q as usize], points[r as usize]);
+            circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| [x, y, (x - p[0]).hypot(y - p[1])])
+        })
+        .collect_into_vec(vertices);
+    // Each site's edges to neighbours further right, in groups.
+    let is_right = |edge: &&DelaunayEdge| points[edge.to as usize][0] > points[edge.from as usize][0];
+    let mut right_count = vec![0u32; points.len()];
+    for edge in edges.iter().filter(is_right) {
+        right_count[rank[edge.from as usize] as usize] += 1;
+    }
+    group_count.clear();
+    code_of_rank.clear();
+    let mut groups = 0;
+    for &count in &right_count {
+        let count = (count as usize).div_ceil(GROUP);
+        code_of_rank.push(group_code(groups, count));
+        group_count.push(count as u32);
+        groups += count;
+    }
+    right.clear();
+    right.resize(groups, EMPTY_GROUP);
+    let centre_y = |t: u32| if t == NO_TRIANGLE { f64::NAN } else { vertices[t as usize][1] };
+    right_count.fill(0);
+    for edge in edges.iter().filter(is_right) {
+        let (s, t) = (edge.from as usize, edge.to as usize);
+        let place = rank[s] as usize;
+        let k = right_count[place] as usize;
+        right_count[place] += 1;
+        let group = &mut right[(code_of_rank[place] >> 3) as usize + k / GROUP];
+        let lane = k % GROUP;
+        // The bisector of s and t (t.x > s.x) on the row at height y: |q − s|² = |q − t|²
+        // at x = (s.x + t.x)/2 + ((y − t.y)² − (y − s.y)²) / (2 (t.x − s.x)), linear in y;
+        // (y − ty)² − (y − sy)² = (sy − ty)(2y − sy − ty).
+        let ([sx, sy], [tx, ty]) = (points[s], points[t]);
+        let inverse = 1.0 / (2.0 * (tx - sx));
+        group.b[lane] = (2.0 * (sy - ty) * inverse) as f32;
+        group.a[lane] = (0.5 * (sx + tx) - (sy - ty) * (sy + ty) * inverse) as f32;
+        group.rank[lane] = rank[t];
+        // The dual Voronoi edge joins the circumcentres of the triangles on either side.
+        // With only the left one (a convex-hull edge) it is a ray from that circumcentre
+        // away from the triangle: upwards (to smaller y), t lying right of s. With only the
+        // right one, or none (all feet collinear), it goes on downwards.
+        let (left, right) = (centre_y(edge.left), centre_y(edge.right));
+        group.end[lane] = match (left.is_nan(), right.is_nan()) {
+            (false, false) => left.max(right) as f32,
+            (false, true) => left as f32,
+            _ => f32::INFINITY,
+        };
+    }
+}
+
+/// Each site's neighbours in a graph, as one list.
+#[derive(Default)]
+struct NeighbourLists {
+    /// `start[id]..start[id + 1]` index site `id`'s neighbours in `ids`.
+    start: Vec<u32>,
+    ids: Vec<u32>,
+}
+
+impl NeighbourLists {
+    /// The lists of `n` sites from the directed edges of a graph (each edge `from` → `to`).
+    fn rebuild(&mut self, n: usize, edges: &[DelaunayEdge]) {
+        let Self { start, ids } = self;
+        start.clear();
+        start.resize(n + 1, 0);
+        for edge in edges {
+            start[edge.from as usize + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        ids.clear();
+        ids.resize(edges.len(), 0);
+        let mut next = start[..n].to_vec();
+        for edge in edges {
+            ids[next[edge.from as usize] as usize] = edge.to;
+            next[edge.from as usize] += 1;
+        }
+    }
+
+    /// The neighbours of site `id`.
+    fn of(&self, id: u32) -> &[u32] {
+        &self.ids[self.start[id as usize] as usize..self.start[id as usize + 1] as usize]
+    }
+}
+
 /// A row's crossing from one cell into the next.
 #[derive(Clone, Copy)]
 struct Boundary {
@@ -642,7 +681,7 @@ mod tests {
 
     fn check(feet: &[[f32; 2]], width: usize, height: usize, tolerance: f64) {
         let mut voronoi = FootVoronoi::default();
-        voronoi.prepare(feet, width, height);
+        voronoi.prepare(feet, width, height, || ());
         if let Some(wrong) = voronoi.first_wrong_texel(feet, tolerance) {
             panic!("{wrong}");
         }

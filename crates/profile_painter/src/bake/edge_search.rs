@@ -1,0 +1,362 @@
+//! The near-edge search of the shape bake: a texel within [`BAND`] texels of its nearest foot
+//! point takes its distance to the nearest edge segment instead.
+//!
+//! The nearest segment point q of such a texel p lies no farther than that foot, and q's site
+//! has its foot within the site's reach (half a segment, or a corner's longer arm) of q; so
+//! that site's foot lies within 2 × [`BAND`] + its reach of p's nearest foot. Every site gets,
+//! once per bake, the list of the segments of all sites whose feet lie that near its own (found
+//! around its pixel in the row index of the sites), and a texel searches only its nearest
+//! foot's list: the search is exact, with no walk along the edge. The lists are stored in groups
+//! of [`LANES`] segments, coordinates in separate arrays, so a texel measures its distance to a
+//! whole group at once (the statements vectorize across the lanes).
+
+use rayon::prelude::*;
+
+use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH, SiteRows};
+
+/// Distance (texels) to the nearest foot point within which a texel searches the edge
+/// segments.
+pub(super) const BAND: f32 = 3.0;
+
+/// Segments measured at once.
+const LANES: usize = 4;
+
+/// Far away (texels): unused lanes lie there, never nearest, their squared distance finite.
+const NOWHERE: f32 = 1e15;
+
+/// [`LANES`] edge segments, each as its centre, unit direction and half length (texels, y
+/// down), and the site it belongs to. Unused lanes lie at [`NOWHERE`] with half length 0.
+#[derive(Clone, Copy)]
+#[repr(C, align(16))]
+struct SegmentGroup {
+    /// No point of these segments (or of later groups of the list) lies nearer than this
+    /// (texels) to the listed site's foot.
+    bound: f32,
+    centre_x: [f32; LANES],
+    centre_y: [f32; LANES],
+    direction_x: [f32; LANES],
+    direction_y: [f32; LANES],
+    half_length: [f32; LANES],
+    site: [u32; LANES],
+}
+
+const EMPTY_GROUP: SegmentGroup = SegmentGroup {
+    bound: 0.0,
+    centre_x: [NOWHERE; LANES],
+    centre_y: [NOWHERE; LANES],
+    direction_x: [0.0; LANES],
+    direction_y: [0.0; LANES],
+    half_length: [0.0; LANES],
+    site: [0; LANES],
+};
+
+/// One value per lane.
+#[inline(always)]
+fn lanes(value: impl Fn(usize) -> f32) -> [f32; LANES] {
+    std::array::from_fn(value)
+}
+
+/// One edge segment as [`SegmentGroup`] holds it.
+#[derive(Clone, Copy)]
+struct Segment {
+    centre: [f32; 2],
+    direction: [f32; 2],
+    half_length: f32,
+}
+
+impl Segment {
+    /// The segment from `a` to `b` (a point for `a == b`).
+    fn between(a: [f32; 2], b: [f32; 2]) -> Self {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let length = dx.hypot(dy);
+        let direction = if length > 0.0 { [dx / length, dy / length] } else { [0.0, 0.0] };
+        Self { centre: [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])], direction, half_length: 0.5 * length }
+    }
+
+    /// Squared distance (texels²) from `p`, and `p` less the nearest point; the arithmetic of
+    /// the grouped search.
+    fn offset_from(&self, p: [f32; 2]) -> (f32, [f32; 2]) {
+        let v = [p[0] - self.centre[0], p[1] - self.centre[1]];
+        let along = v[0] * self.direction[0] + v[1] * self.direction[1];
+        let h = self.half_length;
+        let along = if along > h {
+            h
+        } else if along < -h {
+            -h
+        } else {
+            along
+        };
+        let d = [v[0] - along * self.direction[0], v[1] - along * self.direction[1]];
+        (d[0] * d[0] + d[1] * d[1], d)
+    }
+}
+
+/// A site's edge: one segment of length 2 × [`SEGMENT_HALF_LENGTH`] through its foot along the
+/// tangent, or a corner's two arms.
+#[derive(Clone, Copy)]
+struct SiteSegments {
+    segments: [Segment; 2],
+    count: usize,
+    /// How far (texels) the segments reach from the foot.
+    reach: f32,
+}
+
+impl SiteSegments {
+    fn of(site: &EdgeSite) -> Self {
+        match site.arms {
+            None => {
+                let direction = [-site.normal[1], site.normal[0]];
+                let segment = Segment { centre: site.foot, direction, half_length: SEGMENT_HALF_LENGTH };
+                Self { segments: [segment; 2], count: 1, reach: SEGMENT_HALF_LENGTH }
+            }
+            Some([first, second]) => {
+                let segments = [Segment::between(site.foot, first), Segment::between(site.foot, second)];
+                let reach = 2.0 * segments[0].half_length.max(segments[1].half_length);
+                Self { segments, count: 2, reach }
+            }
+        }
+    }
+}
+
+/// How near (texels) a list's segments come to its site's foot, in buckets from these edges
+/// on: a list holds its buckets in order.
+const BUCKET_EDGES: [f32; 5] = [0.0, 1.0, 2.0, 3.0, 4.0];
+
+/// Sites' lists are built in this many parts, in parallel.
+const PARTS: usize = 8;
+
+/// Every site's candidate segments, rebuilt for each bake (the memory is kept).
+#[derive(Default)]
+pub(super) struct EdgeCandidates {
+    /// Sites per part: site `id`'s list is in part `id / part_len`.
+    part_len: usize,
+    parts: Vec<CandidatePart>,
+    /// Each site's segments.
+    segments: Vec<SiteSegments>,
+    /// (site, corner) for every corner reaching farther than a plain segment and every site
+    /// around it, in order.
+    long_reach: Vec<(u32, u32)>,
+}
+
+/// What the lists are built from.
+struct ListContext<'a> {
+    sites: &'a [EdgeSite],
+    segments: &'a [SiteSegments],
+    rows: &'a SiteRows,
+    /// How far apart, in pixels along either axis, a site and a plain site on its list can be.
+    window: usize,
+    long_reach: &'a [(u32, u32)],
+}
+
+/// The lists of consecutive sites.
+#[derive(Default)]
+struct CandidatePart {
+    /// `start[i]..start[i + 1]` index the groups of the part's site `i` in `groups`.
+    start: Vec<u32>,
+    groups: Vec<SegmentGroup>,
+    /// Scratch: one list's sites and how near their segments come to its site's foot.
+    listed: Vec<(f32, u32)>,
+}
+
+impl EdgeCandidates {
+    /// The lists of `sites` (`rows`: their row index).
+    pub fn rebuild(&mut self, sites: &[EdgeSite], rows: &SiteRows) {
+        sites.par_iter().with_min_len(512).map(SiteSegments::of).collect_into_vec(&mut self.segments);
+        // How far apart, in pixels along either axis, the pixels of two listed sites can be: a
+        // foot lies within `offset` of its pixel's centre.
+        let offset = sites.iter().fold(0.0f32, |offset, site| {
+            let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
+            offset.max((site.foot[0] - centre[0]).abs()).max((site.foot[1] - centre[1]).abs())
+        });
+        // The window of the plain sites (reach ½); the few corners with longer arms are
+        // found from their side: the sites near a corner list it beside those in the window.
+        let window_for = |reach: f32| (2.0 * BAND + reach + 2.0 * offset).ceil() as usize + 1;
+        let window = window_for(SEGMENT_HALF_LENGTH);
+        let segments = &self.segments;
+        let long_reach = &mut self.long_reach;
+        long_reach.clear();
+        for (corner, site) in sites.iter().enumerate() {
+            let reach = segments[corner].reach;
+            if reach > SEGMENT_HALF_LENGTH {
+                let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+                rows.for_each_around(x, y, window_for(reach), |id| long_reach.push((id, corner as u32)));
+            }
+        }
+        long_reach.sort_unstable();
+        self.part_len = sites.len().div_ceil(PARTS).max(1);
+        self.parts.resize_with(PARTS, CandidatePart::default);
+        let (part_len, long_reach) = (self.part_len, &self.long_reach[..]);
+        self.parts.par_iter_mut().enumerate().for_each(|(part_index, part)| {
+            let first = (part_index * part_len).min(sites.len());
+            let end = (first + part_len).min(sites.len());
+            let context = ListContext { sites, segments, rows, window, long_reach };
+            part.rebuild(first as u32..end as u32, &context);
+        });
+    }
+
+    /// The nearest of site `id`'s candidates to `p`, `own_distance` (texels) from the site's
+    /// foot: its squared distance (texels²), the site it belongs to and its place (part, group,
+    /// lane). The earliest of equally near ones. Groups that cannot hold a nearer segment than
+    /// found are not measured: a point of theirs lies at least `bound − own_distance` from `p`.
+    #[inline(always)]
+    fn nearest_of(&self, id: u32, p: [f32; 2], own_distance: f32) -> (f32, u32, (usize, usize, usize)) {
+        let (part_index, local) = (id as usize / self.part_len, id as usize % self.part_len);
+        let part = &self.parts[part_index];
+        let (first, end) = (part.start[local] as usize, part.start[local + 1] as usize);
+        let mut best_sq = [f32::INFINITY; LANES];
+        // Group numbers as 32-bit lanes beside the 32-bit distances.
+        let mut best_group = [0u32; LANES];
+        let mut nearest_sq = f32::INFINITY;
+        for (index, group) in part.groups[first..end].iter().enumerate() {
+            // Slack for rounding in the bounds: a group measured too many costs only time.
+            let gap = group.bound - own_distance - 1e-4;
+            if gap > 0.0 && gap * gap >= nearest_sq {
+                break;
+            }
+            let index = index as u32;
+            // Whole-group statements (one per quantity, over all lanes) vectorize across the
+            // lanes.
+            let g = group;
+            let vx = lanes(|k| p[0] - g.centre_x[k]);
+            let vy = lanes(|k| p[1] - g.centre_y[k]);
+            let along = lanes(|k| vx[k] * g.direction_x[k] + vy[k] * g.direction_y[k]);
+            // Plain comparisons: `clamp` carries NaN handling that does not vectorize.
+            let along = lanes(|k| if along[k] > g.half_length[k] { g.half_length[k] } else { along[k] });
+            let along = lanes(|k| if along[k] < -g.half_length[k] { -g.half_length[k] } else { along[k] });
+            let dx = lanes(|k| vx[k] - along[k] * g.direction_x[k]);
+            let dy = lanes(|k| vy[k] - along[k] * g.direction_y[k]);
+            let distance_sq = lanes(|k| dx[k] * dx[k] + dy[k] * dy[k]);
+            let nearer: [bool; LANES] = std::array::from_fn(|k| distance_sq[k] < best_sq[k]);
+            best_group = std::array::from_fn(|k| if nearer[k] { index } else { best_group[k] });
+            best_sq = lanes(|k| if nearer[k] { distance_sq[k] } else { best_sq[k] });
+            nearest_sq = best_sq.iter().fold(nearest_sq, |a, &b| if b < a { b } else { a });
+        }
+        let mut lane = 0;
+        for k in 1..LANES {
+            let nearer = best_sq[k] < best_sq[lane];
+            let as_near_earlier = best_sq[k] == best_sq[lane] && best_group[k] < best_group[lane];
+            if nearer || as_near_earlier {
+                lane = k;
+            }
+        }
+        let group = first + best_group[lane] as usize;
+        (best_sq[lane], part.groups[group].site[lane], (part_index, group, lane))
+    }
+
+    /// The segment at `place` (part, group, lane).
+    fn segment(&self, (part, group, lane): (usize, usize, usize)) -> Segment {
+        let group = &self.parts[part].groups[group];
+        Segment {
+            centre: [group.centre_x[lane], group.centre_y[lane]],
+            direction: [group.direction_x[lane], group.direction_y[lane]],
+            half_length: group.half_length[lane],
+        }
+    }
+}
+
+impl CandidatePart {
+    /// The lists of sites `ids`: the segments of every site whose foot lies within
+    /// 2 × [`BAND`] + its reach of the listed site's foot, the site's own first, then by how
+    /// near they come to that foot. `window`: how far apart in pixels such sites can be.
+    fn rebuild(&mut self, ids: std::ops::Range<u32>, context: &ListContext) {
+        let ListContext { sites, segments, rows, window, long_reach } = *context;
+        let Self { start, groups, listed } = self;
+        start.clear();
+        groups.clear();
+        let mut corners = long_reach.partition_point(|&(id, _)| id < ids.start);
+        for own in ids {
+            start.push(groups.len() as u32);
+            let site = &sites[own as usize];
+            let foot = site.foot;
+            listed.clear();
+            listed.push((0.0, own));
+            let mut consider = |id: u32| {
+                let other = sites[id as usize].foot;
+                let reach = segments[id as usize].reach;
+                let limit = 2.0 * BAND + reach;
+                let distance_sq = (other[0] - foot[0]).powi(2) + (other[1] - foot[1]).powi(2);
+                // A little slack for rounding: a segment too many costs only a lane.
+                if id != own && distance_sq <= limit * limit * (1.0 + 1e-4) {
+                    listed.push(((distance_sq.sqrt() - reach).max(0.0), id));
+                }
+            };
+            rows.for_each_around(site.pixel.0 as usize, site.pixel.1 as usize, window, |id| {
+                // Corners come from `long_reach` (once, even where also in the window).
+                if segments[id as usize].reach <= SEGMENT_HALF_LENGTH {
+                    consider(id);
+                }
+            });
+            while let Some(&(_, corner)) = long_reach.get(corners).filter(|&&(id, _)| id == own) {
+                consider(corner);
+                corners += 1;
+            }
+            // In order of how near they come, coarsely: bucket by bucket (a sort costs more
+            // than it saves). Each group is bounded by its first site's bucket, so the bounds
+            // never decrease along the list. The site's own comes first.
+            let mut lane = LANES;
+            for (bucket, &edge) in BUCKET_EDGES.iter().enumerate() {
+                let next_edge = BUCKET_EDGES.get(bucket + 1).copied().unwrap_or(f32::INFINITY);
+                for &(bound, id) in listed.iter() {
+                    if !(edge..next_edge).contains(&bound) {
+                        continue;
+                    }
+                    let site = &segments[id as usize];
+                    for segment in &site.segments[..site.count] {
+                        if lane == LANES {
+                            groups.push(SegmentGroup { bound: edge, ..EMPTY_GROUP });
+                            lane = 0;
+                        }
+                        let group = groups.last_mut().expect("a group was pushed");
+                        group.centre_x[lane] = segment.centre[0];
+                        group.centre_y[lane] = segment.centre[1];
+                        group.direction_x[lane] = segment.direction[0];
+                        group.direction_y[lane] = segment.direction[1];
+                        group.half_length[lane] = segment.half_length;
+                        group.site[lane] = id;
+                        lane += 1;
+                    }
+                }
+            }
+        }
+        start.push(groups.len() as u32);
+    }
+}
+
+#[cfg(test)]
+impl EdgeCandidates {
+    /// The distance (texels) from `p` to the nearest segment of any site, by brute force.
+    pub fn brute_force_distance(&self, p: [f32; 2]) -> f32 {
+        let all = self.segments.iter().flat_map(|site| site.segments[..site.count].iter());
+        all.map(|segment| segment.offset_from(p).0).fold(f32::INFINITY, f32::min).sqrt()
+    }
+}
+
+/// Finds a texel's nearest edge segment from the site with its nearest foot point.
+pub(super) struct EdgeSearch<'a> {
+    pub candidates: &'a EdgeCandidates,
+    pub sites: &'a [EdgeSite],
+}
+
+impl EdgeSearch<'_> {
+    /// Unsigned distance (texels) from the texel centre `p` to the nearest edge segment, and
+    /// the unit gradient of the signed distance there (texel space, y down): away from the
+    /// nearest edge point outside, towards it inside, the site's outward normal on the edge
+    /// itself. `own` is the site with the nearest foot point, within [`BAND`] of `p`.
+    pub fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
+        let foot = self.sites[own as usize].foot;
+        let own_distance = (p[0] - foot[0]).hypot(p[1] - foot[1]);
+        let best = self.candidates.nearest_of(own, p, own_distance);
+        let (_, id, place) = best;
+        // The offset from the nearest point, by the same arithmetic.
+        let (distance_sq, offset) = self.candidates.segment(place).offset_from(p);
+        let distance = distance_sq.sqrt();
+        let gradient = if distance > 1e-4 {
+            // One division: packed divisions with idle lanes are very slow on some CPUs.
+            let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
+            [offset[0] * inverse, offset[1] * inverse]
+        } else {
+            self.sites[id as usize].normal
+        };
+        (distance, gradient)
+    }
+}

@@ -29,7 +29,7 @@ const NOWHERE: f32 = 1e15;
 #[derive(Clone, Copy)]
 #[repr(C, align(16))]
 struct SegmentGroup {
-    /// No point of these segments (or of later groups of the list) lies nearer than this
+    /// No point of these segments lies nearer than this
     /// (texels) to the listed site's foot.
     bound: f32,
     centre_x: [f32; LANES],
@@ -117,10 +117,6 @@ impl SiteSegments {
         }
     }
 }
-
-/// How near (texels) a list's segments come to its site's foot, in buckets from these edges
-/// on: a list holds its buckets in order.
-const BUCKET_EDGES: [f32; 5] = [0.0, 1.0, 2.0, 3.0, 4.0];
 
 /// Sites' lists are built in this many parts, in parallel.
 const PARTS: usize = 8;
@@ -211,7 +207,7 @@ impl EdgeCandidates {
             // Slack for rounding in the bounds: a group measured too many costs only time.
             let gap = group.bound - own_distance - 1e-4;
             if gap > 0.0 && gap * gap >= nearest_sq {
-                break;
+                continue;
             }
             let index = index as u32;
             // Whole-group statements (one per quantity, over all lanes) vectorize across the
@@ -280,7 +276,7 @@ impl CandidatePart {
                     listed.push(((distance_sq.sqrt() - reach).max(0.0), id));
                 }
             };
-            rows.for_each_around(site.pixel.0 as usize, site.pixel.1 as usize, window, |id| {
+            rows.for_each_around_outwards(site.pixel.0 as usize, site.pixel.1 as usize, window, |id| {
                 // Corners come from `long_reach` (once, even where also in the window).
                 if segments[id as usize].reach <= SEGMENT_HALF_LENGTH {
                     consider(id);
@@ -290,31 +286,25 @@ impl CandidatePart {
                 consider(corner);
                 corners += 1;
             }
-            // In order of how near they come, coarsely: bucket by bucket (a sort costs more
-            // than it saves). Each group is bounded by its first site's bucket, so the bounds
-            // never decrease along the list. The site's own comes first.
+            // Nearer rows first, so the search soon has a near segment; each group bounded by
+            // its nearest site.
             let mut lane = LANES;
-            for (bucket, &edge) in BUCKET_EDGES.iter().enumerate() {
-                let next_edge = BUCKET_EDGES.get(bucket + 1).copied().unwrap_or(f32::INFINITY);
-                for &(bound, id) in listed.iter() {
-                    if !(edge..next_edge).contains(&bound) {
-                        continue;
+            for &(bound, id) in listed.iter() {
+                let site = &segments[id as usize];
+                for segment in &site.segments[..site.count] {
+                    if lane == LANES {
+                        groups.push(SegmentGroup { bound, ..EMPTY_GROUP });
+                        lane = 0;
                     }
-                    let site = &segments[id as usize];
-                    for segment in &site.segments[..site.count] {
-                        if lane == LANES {
-                            groups.push(SegmentGroup { bound: edge, ..EMPTY_GROUP });
-                            lane = 0;
-                        }
-                        let group = groups.last_mut().expect("a group was pushed");
-                        group.centre_x[lane] = segment.centre[0];
-                        group.centre_y[lane] = segment.centre[1];
-                        group.direction_x[lane] = segment.direction[0];
-                        group.direction_y[lane] = segment.direction[1];
-                        group.half_length[lane] = segment.half_length;
-                        group.site[lane] = id;
-                        lane += 1;
-                    }
+                    let group = groups.last_mut().expect("a group was pushed");
+                    group.bound = group.bound.min(bound);
+                    group.centre_x[lane] = segment.centre[0];
+                    group.centre_y[lane] = segment.centre[1];
+                    group.direction_x[lane] = segment.direction[0];
+                    group.direction_y[lane] = segment.direction[1];
+                    group.half_length[lane] = segment.half_length;
+                    group.site[lane] = id;
+                    lane += 1;
                 }
             }
         }

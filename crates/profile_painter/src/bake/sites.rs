@@ -397,16 +397,40 @@ impl SiteRows {
     #[inline]
     pub fn for_each_around(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
         let rows = self.start.len() - 1;
-        let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
         for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
-            let (begin, end) = (self.start[row] as usize, self.start[row + 1] as usize);
-            let first = begin + self.column[begin..end].partition_point(|&c| c < x0);
-            for id in first..end {
-                if self.column[id] > x1 {
-                    break;
-                }
-                found(id as u32);
+            self.for_each_in_row(row, x, reach, &mut found);
+        }
+    }
+
+    /// [`Self::for_each_around`], rows from pixel row `y` outwards (y, y − 1, y + 1, …): the
+    /// nearer sites first, roughly.
+    #[inline]
+    pub fn for_each_around_outwards(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
+        let rows = self.start.len() - 1;
+        if y < rows {
+            self.for_each_in_row(y, x, reach, &mut found);
+        }
+        for step in 1..=reach {
+            if let Some(row) = y.checked_sub(step) {
+                self.for_each_in_row(row, x, reach, &mut found);
             }
+            if y + step < rows {
+                self.for_each_in_row(y + step, x, reach, &mut found);
+            }
+        }
+    }
+
+    /// The sites of pixel row `row` within `reach` columns of column `x`, columns ascending.
+    #[inline(always)]
+    fn for_each_in_row(&self, row: usize, x: usize, reach: usize, found: &mut impl FnMut(u32)) {
+        let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
+        let (begin, end) = (self.start[row] as usize, self.start[row + 1] as usize);
+        let first = begin + self.column[begin..end].partition_point(|&c| c < x0);
+        for id in first..end {
+            if self.column[id] > x1 {
+                break;
+            }
+            found(id as u32);
         }
     }
 }

@@ -83,13 +83,26 @@ pub(super) fn delaunay_triangulation(
         stack: Vec::new(),
     };
     builder.triangles.push(Triangle { v: [n as u32, n as u32 + 1, n as u32 + 2], n: [NONE; 3] });
+    // Jump and walk: each cell of a grid over the points (about 4 cells per point) remembers a
+    // triangle touching the last point inserted in it, and a point's walk starts there (or at
+    // the last point's triangle while its cell is empty). Along a curve the previous point of
+    // the insertion order lies beyond many thin triangles; a point of the same cell is near.
+    let side = ((4 * n) as f64).sqrt().ceil() as usize;
+    let cell_size = [(high[0] - low[0]).max(1e-9) / side as f64, (high[1] - low[1]).max(1e-9) / side as f64];
+    let cell_of = |[x, y]: [f64; 2]| {
+        let column = (((x - low[0]) / cell_size[0]) as usize).min(side - 1);
+        let row = (((y - low[1]) / cell_size[1]) as usize).min(side - 1);
+        row * side + column
+    };
+    let mut cell_triangle = vec![NONE; side * side];
     let mut last = 0u32;
     for id in insertion_order(points, low, high) {
-        if let Some(t) = builder.insert(id, last) {
-            last = t;
+        let cell = cell_of(points[id as usize]);
+        let hint = if cell_triangle[cell] == NONE { last } else { cell_triangle[cell] };
+        if let Some(t) = builder.insert(id, hint) {
+            (last, cell_triangle[cell]) = (t, t);
         }
     }
-    // The triangles of real points, numbered anew.
     let renumbered: Vec<u32> = builder
         .triangles
         .iter()

@@ -390,13 +390,17 @@ impl FootVoronoi {
         for (&rank, &end) in cells.rank.iter().zip(ends.iter()) {
             let end = (end as usize).min(width);
             let CellSite { foot: [fx, fy], id } = cell_by_rank[rank as usize];
-            // Most runs are a few texels: write FILL at once (the next run, or nothing, is
-            // beyond; a cell without texels is overwritten by the next), then the rest.
-            site[x..x + FILL].fill(id);
-            foot_x[x..x + FILL].fill(fx);
-            foot_y[x..x + FILL].fill(fy);
-            for t in x + FILL..end {
-                (site[t], foot_x[t], foot_y[t]) = (id, fx, fy);
+            // Runs are written FILL texels at a time, one vector store per array (the next run,
+            // or nothing, is beyond; a cell without texels is overwritten by the next).
+            let mut t = x;
+            loop {
+                site[t..t + FILL].fill(id);
+                foot_x[t..t + FILL].fill(fx);
+                foot_y[t..t + FILL].fill(fy);
+                t += FILL;
+                if t >= end {
+                    break;
+                }
             }
             x = x.max(end);
         }
@@ -650,7 +654,7 @@ impl FootVoronoi {
 }
 
 /// Texels a run writes at once.
-const FILL: usize = 8;
+const FILL: usize = 4;
 
 /// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
 pub(super) const ROW_CHUNK: usize = 16;

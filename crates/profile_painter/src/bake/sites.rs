@@ -336,34 +336,79 @@ pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
     }
 }
 
-/// Squared distance (texels²) from `p` to a site's segment, and the foot point on it.
-#[inline]
-pub(super) fn distance_sq_to_site(p: [f32; 2], site: &EdgeSite) -> (f32, [f32; 2]) {
-    if let Some(arms) = &site.arms {
-        let first = distance_sq_to_segment(p, site.foot, arms[0]);
-        let second = distance_sq_to_segment(p, site.foot, arms[1]);
-        return if first.0 <= second.0 { first } else { second };
-    }
-    let v = [p[0] - site.foot[0], p[1] - site.foot[1]];
-    let tangent = [-site.normal[1], site.normal[0]];
-    let along = (v[0] * tangent[0] + v[1] * tangent[1]).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
-    let foot = [site.foot[0] + along * tangent[0], site.foot[1] + along * tangent[1]];
-    let d = [p[0] - foot[0], p[1] - foot[1]];
-    (d[0] * d[0] + d[1] * d[1], foot)
+/// Lanes of the normal refinement's segment search.
+const AROUND_LANES: usize = 8;
+
+/// Up to [`NORMAL_CANDIDATES`] plain sites' segments (feet, tangents, pixel centres) in
+/// separate arrays of [`AROUND_LANES`] lanes; entries past `count` up to a whole number of lanes
+/// lie far away (`pad`).
+#[derive(Default)]
+struct AroundSegments {
+    groups: [AroundGroup; NORMAL_CANDIDATES / AROUND_LANES],
+    count: usize,
 }
 
-/// Squared distance from `p` to the segment a–b, and the nearest point on it.
-fn distance_sq_to_segment(p: [f32; 2], a: [f32; 2], b: [f32; 2]) -> (f32, [f32; 2]) {
-    let ab = [b[0] - a[0], b[1] - a[1]];
-    let length_sq = ab[0] * ab[0] + ab[1] * ab[1];
-    let t = if length_sq > 0.0 {
-        (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / length_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let foot = [a[0] + t * ab[0], a[1] + t * ab[1]];
-    let d = [p[0] - foot[0], p[1] - foot[1]];
-    (d[0] * d[0] + d[1] * d[1], foot)
+#[derive(Clone, Copy, Default)]
+struct AroundGroup {
+    foot_x: [f32; AROUND_LANES],
+    foot_y: [f32; AROUND_LANES],
+    tangent_x: [f32; AROUND_LANES],
+    tangent_y: [f32; AROUND_LANES],
+    pixel_x: [f32; AROUND_LANES],
+    pixel_y: [f32; AROUND_LANES],
+}
+
+impl AroundSegments {
+    /// Adds a site without corner arms (the refinement runs before corners are made); past
+    /// [`NORMAL_CANDIDATES`] sites are left out.
+    #[inline(always)]
+    fn push(&mut self, site: &EdgeSite) {
+        let k = self.count;
+        if k < NORMAL_CANDIDATES {
+            let (group, lane) = (&mut self.groups[k / AROUND_LANES], k % AROUND_LANES);
+            (group.foot_x[lane], group.foot_y[lane]) = (site.foot[0], site.foot[1]);
+            (group.tangent_x[lane], group.tangent_y[lane]) = (-site.normal[1], site.normal[0]);
+            (group.pixel_x[lane], group.pixel_y[lane]) = (site.pixel.0 as f32, site.pixel.1 as f32);
+            self.count += 1;
+        }
+    }
+
+    /// Fills the lanes past the last site up to a whole number of lanes with far sites.
+    #[inline(always)]
+    fn pad(&mut self) {
+        for k in self.count..self.count.next_multiple_of(AROUND_LANES) {
+            let (group, lane) = (&mut self.groups[k / AROUND_LANES], k % AROUND_LANES);
+            (group.foot_x[lane], group.foot_y[lane]) = (1e15, 1e15);
+            (group.pixel_x[lane], group.pixel_y[lane]) = (-1e9, -1e9);
+        }
+    }
+
+    /// The squared distance (texels²) from `p`, the centre of a pixel, to the nearest segment of
+    /// the sites within 2 pixels of that pixel in both axes (each segment through its site's
+    /// foot along the tangent, ± [`SEGMENT_HALF_LENGTH`]); +∞ if none.
+    #[inline(always)]
+    fn nearest_sq(&self, p: [f32; 2]) -> f32 {
+        let (pixel_x, pixel_y) = (p[0] - 0.5, p[1] - 0.5);
+        let mut best = [f32::INFINITY; AROUND_LANES];
+        for g in &self.groups[..self.count.div_ceil(AROUND_LANES)] {
+            for k in 0..AROUND_LANES {
+                // `&`, not `&&`: no branch per lane.
+                let within =
+                    ((g.pixel_x[k] - pixel_x).abs() <= 2.0) & ((g.pixel_y[k] - pixel_y).abs() <= 2.0);
+                let v = [p[0] - g.foot_x[k], p[1] - g.foot_y[k]];
+                let (tx, ty) = (g.tangent_x[k], g.tangent_y[k]);
+                let along = v[0] * tx + v[1] * ty;
+                // `clamp` as comparisons (it carries NaN handling that does not vectorize).
+                let along = if along > SEGMENT_HALF_LENGTH { SEGMENT_HALF_LENGTH } else { along };
+                let along = if along < -SEGMENT_HALF_LENGTH { -SEGMENT_HALF_LENGTH } else { along };
+                let foot = [g.foot_x[k] + along * tx, g.foot_y[k] + along * ty];
+                let d = [p[0] - foot[0], p[1] - foot[1]];
+                let distance_sq = d[0] * d[0] + d[1] * d[1];
+                best[k] = if within & (distance_sq < best[k]) { distance_sq } else { best[k] };
+            }
+        }
+        best.iter().fold(f32::INFINITY, |a, &b| a.min(b))
+    }
 }
 
 /// The sites of each pixel row, for lookups around a pixel without a `width × height` grid.
@@ -466,33 +511,21 @@ impl DomainCoverage<'_> {
     ) -> Vec<EdgeSite> {
         sites
             .par_iter()
-            .map(|site| {
+            .map_init(AroundSegments::default, |around, site| {
                 let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
                 let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
                 let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
                 // The sites within 2 pixels (in both axes) of each of the four pixels around,
-                // gathered once: all lie within 3 pixels of this one.
-                let mut around = [0u32; NORMAL_CANDIDATES];
-                let mut count = 0;
-                rows.for_each_around(x, y, 3, |id| {
-                    if count < NORMAL_CANDIDATES {
-                        around[count] = id;
-                        count += 1;
-                    }
-                });
-                let around = &around[..count];
+                // gathered once (all lie within 3 pixels of this one), their segments in
+                // separate arrays so each pixel's search runs over whole lanes (it vectorizes).
+                around.count = 0;
+                rows.for_each_around(x, y, 3, |id| around.push(&sites[id as usize]));
+                around.pad();
+                let around = &*around;
                 // The first distance estimate at pixel (px, py): to the nearest of those
                 // segments, negative inside.
                 let local_signed = |px: usize, py: usize| {
-                    let mut best = f32::INFINITY;
-                    let p = [px as f32 + 0.5, py as f32 + 0.5];
-                    for &id in around {
-                        let other = &sites[id as usize];
-                        let (ox, oy) = (other.pixel.0 as usize, other.pixel.1 as usize);
-                        if ox.abs_diff(px) <= 2 && oy.abs_diff(py) <= 2 {
-                            best = best.min(distance_sq_to_site(p, other).0);
-                        }
-                    }
+                    let best = around.nearest_sq([px as f32 + 0.5, py as f32 + 0.5]);
                     let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
                     if solid { -best.sqrt() } else { best.sqrt() }
                 };

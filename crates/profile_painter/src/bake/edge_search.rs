@@ -11,6 +11,7 @@
 //! whole group at once (the statements vectorize across the lanes).
 
 use rayon::prelude::*;
+use wide::f32x4;
 
 use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH, SiteRows};
 
@@ -49,12 +50,6 @@ const EMPTY_GROUP: SegmentGroup = SegmentGroup {
     half_length: [0.0; LANES],
     site: [0; LANES],
 };
-
-/// One value per lane.
-#[inline(always)]
-fn lanes(value: impl Fn(usize) -> f32) -> [f32; LANES] {
-    std::array::from_fn(value)
-}
 
 /// One edge segment as [`SegmentGroup`] holds it.
 #[derive(Clone, Copy)]
@@ -199,34 +194,30 @@ impl EdgeCandidates {
         let (part_index, local) = (id as usize / self.part_len, id as usize % self.part_len);
         let part = &self.parts[part_index];
         let (first, end) = (part.start[local] as usize, part.start[local + 1] as usize);
-        let mut best_sq = [f32::INFINITY; LANES];
-        // Group numbers as 32-bit lanes beside the 32-bit distances.
-        let mut best_group = [0u32; LANES];
+        // Four lanes explicitly (the auto-vectorizer splits them into pairs); group numbers as
+        // floats (exact below 2²⁴) beside the distances, so their selects are blends too.
+        let (px, py) = (f32x4::splat(p[0]), f32x4::splat(p[1]));
+        let mut best_sq = f32x4::splat(f32::INFINITY);
+        let mut best_group = f32x4::splat(0.0);
         let mut nearest_sq = f32::INFINITY;
-        for (index, group) in part.groups[first..end].iter().enumerate() {
+        for (index, g) in part.groups[first..end].iter().enumerate() {
             // Slack for rounding in the bounds: a group measured too many costs only time.
-            let gap = group.bound - own_distance - 1e-4;
+            let gap = g.bound - own_distance - 1e-4;
             if gap > 0.0 && gap * gap >= nearest_sq {
                 continue;
             }
-            let index = index as u32;
-            // Whole-group statements (one per quantity, over all lanes) vectorize across the
-            // lanes.
-            let g = group;
-            let vx = lanes(|k| p[0] - g.centre_x[k]);
-            let vy = lanes(|k| p[1] - g.centre_y[k]);
-            let along = lanes(|k| vx[k] * g.direction_x[k] + vy[k] * g.direction_y[k]);
-            // Plain comparisons: `clamp` carries NaN handling that does not vectorize.
-            let along = lanes(|k| if along[k] > g.half_length[k] { g.half_length[k] } else { along[k] });
-            let along = lanes(|k| if along[k] < -g.half_length[k] { -g.half_length[k] } else { along[k] });
-            let dx = lanes(|k| vx[k] - along[k] * g.direction_x[k]);
-            let dy = lanes(|k| vy[k] - along[k] * g.direction_y[k]);
-            let distance_sq = lanes(|k| dx[k] * dx[k] + dy[k] * dy[k]);
-            let nearer: [bool; LANES] = std::array::from_fn(|k| distance_sq[k] < best_sq[k]);
-            best_group = std::array::from_fn(|k| if nearer[k] { index } else { best_group[k] });
-            best_sq = lanes(|k| if nearer[k] { distance_sq[k] } else { best_sq[k] });
-            nearest_sq = best_sq.iter().fold(nearest_sq, |a, &b| if b < a { b } else { a });
+            let (vx, vy) = (px - f32x4::from(g.centre_x), py - f32x4::from(g.centre_y));
+            let (direction_x, direction_y) = (f32x4::from(g.direction_x), f32x4::from(g.direction_y));
+            let half_length = f32x4::from(g.half_length);
+            let along = (vx * direction_x + vy * direction_y).fast_min(half_length).fast_max(-half_length);
+            let (dx, dy) = (vx - along * direction_x, vy - along * direction_y);
+            let distance_sq = dx * dx + dy * dy;
+            let nearer = distance_sq.simd_lt(best_sq);
+            best_sq = nearer.bitselect(distance_sq, best_sq);
+            best_group = nearer.bitselect(f32x4::splat(index as f32), best_group);
+            nearest_sq = best_sq.to_array().iter().fold(nearest_sq, |a, &b| if b < a { b } else { a });
         }
+        let (best_sq, best_group) = (best_sq.to_array(), best_group.to_array());
         let mut lane = 0;
         for k in 1..LANES {
             let nearer = best_sq[k] < best_sq[lane];
@@ -334,7 +325,8 @@ impl EdgeSearch<'_> {
     /// itself. `own` is the site with the nearest foot point, within [`BAND`] of `p`.
     pub fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
         let foot = self.sites[own as usize].foot;
-        let own_distance = (p[0] - foot[0]).hypot(p[1] - foot[1]);
+        // (Not `hypot`, a library call: this only bounds which groups are measured.)
+        let own_distance = ((p[0] - foot[0]).powi(2) + (p[1] - foot[1]).powi(2)).sqrt();
         let best = self.candidates.nearest_of(own, p, own_distance);
         let (_, id, place) = best;
         // The offset from the nearest point, by the same arithmetic.

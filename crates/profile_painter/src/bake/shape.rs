@@ -12,11 +12,11 @@
 //! 3. Every texel's nearest site foot point, exactly: each row of texels follows the cells of
 //!    the Voronoi diagram of the feet it crosses (`bake::transform`, from their Delaunay
 //!    triangulation in `bake::delaunay`).
-//! 4. Within 3 texels of the edge, the texel searches the edge segments themselves (its site's
-//!    Voronoi neighbours, then a walk along the edge); beyond, the foot point is accurate to
-//!    ≈ 1/(8 × distance) texel. The gradient is the unit vector from the foot point, so it is
-//!    unit length by construction; the sign comes from the texel's own solidity (negative
-//!    inside).
+//! 4. Within 3 texels of its foot point, a texel takes the nearest of all edge segments (exact,
+//!    from its site's list of candidates: `bake::edge_search`); beyond, the foot point is
+//!    accurate to ≈ 1/(8 × distance) texel (`bake::texel`). The gradient is the unit vector from
+//!    the nearest point, so it is unit length by construction; the sign comes from the texel's
+//!    own solidity (negative inside).
 //! 5. The RGBA8 layout is packed in the same pass, its distance range bounded beforehand from
 //!    the Voronoi vertices ([`ShapeBaker::bake_rgba8_into`]).
 //!

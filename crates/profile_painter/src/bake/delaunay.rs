@@ -17,6 +17,9 @@ use robust::{Coord, incircle, orient2d};
 
 const NONE: u32 = u32::MAX;
 
+/// `NEXT[k]` = (k + 1) mod 3, `NEXT[k + 1]` = (k + 2) mod 3.
+const NEXT: [usize; 4] = [1, 2, 0, 1];
+
 /// A counterclockwise triangle (by `orient2d`); `n[k]` is the triangle across the edge opposite
 /// `v[k]` (from `v[k + 1]` to `v[k + 2]`).
 #[derive(Clone, Copy)]
@@ -170,22 +173,21 @@ impl Builder {
         orient2d(self.point(a), self.point(b), self.point(c))
     }
 
-    /// The triangle containing point `p` (inside or on its border), by a visibility walk.
+    /// The triangle containing point `p` (inside or on its border), by a visibility walk: on a
+    /// Delaunay triangulation it always ends, so it needs no random edge order; the edge just
+    /// crossed is not tested again.
     fn locate(&self, p: u32, mut t: u32) -> u32 {
-        let mut rotation = 0usize;
+        let mut from = NONE;
         for _ in 0..4 * self.triangles.len() + 16 {
             let triangle = self.triangles[t as usize];
-            rotation = rotation.wrapping_add(1);
-            let crossed = (0..3)
-                .map(|k| (k + rotation) % 3)
-                .find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) < 0.0);
+            let crossed = (0..3).find(|&k| {
+                triangle.n[k] != from && self.orient(triangle.v[NEXT[k]], triangle.v[NEXT[k + 1]], p) < 0.0
+            });
             match crossed {
-                Some(k) => t = triangle.n[k],
+                Some(k) => (from, t) = (t, triangle.n[k]),
                 None => return t,
             }
         }
-        // Unreachable for a Delaunay triangulation (its visibility walks do not cycle); a
-        // linear search keeps this total anyway.
         (0..self.triangles.len() as u32)
             .find(|&t| {
                 let v = self.triangles[t as usize].v;
@@ -355,6 +357,23 @@ mod tests {
             if let (Some(l), Some(r)) = (left, right) {
                 assert!(incircle(c(a), c(b), c(l), c(r)) <= 0.0, "edge {a}–{b} is not Delaunay");
             }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+        /// Random points on a coarse grid (collinear, cocircular and repeated points in
+        /// plenty) and points along arcs, as the feet of an edge lie, triangulate to Delaunay.
+        #[test]
+        fn random_grid_and_arc_points_triangulate_to_delaunay(
+            grid in proptest::collection::vec((0u8..12, 0u8..12), 0..60),
+            arc in proptest::collection::vec(0.0f64..std::f64::consts::TAU, 0..40),
+            radius in 2.0f64..30.0,
+        ) {
+            let mut points: Vec<[f64; 2]> = grid.iter().map(|&(x, y)| [x as f64 * 0.5, y as f64 * 0.5]).collect();
+            points.extend(arc.iter().map(|&a| [20.0 + radius * a.cos(), 20.0 + radius * a.sin()]));
+            assert_delaunay(&points);
         }
     }
 

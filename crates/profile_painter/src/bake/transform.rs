@@ -657,7 +657,7 @@ impl FootVoronoi {
 const FILL: usize = 4;
 
 /// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
-pub(super) const ROW_CHUNK: usize = 16;
+pub(super) const ROW_CHUNK: usize = 32;
 
 /// Per texel of a row: the site with the nearest foot point and that foot (texel coordinates,
 /// y down), in separate arrays so the texel pass loads them in vectors. Each holds

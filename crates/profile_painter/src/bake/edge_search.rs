@@ -113,6 +113,11 @@ impl SiteSegments {
     }
 }
 
+/// Most segments a site's list holds (≈ 21 on a smooth edge). Where more lie that near (edges a
+/// few texels apart everywhere, noise), the site keeps no list and its texels search the sites
+/// around it directly: the same segments, exact, slower, and the memory stays bounded.
+const MAX_LIST_SEGMENTS: usize = 32;
+
 /// Sites' lists are built in this many parts, in parallel.
 const PARTS: usize = 8;
 
@@ -127,6 +132,10 @@ pub(super) struct EdgeCandidates {
     /// (site, corner) for every corner reaching farther than a plain segment and every site
     /// around it, in order.
     long_reach: Vec<(u32, u32)>,
+    /// How far apart, in pixels along either axis, a site and a plain site on its list can be.
+    window: usize,
+    /// How far (texels, along either axis) a foot lies from its pixel's centre at most.
+    offset: f32,
 }
 
 /// What the lists are built from.
@@ -145,6 +154,8 @@ struct CandidatePart {
     /// `start[i]..start[i + 1]` index the groups of the part's site `i` in `groups`.
     start: Vec<u32>,
     groups: Vec<SegmentGroup>,
+    /// Whether the part's site `i` has too many candidates for a list ([`MAX_LIST_SEGMENTS`]).
+    dense: Vec<bool>,
     /// Scratch: one list's sites and how near their segments come to its site's foot.
     listed: Vec<(f32, u32)>,
 }
@@ -163,6 +174,7 @@ impl EdgeCandidates {
         // found from their side: the sites near a corner list it beside those in the window.
         let window_for = |reach: f32| (2.0 * BAND + reach + 2.0 * offset).ceil() as usize + 1;
         let window = window_for(SEGMENT_HALF_LENGTH);
+        (self.window, self.offset) = (window, offset);
         let segments = &self.segments;
         let long_reach = &mut self.long_reach;
         long_reach.clear();
@@ -186,13 +198,25 @@ impl EdgeCandidates {
     }
 
     /// The nearest of site `id`'s candidates to `p`, `own_distance` (texels) from the site's
-    /// foot: its squared distance (texels²), the site it belongs to and its place (part, group,
-    /// lane). The earliest of equally near ones. Groups that cannot hold a nearer segment than
-    /// found are not measured: a point of theirs lies at least `bound − own_distance` from `p`.
+    /// foot: its squared distance (texels²), the site it belongs to and the segment. The
+    /// earliest of equally near ones. Groups that cannot hold a nearer segment than found are
+    /// not measured: a point of theirs lies at least `bound − own_distance` from `p`. A site
+    /// without a list ([`MAX_LIST_SEGMENTS`]) has its candidates found again, from `sites` and
+    /// their row index `rows`.
     #[inline(always)]
-    fn nearest_of(&self, id: u32, p: [f32; 2], own_distance: f32) -> (f32, u32, (usize, usize, usize)) {
+    fn nearest_of(
+        &self,
+        id: u32,
+        p: [f32; 2],
+        own_distance: f32,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+    ) -> (f32, u32, Segment) {
         let (part_index, local) = (id as usize / self.part_len, id as usize % self.part_len);
         let part = &self.parts[part_index];
+        if part.dense[local] {
+            return self.nearest_of_dense(id, p, own_distance, sites, rows);
+        }
         let (first, end) = (part.start[local] as usize, part.start[local + 1] as usize);
         // Four lanes explicitly (the auto-vectorizer splits them into pairs); group numbers as
         // floats (exact below 2²⁴) beside the distances, so their selects are blends too.
@@ -226,18 +250,59 @@ impl EdgeCandidates {
                 lane = k;
             }
         }
-        let group = first + best_group[lane] as usize;
-        (best_sq[lane], part.groups[group].site[lane], (part_index, group, lane))
-    }
-
-    /// The segment at `place` (part, group, lane).
-    fn segment(&self, (part, group, lane): (usize, usize, usize)) -> Segment {
-        let group = &self.parts[part].groups[group];
-        Segment {
+        let group = &part.groups[first + best_group[lane] as usize];
+        let segment = Segment {
             centre: [group.centre_x[lane], group.centre_y[lane]],
             direction: [group.direction_x[lane], group.direction_y[lane]],
             half_length: group.half_length[lane],
+        };
+        (best_sq[lane], group.site[lane], segment)
+    }
+
+    /// [`Self::nearest_of`] for a site without a list: the sites whose feet lie within
+    /// `own_distance` + their reach of `p` (where the nearest segment's site lies), found around
+    /// `p` in the row index (the long-reaching corners from `own`'s pairs), one by one.
+    #[cold]
+    fn nearest_of_dense(
+        &self,
+        own: u32,
+        p: [f32; 2],
+        own_distance: f32,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+    ) -> (f32, u32, Segment) {
+        let mut best = (f32::INFINITY, own, self.segments[own as usize].segments[0]);
+        let mut measure = |id: u32| {
+            let site = &self.segments[id as usize];
+            let foot = sites[id as usize].foot;
+            let limit = own_distance + site.reach;
+            // A little slack for rounding: a segment too many costs only time.
+            let distance_sq = (foot[0] - p[0]).powi(2) + (foot[1] - p[1]).powi(2);
+            if id != own && distance_sq > limit * limit * (1.0 + 1e-4) + 1e-6 {
+                return;
+            }
+            for segment in &site.segments[..site.count] {
+                let distance_sq = segment.offset_from(p).0;
+                if distance_sq < best.0 {
+                    best = (distance_sq, id, *segment);
+                }
+            }
+        };
+        measure(own);
+        let window = (own_distance + SEGMENT_HALF_LENGTH + self.offset).ceil() as usize + 1;
+        rows.for_each_around(p[0] as usize, p[1] as usize, window, |id| {
+            if id != own && self.segments[id as usize].reach <= SEGMENT_HALF_LENGTH {
+                measure(id);
+            }
+        });
+        let long_reach = &self.long_reach[..];
+        let pairs = long_reach.partition_point(|&(id, _)| id < own);
+        for &(_, corner) in long_reach[pairs..].iter().take_while(|&&(id, _)| id == own) {
+            if corner != own {
+                measure(corner);
+            }
         }
+        best
     }
 }
 
@@ -246,36 +311,20 @@ impl CandidatePart {
     /// 2 × [`BAND`] + its reach of the listed site's foot, the site's own first, then by how
     /// near they come to that foot. `window`: how far apart in pixels such sites can be.
     fn rebuild(&mut self, ids: std::ops::Range<u32>, context: &ListContext) {
-        let ListContext { sites, segments, rows, window, long_reach } = *context;
-        let Self { start, groups, listed } = self;
+        let segments = context.segments;
+        let Self { start, groups, dense, listed } = self;
         start.clear();
         groups.clear();
-        let mut corners = long_reach.partition_point(|&(id, _)| id < ids.start);
+        dense.clear();
+        let mut corners = context.long_reach.partition_point(|&(id, _)| id < ids.start);
         for own in ids {
             start.push(groups.len() as u32);
-            let site = &sites[own as usize];
-            let foot = site.foot;
             listed.clear();
-            listed.push((0.0, own));
-            let mut consider = |id: u32| {
-                let other = sites[id as usize].foot;
-                let reach = segments[id as usize].reach;
-                let limit = 2.0 * BAND + reach;
-                let distance_sq = (other[0] - foot[0]).powi(2) + (other[1] - foot[1]).powi(2);
-                // A little slack for rounding: a segment too many costs only a lane.
-                if id != own && distance_sq <= limit * limit * (1.0 + 1e-4) {
-                    listed.push(((distance_sq.sqrt() - reach).max(0.0), id));
-                }
-            };
-            rows.for_each_around_outwards(site.pixel.0 as usize, site.pixel.1 as usize, window, |id| {
-                // Corners come from `long_reach` (once, even where also in the window).
-                if segments[id as usize].reach <= SEGMENT_HALF_LENGTH {
-                    consider(id);
-                }
-            });
-            while let Some(&(_, corner)) = long_reach.get(corners).filter(|&&(id, _)| id == own) {
-                consider(corner);
-                corners += 1;
+            context.for_each_candidate(own, &mut corners, |bound, id| listed.push((bound, id)));
+            let count: usize = listed.iter().map(|&(_, id)| segments[id as usize].count).sum();
+            dense.push(count > MAX_LIST_SEGMENTS);
+            if count > MAX_LIST_SEGMENTS {
+                continue;
             }
             // Nearer rows first, so the search soon has a near segment; each group bounded by
             // its nearest site.
@@ -303,8 +352,48 @@ impl CandidatePart {
     }
 }
 
+impl ListContext<'_> {
+    /// Calls `found(bound, id)` for site `own` and then every site whose foot lies within
+    /// 2 × [`BAND`] + its reach of `own`'s (`bound`: how near its segments come to that foot),
+    /// from `own`'s pixel row outwards. `corners` indexes `long_reach` at or before `own`'s
+    /// pairs (it is moved past them; sites asked in increasing order can share it).
+    #[inline(always)]
+    fn for_each_candidate(&self, own: u32, corners: &mut usize, mut found: impl FnMut(f32, u32)) {
+        let ListContext { sites, segments, rows, window, long_reach } = *self;
+        let site = &sites[own as usize];
+        let foot = site.foot;
+        found(0.0, own);
+        let mut consider = |id: u32| {
+            let other = sites[id as usize].foot;
+            let reach = segments[id as usize].reach;
+            let limit = 2.0 * BAND + reach;
+            let distance_sq = (other[0] - foot[0]).powi(2) + (other[1] - foot[1]).powi(2);
+            // A little slack for rounding: a segment too many costs only a lane.
+            if id != own && distance_sq <= limit * limit * (1.0 + 1e-4) {
+                found((distance_sq.sqrt() - reach).max(0.0), id);
+            }
+        };
+        rows.for_each_around_outwards(site.pixel.0 as usize, site.pixel.1 as usize, window, |id| {
+            // Corners come from `long_reach` (once, even where also in the window).
+            if segments[id as usize].reach <= SEGMENT_HALF_LENGTH {
+                consider(id);
+            }
+        });
+        *corners += long_reach[*corners..].partition_point(|&(id, _)| id < own);
+        while let Some(&(_, corner)) = long_reach.get(*corners).filter(|&&(id, _)| id == own) {
+            consider(corner);
+            *corners += 1;
+        }
+    }
+}
+
 #[cfg(test)]
 impl EdgeCandidates {
+    /// How many sites keep no list (too many candidates).
+    pub fn sites_without_list(&self) -> usize {
+        self.parts.iter().map(|part| part.dense.iter().filter(|&&dense| dense).count()).sum()
+    }
+
     /// The distance (texels) from `p` to the nearest segment of any site, by brute force.
     pub fn brute_force_distance(&self, p: [f32; 2]) -> f32 {
         let all = self.segments.iter().flat_map(|site| site.segments[..site.count].iter());
@@ -316,6 +405,8 @@ impl EdgeCandidates {
 pub(super) struct EdgeSearch<'a> {
     pub candidates: &'a EdgeCandidates,
     pub sites: &'a [EdgeSite],
+    /// The sites' row index (the search of sites without a list).
+    pub rows: &'a SiteRows,
 }
 
 impl EdgeSearch<'_> {
@@ -327,10 +418,10 @@ impl EdgeSearch<'_> {
         let foot = self.sites[own as usize].foot;
         // (Not `hypot`, a library call: this only bounds which groups are measured.)
         let own_distance = ((p[0] - foot[0]).powi(2) + (p[1] - foot[1]).powi(2)).sqrt();
-        let best = self.candidates.nearest_of(own, p, own_distance);
-        let (_, id, place) = best;
+        let best = self.candidates.nearest_of(own, p, own_distance, self.sites, self.rows);
+        let (_, id, segment) = best;
         // The offset from the nearest point, by the same arithmetic.
-        let (distance_sq, offset) = self.candidates.segment(place).offset_from(p);
+        let (distance_sq, offset) = segment.offset_from(p);
         let distance = distance_sq.sqrt();
         let gradient = if distance > 1e-4 {
             // One division: packed divisions with idle lanes are very slow on some CPUs.

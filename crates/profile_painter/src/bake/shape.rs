@@ -259,7 +259,7 @@ impl ShapeBaker {
             pad: width - profile.width() as usize,
             unit: 1.0 / profile.width() as f32,
             far_texels: (width as f32).hypot(height as f32) * 2.0,
-            search: EdgeSearch { candidates: &self.candidates, sites },
+            search: EdgeSearch { candidates: &self.candidates, sites, rows: &self.site_rows },
         }
     }
 
@@ -377,31 +377,69 @@ mod nearest_foot {
                 coverage
             })
             .unwrap();
-            let mut baker = ShapeBaker::default();
-            let mut lap = stopwatch();
-            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
-            let search = EdgeSearch { candidates: &baker.candidates, sites: &sites };
-            for y in 0..domain.height {
-                for x in 0..domain.width {
-                    let p = [x as f32 + 0.5, y as f32 + 0.5];
-                    let distance_sq = |f: &[f32; 2]| (p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2);
-                    let Some((own, foot)) =
-                        baker.feet.iter().enumerate().min_by(|a, b| distance_sq(a.1).total_cmp(&distance_sq(b.1)))
-                    else {
-                        continue;
-                    };
-                    if distance_sq(foot) > 9.0 {
-                        continue;
-                    }
-                    let (found, _) = search.nearest(p, false, own as u32);
-                    let best = baker.candidates.brute_force_distance(p);
-                    prop_assert!(
-                        found - best <= 1e-4,
-                        "texel ({x}, {y}) of {}×{}: {found} against {best}", domain.width, domain.height
-                    );
+            let wrong = first_texel_missing_its_nearest_segment(&profile);
+            prop_assert!(wrong.is_none(), "{:?}", wrong);
+        }
+    }
+
+    /// Bakes `profile` up to the candidate lists and searches every texel within the band of its
+    /// nearest foot; the first whose segment distance is off the brute-force one by more than
+    /// 10⁻⁴ texel, if any.
+    fn first_texel_missing_its_nearest_segment(profile: &Profile) -> Option<String> {
+        let mut baker = ShapeBaker::default();
+        let mut lap = stopwatch();
+        let (domain, sites) = baker.prepare(profile, ShapeBakeOptions::default(), &mut lap);
+        let search = EdgeSearch { candidates: &baker.candidates, sites: &sites, rows: &baker.site_rows };
+        for y in 0..domain.height {
+            for x in 0..domain.width {
+                let p = [x as f32 + 0.5, y as f32 + 0.5];
+                let distance_sq = |f: &[f32; 2]| (p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2);
+                let Some((own, foot)) = baker
+                    .feet
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| distance_sq(a.1).total_cmp(&distance_sq(b.1)))
+                else {
+                    continue;
+                };
+                if distance_sq(foot) > 9.0 {
+                    continue;
+                }
+                let (found, _) = search.nearest(p, false, own as u32);
+                let best = baker.candidates.brute_force_distance(p);
+                if found - best > 1e-4 {
+                    return Some(format!(
+                        "texel ({x}, {y}) of {}×{}: {found} against {best}",
+                        domain.width, domain.height
+                    ));
                 }
             }
         }
+        None
+    }
+
+    /// Noise: edges everywhere, so most sites have too many candidates for a list and their
+    /// texels search the sites around them directly, still exactly.
+    #[test]
+    fn texels_of_sites_without_a_list_find_the_nearest_segment() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let profile = Profile::from_fn(40, 40, |_, _| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 1000) as f32 / 999.0
+        })
+        .unwrap();
+        let mut baker = ShapeBaker::default();
+        let mut lap = stopwatch();
+        baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
+        let without_list = baker.candidates.sites_without_list();
+        assert!(
+            without_list > baker.feet.len() / 2,
+            "{without_list} of {} sites without a list",
+            baker.feet.len()
+        );
+        assert_eq!(first_texel_missing_its_nearest_segment(&profile), None);
     }
 }
 

@@ -14,27 +14,34 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 images=target/bench-images
 cargo run --quiet --release -p profile_painter --example bench_profiles "$images"
-opencv=$("$venv/bin/python" benches/opencv_edt.py "$images")
+# OpenCV is timed before and after the criterion run (minutes apart: this machine's speed drifts,
+# so the table shows both and the ratio against their mean; a large gap marks a run to repeat).
+before=$("$venv/bin/python" benches/opencv_edt.py "$images")
 cargo bench --quiet -p profile_painter --bench bake >/dev/null
-"$venv/bin/python" - "$opencv" <<'PY'
+after=$("$venv/bin/python" benches/opencv_edt.py "$images")
+"$venv/bin/python" - "$before" "$after" <<'PY'
 import json, sys
-opencv = {}
-header = ""
-for line in sys.argv[1].splitlines():
-    if line.startswith("#"):
-        header = line[1:].strip()
-        continue
-    size, ms = line.split()
-    opencv[int(size)] = float(ms)
+def parse(text):
+    table, header = {}, ""
+    for line in text.splitlines():
+        if line.startswith("#"):
+            header = line[1:].strip()
+            continue
+        size, ms = line.split()
+        table[int(size)] = float(ms)
+    return table, header
+before, header = parse(sys.argv[1])
+after, _ = parse(sys.argv[2])
 def median_ms(name, size):
     with open(f"target/criterion/bake/{name}/{size}/new/estimates.json") as f:
         return json.load(f)["median"]["point_estimate"] / 1e6
 print(f"OpenCV: {header}")
-print("| size | revbump full bake (reused baker) | full bake (cold) | exact binary EDT | OpenCV EDT | full bake / OpenCV |")
+print("| size | revbump full bake (reused baker) | full bake (cold) | exact binary EDT | OpenCV EDT before / after | full bake / OpenCV (mean) |")
 print("|---:|---:|---:|---:|---:|---:|")
-for size in sorted(opencv):
+for size in sorted(before):
     full = median_ms("full_bake_rgba8", size)
     cold = median_ms("full_bake_rgba8_cold", size)
     edt = median_ms("exact_binary_edt", size)
-    print(f"| {size}² | {full:.1f} ms | {cold:.1f} ms | {edt:.1f} ms | {opencv[size]:.1f} ms | {full / opencv[size]:.2f} |")
+    opencv = 0.5 * (before[size] + after[size])
+    print(f"| {size}² | {full:.1f} ms | {cold:.1f} ms | {edt:.1f} ms | {before[size]:.1f} / {after[size]:.1f} ms | {full / opencv:.2f} |")
 PY

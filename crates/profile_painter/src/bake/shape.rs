@@ -334,19 +334,7 @@ mod nearest_foot {
             pad in 0u32..4,
             shapes in prop::collection::vec((0.0f32..40.0, 0.0f32..40.0, 0.5f32..12.0, 0u8..3), 0..4),
         ) {
-            let profile = Profile::from_fn(width, height, |i, j| {
-                let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
-                let mut coverage: f32 = 0.0;
-                for &(cx, cy, r, kind) in &shapes {
-                    coverage = coverage.max(match kind {
-                        0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
-                        1 => if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 { 1.0 } else { 0.0 },
-                        _ => if (x - cx).abs() < 0.6 { 1.0 } else { 0.0 },
-                    });
-                }
-                coverage
-            })
-            .unwrap();
+            let profile = profile_of_shapes(width, height, &shapes);
             let options = ShapeBakeOptions { pad_texels: pad };
             let mut baker = ShapeBaker::default();
             let mut lap = stopwatch();
@@ -356,30 +344,48 @@ mod nearest_foot {
         }
 
         /// On the same kinds of profiles, every texel within the band of the edge finds the
-        /// nearest edge segment of all sites (its own site's candidates, then the walk along
-        /// the edge), against a brute-force search over all segments.
+        /// nearest edge segment of all sites (from its site's list of candidates), against a
+        /// brute-force search over all segments.
         #[test]
         fn texels_near_the_edge_find_the_nearest_segment(
             width in 1u32..40,
             height in 1u32..40,
             shapes in prop::collection::vec((0.0f32..40.0, 0.0f32..40.0, 0.5f32..12.0, 0u8..3), 1..4),
         ) {
-            let profile = Profile::from_fn(width, height, |i, j| {
-                let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
-                let mut coverage: f32 = 0.0;
-                for &(cx, cy, r, kind) in &shapes {
-                    coverage = coverage.max(match kind {
-                        0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
-                        1 => if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 { 1.0 } else { 0.0 },
-                        _ => if (x - cx).abs() < 0.6 { 1.0 } else { 0.0 },
-                    });
-                }
-                coverage
-            })
-            .unwrap();
+            let profile = profile_of_shapes(width, height, &shapes);
             let wrong = first_texel_missing_its_nearest_segment(&profile);
             prop_assert!(wrong.is_none(), "{:?}", wrong);
         }
+    }
+
+    /// A profile of anti-aliased discs (kind 0), hard rectangles (1) and thin vertical lines
+    /// (2), each `(centre x, centre y, size, kind)` in pixels.
+    fn profile_of_shapes(width: u32, height: u32, shapes: &[(f32, f32, f32, u8)]) -> Profile {
+        Profile::from_fn(width, height, |i, j| {
+            let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
+            let mut coverage: f32 = 0.0;
+            for &(cx, cy, r, kind) in shapes {
+                coverage = coverage.max(match kind {
+                    0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
+                    1 => {
+                        if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                    _ => {
+                        if (x - cx).abs() < 0.6 {
+                            1.0
+                        } else {
+                            0.0
+                        }
+                    }
+                });
+            }
+            coverage
+        })
+        .unwrap()
     }
 
     /// Bakes `profile` up to the candidate lists and searches every texel within the band of its

@@ -8,7 +8,9 @@
 //! around its pixel in the row index of the sites), and a texel searches only its nearest
 //! foot's list: the search is exact, with no walk along the edge. The lists are stored in groups
 //! of [`LANES`] segments, coordinates in separate arrays, so a texel measures its distance to a
-//! whole group at once (the statements vectorize across the lanes).
+//! whole group at once (`wide::f32x4`). A site with too many candidates for a list
+//! ([`MAX_LIST_SEGMENTS`]: dense edges, noise) keeps none, and its texels search the sites around
+//! them directly, so the lists' memory stays bounded.
 
 use rayon::prelude::*;
 use wide::f32x4;
@@ -30,8 +32,7 @@ const NOWHERE: f32 = 1e15;
 #[derive(Clone, Copy)]
 #[repr(C, align(16))]
 struct SegmentGroup {
-    /// No point of these segments lies nearer than this
-    /// (texels) to the listed site's foot.
+    /// No point of these segments lies nearer than this (texels) to the listed site's foot.
     bound: f32,
     centre_x: [f32; LANES],
     centre_y: [f32; LANES],

@@ -3,17 +3,20 @@
 //! Randomized incremental construction with Lawson flips (Guibas, Knuth & Sharir), the points
 //! inserted in a biased randomized insertion order (Amenta, Choi & Rote: random rounds of
 //! doubling size, each sorted along a Z-order curve) and located by a visibility walk from the
-//! previous insertion, with Shewchuk's exact `orient2d` and `incircle` predicates (the `robust`
-//! crate). The feet lie along curves, often collinear and cocircular on straight and round
-//! edges; a sweep-hull construction (`delaunator`) needed ~100 flips per foot there (16 ms for
-//! 6 083 feet), against about 6 in random order.
+//! previous insertion. The feet lie along curves, often collinear and cocircular on straight
+//! and round edges; a sweep-hull construction (`delaunator`) needed ~100 flips per foot there
+//! (16 ms for 6 083 feet), against about 6 in random order.
 //!
-//! The triangulation starts from a triangle far larger than the points (2²⁴ times their extent),
-//! whose corners are then dropped: Delaunay edges between two real points are only lost where
-//! nearly collinear points on the convex hull put the dual Voronoi edge that far away, far
-//! outside any map.
-
-use robust::{Coord, incircle, orient2d};
+//! The predicates are exact in integers: the points are rounded onto a fixed-point grid
+//! ([`FixedPoints`], steps far below an f32 ulp of the coordinates) where `orient2d` fits 64
+//! bits and `incircle` 128. Shewchuk's adaptive floating-point predicates (the `robust` crate,
+//! which the tests check these against) took their slow exact path on every collinear run of
+//! feet, zeroing kilobytes of scratch each time: 5.7 M instructions of a 1024² bake's 110 M.
+//!
+//! The triangulation starts from a triangle far larger than the points (2²⁴ times their extent;
+//! its predicates take 128 and 256 bits), whose corners are then dropped: Delaunay edges between
+//! two real points are only lost where nearly collinear points on the convex hull put the dual
+//! Voronoi edge that far away, far outside any map.
 
 const NONE: u32 = u32::MAX;
 
@@ -29,8 +32,11 @@ struct Triangle {
 }
 
 struct Builder {
-    /// The points, then the three far corners of the starting triangle.
-    points: Vec<Coord<f64>>,
+    /// How many real points there are: `points` holds them, then the three far corners of the
+    /// starting triangle.
+    real: u32,
+    /// The points on the fixed-point grid (see [`FixedPoints`]), then the far corners.
+    points: Vec<[i64; 2]>,
     triangles: Vec<Triangle>,
     /// Triangles whose edge opposite the new point (`v[0]`) may be illegal.
     stack: Vec<u32>,
@@ -72,16 +78,18 @@ pub(super) fn delaunay_triangulation(
             high[axis] = high[axis].max(p[axis]);
         }
     }
-    let centre = [0.5 * (low[0] + high[0]), 0.5 * (low[1] + high[1])];
-    let extent = (high[0] - low[0]).max(high[1] - low[1]).max(1.0) * (1u64 << 24) as f64;
-    // Counterclockwise for orient2d: +y is "up" to it, whatever the texel convention.
+    let grid = FixedPoints::new(low, high);
+    let span = grid.fixed(high).into_iter().max().unwrap_or(0).max(1);
+    let (centre, extent) = (span / 2, span << 24);
+    // Counterclockwise: +y is "up" to the predicates, whatever the texel convention.
     let corners = [
-        [centre[0] - 2.0 * extent, centre[1] - extent],
-        [centre[0] + 2.0 * extent, centre[1] - extent],
-        [centre[0], centre[1] + 2.0 * extent],
+        [centre - 2 * extent, centre - extent],
+        [centre + 2 * extent, centre - extent],
+        [centre, centre + 2 * extent],
     ];
     let mut builder = Builder {
-        points: points.iter().chain(&corners).map(|&[x, y]| Coord { x, y }).collect(),
+        real: n as u32,
+        points: points.iter().map(|&p| grid.fixed(p)).chain(corners).collect(),
         triangles: Vec::with_capacity(2 * n + 1),
         stack: Vec::new(),
     };
@@ -164,13 +172,141 @@ fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u3
     keyed.into_iter().map(|(_, id)| id).collect()
 }
 
+/// The fixed-point grid the points are triangulated on: coordinates from the points' lowest
+/// corner in steps of 2⁻ᵏ (k the largest that keeps every coordinate within 2³⁰), so that the
+/// predicates are exact in 64- and 128-bit integers. At the largest coordinate the step is
+/// 2⁻⁷ of an f32 ulp; the triangulation is the Delaunay one of the points so rounded, and points
+/// that round to the same grid point are duplicates.
+struct FixedPoints {
+    low: [f64; 2],
+    steps_per_unit: f64,
+}
+
+/// Largest fixed-point coordinate (see [`FixedPoints`]).
+const FIXED_MAX: f64 = (1u64 << 30) as f64;
+
+impl FixedPoints {
+    fn new(low: [f64; 2], high: [f64; 2]) -> Self {
+        let span = (high[0] - low[0]).max(high[1] - low[1]);
+        // The largest power of two with span × 2ᵏ ≤ 2³⁰ (2⁻³⁰ steps for a single point).
+        let mut steps_per_unit = FIXED_MAX;
+        while span * steps_per_unit > FIXED_MAX {
+            steps_per_unit *= 0.5;
+        }
+        Self { low, steps_per_unit }
+    }
+
+    fn fixed(&self, [x, y]: [f64; 2]) -> [i64; 2] {
+        [
+            ((x - self.low[0]) * self.steps_per_unit).round() as i64,
+            ((y - self.low[1]) * self.steps_per_unit).round() as i64,
+        ]
+    }
+}
+
+/// Twice the signed area of triangle a, b, c (positive counterclockwise, as `orient2d`), exact
+/// for coordinates within [0, 2³⁰].
+#[inline(always)]
+fn fixed_orient(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Positive where d lies inside the circle through a, b, c (counterclockwise), zero on it, as
+/// `incircle`; exact for coordinates within [0, 2³⁰]: differences within 2³⁰, lifts and
+/// cross products within 2⁶¹, their products within 2¹²², the sum within 2¹²⁴.
+#[inline(always)]
+fn fixed_incircle(a: [i64; 2], b: [i64; 2], c: [i64; 2], d: [i64; 2]) -> i128 {
+    let [adx, ady] = [a[0] - d[0], a[1] - d[1]];
+    let [bdx, bdy] = [b[0] - d[0], b[1] - d[1]];
+    let [cdx, cdy] = [c[0] - d[0], c[1] - d[1]];
+    let lift = |x: i64, y: i64| i128::from(x * x + y * y);
+    lift(adx, ady) * i128::from(bdx * cdy - cdx * bdy)
+        + lift(bdx, bdy) * i128::from(cdx * ady - adx * cdy)
+        + lift(cdx, cdy) * i128::from(adx * bdy - bdx * ady)
+}
+
+/// The sign of [`fixed_orient`] (−1, 0 or 1) where some of the points may be far corners
+/// (coordinates within 2⁵⁶): differences within 2⁵⁷, products within 2¹¹⁴, in 128 bits.
+fn far_orient(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
+    let d = |p: [i64; 2], q: [i64; 2], axis: usize| i128::from(p[axis] - q[axis]);
+    (d(b, a, 0) * d(c, a, 1) - d(b, a, 1) * d(c, a, 0)).signum() as i64
+}
+
+/// Whether [`fixed_incircle`] is positive where some of the points may be far corners
+/// (coordinates within 2⁵⁶): lifts and cross products within 2¹¹⁵, their products within
+/// 2²³⁰, summed in 256 bits.
+fn far_incircle_is_positive(a: [i64; 2], b: [i64; 2], c: [i64; 2], d: [i64; 2]) -> bool {
+    let [adx, ady] = [a[0] - d[0], a[1] - d[1]].map(i128::from);
+    let [bdx, bdy] = [b[0] - d[0], b[1] - d[1]].map(i128::from);
+    let [cdx, cdy] = [c[0] - d[0], c[1] - d[1]].map(i128::from);
+    let lift = |x: i128, y: i128| x * x + y * y;
+    let sum = Wide::product(lift(adx, ady), bdx * cdy - cdx * bdy)
+        .plus(Wide::product(lift(bdx, bdy), cdx * ady - adx * cdy))
+        .plus(Wide::product(lift(cdx, cdy), adx * bdy - bdx * ady));
+    sum.high > 0 || (sum.high == 0 && sum.low > 0)
+}
+
+/// A signed 256-bit integer, `high × 2¹²⁸ + low` (two's complement), for
+/// [`far_incircle_is_positive`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Wide {
+    high: i128,
+    low: u128,
+}
+
+impl Wide {
+    /// The exact product of `a` and `b`.
+    fn product(a: i128, b: i128) -> Self {
+        let (x, y) = (a.unsigned_abs(), b.unsigned_abs());
+        let halves = |v: u128| (v >> 64, v & u128::from(u64::MAX));
+        let ((x1, x0), (y1, y0)) = (halves(x), halves(y));
+        let (middle, middle_carry) = (x0 * y1).overflowing_add(x1 * y0);
+        let (low, low_carry) = (x0 * y0).overflowing_add(middle << 64);
+        let high = (x1 * y1)
+            .wrapping_add(middle >> 64)
+            .wrapping_add(u128::from(middle_carry) << 64)
+            .wrapping_add(u128::from(low_carry));
+        let magnitude = Self { high: high as i128, low };
+        if (a < 0) != (b < 0) { magnitude.negated() } else { magnitude }
+    }
+
+    fn negated(self) -> Self {
+        let low = (!self.low).wrapping_add(1);
+        Self { high: (!self.high).wrapping_add(i128::from(low == 0)), low }
+    }
+
+    fn plus(self, other: Self) -> Self {
+        let (low, carry) = self.low.overflowing_add(other.low);
+        Self { high: self.high.wrapping_add(other.high).wrapping_add(i128::from(carry)), low }
+    }
+}
+
 impl Builder {
-    fn point(&self, id: u32) -> Coord<f64> {
+    fn point(&self, id: u32) -> [i64; 2] {
         self.points[id as usize]
     }
 
-    fn orient(&self, a: u32, b: u32, c: u32) -> f64 {
-        orient2d(self.point(a), self.point(b), self.point(c))
+    /// The sign of twice the signed area of a, b, c (positive counterclockwise), exactly.
+    #[inline(always)]
+    fn orient(&self, a: u32, b: u32, c: u32) -> i64 {
+        let (pa, pb, pc) = (self.point(a), self.point(b), self.point(c));
+        if a < self.real && b < self.real && c < self.real {
+            fixed_orient(pa, pb, pc)
+        } else {
+            far_orient(pa, pb, pc)
+        }
+    }
+
+    /// Whether `d` lies strictly inside the circle through `a`, `b`, `c` (counterclockwise),
+    /// exactly.
+    #[inline(always)]
+    fn in_circle(&self, a: u32, b: u32, c: u32, d: u32) -> bool {
+        let (pa, pb, pc, pd) = (self.point(a), self.point(b), self.point(c), self.point(d));
+        if a < self.real && b < self.real && c < self.real && d < self.real {
+            fixed_incircle(pa, pb, pc, pd) > 0
+        } else {
+            far_incircle_is_positive(pa, pb, pc, pd)
+        }
     }
 
     /// The triangle containing point `p` (inside or on its border), by a visibility walk: on a
@@ -181,7 +317,7 @@ impl Builder {
         for _ in 0..4 * self.triangles.len() + 16 {
             let triangle = self.triangles[t as usize];
             let crossed = (0..3).find(|&k| {
-                triangle.n[k] != from && self.orient(triangle.v[NEXT[k]], triangle.v[NEXT[k + 1]], p) < 0.0
+                triangle.n[k] != from && self.orient(triangle.v[NEXT[k]], triangle.v[NEXT[k + 1]], p) < 0
             });
             match crossed {
                 Some(k) => (from, t) = (t, triangle.n[k]),
@@ -191,7 +327,7 @@ impl Builder {
         (0..self.triangles.len() as u32)
             .find(|&t| {
                 let v = self.triangles[t as usize].v;
-                (0..3).all(|k| self.orient(v[(k + 1) % 3], v[(k + 2) % 3], p) >= 0.0)
+                (0..3).all(|k| self.orient(v[(k + 1) % 3], v[(k + 2) % 3], p) >= 0)
             })
             .unwrap_or(0)
     }
@@ -224,14 +360,10 @@ impl Builder {
         let t = self.locate(p, hint);
         let triangle = self.triangles[t as usize];
         let position = self.point(p);
-        if triangle.v.iter().any(|&v| {
-            let q = self.point(v);
-            q.x == position.x && q.y == position.y
-        }) {
+        if triangle.v.iter().any(|&v| self.point(v) == position) {
             return None;
         }
-        let on_edge =
-            (0..3).find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) == 0.0);
+        let on_edge = (0..3).find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) == 0);
         match on_edge {
             None => self.split_in_three(p, t),
             Some(k) => self.split_in_four(p, t, k),
@@ -279,7 +411,7 @@ impl Builder {
         }
         let j = (0..3).find(|&j| self.triangles[u as usize].n[j] == t).expect("neighbours are mutual");
         let Triangle { v: [q, _, _], n: [_, n_aq, n_qb] } = self.rotated(u, j);
-        if incircle(self.point(p), self.point(a), self.point(b), self.point(q)) <= 0.0 {
+        if !self.in_circle(p, a, b, q) {
             return;
         }
         self.triangles[t as usize] = Triangle { v: [p, a, q], n: [n_aq, u, n_pa] };
@@ -292,17 +424,33 @@ impl Builder {
 
 #[cfg(test)]
 mod tests {
+    use robust::{Coord, incircle, orient2d};
+
     use super::*;
 
     fn coord(points: &[[f64; 2]], i: u32) -> Coord<f64> {
         Coord { x: points[i as usize][0], y: points[i as usize][1] }
     }
 
-    /// Every triangle of real points has no point strictly inside its circumcircle, and the
-    /// edges come in pairs.
+    /// The points as the triangulation sees them: on its fixed-point grid.
+    fn on_fixed_grid(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in points {
+            for axis in 0..2 {
+                low[axis] = low[axis].min(p[axis]);
+                high[axis] = high[axis].max(p[axis]);
+            }
+        }
+        let grid = FixedPoints::new(low, high);
+        points.iter().map(|&p| grid.fixed(p).map(|v| v as f64)).collect()
+    }
+
+    /// Every triangle of real points (on the fixed-point grid) has no point strictly inside its
+    /// circumcircle, and the edges come in pairs.
     fn assert_delaunay(points: &[[f64; 2]]) {
         let (mut edges, mut triangles) = (Vec::new(), Vec::new());
         delaunay_triangulation(points, &mut edges, &mut triangles);
+        let points = &on_fixed_grid(points)[..];
         for &[a, b, c] in &triangles {
             let edge = |u: u32, w: u32| edges.iter().any(|e| (e.from, e.to) == (u, w));
             assert!(edge(a, b) && edge(b, c) && edge(c, a), "triangle {a} {b} {c} has its edges");
@@ -358,6 +506,54 @@ mod tests {
                 assert!(incircle(c(a), c(b), c(l), c(r)) <= 0.0, "edge {a}–{b} is not Delaunay");
             }
         }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// The integer predicates agree in sign with Shewchuk's exact ones: on the grid
+        /// (coordinates within [0, 2³⁰], on a coarse lattice so that degenerate cases are
+        /// common), and with far corners (within 2⁵⁶, multiples of 8 so that floats hold them
+        /// exactly).
+        #[test]
+        fn integer_predicates_agree_with_shewchuks(
+            grid in proptest::collection::vec((0i64..6, 0i64..6), 4),
+            scale in 0u32..28,
+            far in proptest::collection::vec((-(1i64 << 53)..(1i64 << 53), -(1i64 << 53)..(1i64 << 53)), 4),
+            far_count in 0usize..4,
+        ) {
+            let mut points: Vec<[i64; 2]> = grid.iter().map(|&(x, y)| [x << scale, y << scale]).collect();
+            for (point, &(x, y)) in points.iter_mut().zip(&far).take(far_count) {
+                *point = [x * 8, y * 8];
+            }
+            let c = |p: [i64; 2]| Coord { x: p[0] as f64, y: p[1] as f64 };
+            let [a, b, q, d] = [points[0], points[1], points[2], points[3]];
+            let orient = orient2d(c(a), c(b), c(q));
+            let orient_sign = if orient > 0.0 { 1 } else if orient < 0.0 { -1 } else { 0 };
+            proptest::prop_assert_eq!(far_orient(a, b, q), orient_sign);
+            let inside = incircle(c(a), c(b), c(q), c(d)) > 0.0;
+            proptest::prop_assert_eq!(far_incircle_is_positive(a, b, q, d), inside);
+            if far_count == 0 {
+                proptest::prop_assert_eq!(fixed_orient(a, b, q).signum(), far_orient(a, b, q));
+                proptest::prop_assert_eq!(fixed_incircle(a, b, q, d) > 0, inside);
+            }
+        }
+    }
+
+    /// The 256-bit product against 128-bit products where those fit, and one that does not.
+    #[test]
+    fn wide_products_are_exact() {
+        for (a, b) in [(3i128, -7i128), (-(1 << 60), 1 << 60), (0, -5), (-(1 << 100), -(1 << 20))] {
+            let product = a * b;
+            let expected = Wide { high: if product < 0 { -1 } else { 0 }, low: product as u128 };
+            assert_eq!(Wide::product(a, b), expected, "{a} × {b}");
+        }
+        // (2¹¹⁵ + 1)² = 2²³⁰ + 2¹¹⁶ + 1.
+        let big = (1i128 << 115) + 1;
+        assert_eq!(Wide::product(big, big), Wide { high: 1 << 102, low: (1u128 << 116) + 1 });
+        assert_eq!(Wide::product(-big, big), Wide { high: 1 << 102, low: (1u128 << 116) + 1 }.negated());
+        let sum = Wide::product(-big, big).plus(Wide::product(big, big));
+        assert_eq!(sum, Wide { high: 0, low: 0 });
     }
 
     proptest::proptest! {

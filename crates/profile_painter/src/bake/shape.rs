@@ -13,7 +13,7 @@
 //!    the Voronoi diagram of the feet it crosses (`bake::transform`, from their Delaunay
 //!    triangulation in `bake::delaunay`).
 //! 4. Within 3 texels of its foot point, a texel takes the nearest of all edge segments (exact,
-//!    from its site's list of candidates: `bake::edge_search`); beyond, the foot point is
+//!    from the segments' stamps of the texels near them: `bake::edge_search`); beyond, the foot point is
 //!    accurate to ≈ 1/(8 × distance) texel (`bake::texel`). The gradient is the unit vector from
 //!    the nearest point, so it is unit length by construction; the sign comes from the texel's
 //!    own solidity (negative inside).
@@ -25,7 +25,7 @@
 
 use rayon::prelude::*;
 
-use super::edge_search::{EdgeCandidates, EdgeSearch};
+use super::edge_search::{EdgeSearch, NearField};
 use super::pack::{ShapeMapRgba8, distance_range};
 use super::sites::{DomainCoverage, EdgeSite, SiteRows};
 use super::texel::{BlueMapping, RANGE_LANES, RowScratch, TexelSolver};
@@ -124,8 +124,8 @@ pub struct ShapeBaker {
     site_rows: SiteRows,
     feet: Vec<[f32; 2]>,
     voronoi: FootVoronoi,
-    /// Each site's candidate segments for the texels near the edge.
-    candidates: EdgeCandidates,
+    /// The texels near the edge with their nearest edge segment.
+    near: NearField,
     /// Per band of rows, the scratch of its current row.
     row_scratch: Vec<RowScratch>,
     /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
@@ -241,8 +241,8 @@ impl ShapeBaker {
         // beside each site's neighbouring sites (the steps of step 4's walks along the edge).
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
-        let (candidates, rows, site_list) = (&mut self.candidates, &self.site_rows, &sites[..]);
-        self.voronoi.prepare(&self.feet, width, height, || candidates.rebuild(site_list, rows));
+        let (near, site_list) = (&mut self.near, &sites[..]);
+        self.voronoi.prepare(&self.feet, width, height, || near.rebuild(site_list, width, height));
         self.timings.triangulation_ms = lap();
         (domain, sites)
     }
@@ -259,7 +259,7 @@ impl ShapeBaker {
             pad: width - profile.width() as usize,
             unit: 1.0 / profile.width() as f32,
             far_texels: (width as f32).hypot(height as f32) * 2.0,
-            search: EdgeSearch { candidates: &self.candidates, sites, rows: &self.site_rows },
+            search: EdgeSearch { near: &self.near, sites },
         }
     }
 
@@ -344,8 +344,8 @@ mod nearest_foot {
         }
 
         /// On the same kinds of profiles, every texel within the band of the edge finds the
-        /// nearest edge segment of all sites (from its site's list of candidates), against a
-        /// brute-force search over all segments.
+        /// nearest edge segment of all sites (from the stamps), against a brute-force search
+        /// over all segments.
         #[test]
         fn texels_near_the_edge_find_the_nearest_segment(
             width in 1u32..40,
@@ -388,14 +388,14 @@ mod nearest_foot {
         .unwrap()
     }
 
-    /// Bakes `profile` up to the candidate lists and searches every texel within the band of its
+    /// Bakes `profile` up to the stamps and searches every texel within the band of its
     /// nearest foot; the first whose segment distance is off the brute-force one by more than
     /// 10⁻⁴ texel, if any.
     fn first_texel_missing_its_nearest_segment(profile: &Profile) -> Option<String> {
         let mut baker = ShapeBaker::default();
         let mut lap = stopwatch();
         let (domain, sites) = baker.prepare(profile, ShapeBakeOptions::default(), &mut lap);
-        let search = EdgeSearch { candidates: &baker.candidates, sites: &sites, rows: &baker.site_rows };
+        let search = EdgeSearch { near: &baker.near, sites: &sites };
         for y in 0..domain.height {
             for x in 0..domain.width {
                 let p = [x as f32 + 0.5, y as f32 + 0.5];
@@ -412,7 +412,7 @@ mod nearest_foot {
                     continue;
                 }
                 let (found, _) = search.nearest(p, false, own as u32);
-                let best = baker.candidates.brute_force_distance(p);
+                let best = baker.near.brute_force_distance(p);
                 if found - best > 1e-4 {
                     return Some(format!(
                         "texel ({x}, {y}) of {}×{}: {found} against {best}",
@@ -424,10 +424,9 @@ mod nearest_foot {
         None
     }
 
-    /// Noise: edges everywhere, so most sites have too many candidates for a list and their
-    /// texels search the sites around them directly, still exactly.
+    /// Noise: edges everywhere, every texel stamped by many segments, still the nearest.
     #[test]
-    fn texels_of_sites_without_a_list_find_the_nearest_segment() {
+    fn texels_in_noise_find_the_nearest_segment() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
         let profile = Profile::from_fn(40, 40, |_, _| {
             seed ^= seed << 13;
@@ -436,15 +435,6 @@ mod nearest_foot {
             (seed % 1000) as f32 / 999.0
         })
         .unwrap();
-        let mut baker = ShapeBaker::default();
-        let mut lap = stopwatch();
-        baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
-        let without_list = baker.candidates.sites_without_list();
-        assert!(
-            without_list > baker.feet.len() / 2,
-            "{without_list} of {} sites without a list",
-            baker.feet.len()
-        );
         assert_eq!(first_texel_missing_its_nearest_segment(&profile), None);
     }
 }

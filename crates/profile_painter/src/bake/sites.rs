@@ -447,24 +447,6 @@ impl SiteRows {
         }
     }
 
-    /// [`Self::for_each_around`], rows from pixel row `y` outwards (y, y − 1, y + 1, …): the
-    /// nearer sites first, roughly.
-    #[inline]
-    pub fn for_each_around_outwards(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
-        let rows = self.start.len() - 1;
-        if y < rows {
-            self.for_each_in_row(y, x, reach, &mut found);
-        }
-        for step in 1..=reach {
-            if let Some(row) = y.checked_sub(step) {
-                self.for_each_in_row(row, x, reach, &mut found);
-            }
-            if y + step < rows {
-                self.for_each_in_row(y + step, x, reach, &mut found);
-            }
-        }
-    }
-
     /// The sites of pixel row `row` within `reach` columns of column `x`, columns ascending.
     #[inline(always)]
     fn for_each_in_row(&self, row: usize, x: usize, reach: usize, found: &mut impl FnMut(u32)) {

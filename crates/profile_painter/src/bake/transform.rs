@@ -174,7 +174,19 @@ impl FootVoronoi {
                 .map(|&[x, y, radius]| (x as usize, y as usize, radius))
                 .fold([MIN_DISTANCE_BOUND; 2], count)
         };
-        // The border's texels, each side walked from one texel's nearest site to the next's.
+        // The top and bottom rows through the diagram as the texel rows go (a greedy walk per
+        // texel would cross as many cells, each step measuring every neighbour).
+        let row = |y: usize| {
+            let mut walk = RowWalk::default();
+            let first = self.nearest_from(self.entry, [0.5, y as f64 + 0.5]);
+            self.walk_row(y, first, &mut walk);
+            let sites = &walk.nearest.site[..width];
+            let at = |(x, &site): (usize, &u32)| {
+                (x, y, self.distance_sq(site, [x as f64 + 0.5, y as f64 + 0.5]).sqrt() + 0.5)
+            };
+            sites.iter().enumerate().map(at).fold([MIN_DISTANCE_BOUND; 2], count)
+        };
+        // The left and right columns, each walked from one texel's nearest site to the next's.
         let side = |texels: &mut dyn Iterator<Item = (usize, usize)>| {
             let mut site = self.entry;
             texels
@@ -186,10 +198,10 @@ impl FootVoronoi {
                 .fold([MIN_DISTANCE_BOUND; 2], count)
         };
         let ((inner, top), (bottom_row, (left, right_column))) = rayon::join(
-            || rayon::join(vertices, || side(&mut (0..width).map(|x| (x, 0)))),
+            || rayon::join(vertices, || row(0)),
             || {
                 rayon::join(
-                    || side(&mut (0..width).map(|x| (x, height - 1))),
+                    || row(height - 1),
                     || {
                         rayon::join(
                             || side(&mut (0..height).map(|y| (0, y))),
@@ -335,29 +347,28 @@ impl FootVoronoi {
             band_starts.push(start);
         }
         bands.enumerate().for_each_init(RowWalk::default, |walk, (band, mut item)| {
-            let RowWalk { nearest, above, cells, ends } = walk;
-            // Room for runs written [`FILL`] texels at a time past the row's end, and for whole
-            // chunks of the texel pass.
-            nearest.width = width;
-            let padded = NearestRow::padded(width);
-            if nearest.site.len() != padded {
-                nearest.site.resize(padded, NO_SITE);
-                nearest.foot_x.resize(padded, 0.0);
-                nearest.foot_y.resize(padded, 0.0);
-            }
             let y0 = band * ROW_BAND;
             let mut first = band_starts[band];
-            above.clear();
+            walk.above.clear();
+            walk.size_for(width);
             for y in y0..(y0 + ROW_BAND).min(height) {
                 if first != NO_SITE {
                     first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
-                    self.cross_row(y, first, above, cells);
-                    self.fill(cells, ends, nearest);
-                    std::mem::swap(above, cells);
+                    self.walk_row(y, first, walk);
                 }
-                visit(&mut item, y, y - y0, nearest);
+                visit(&mut item, y, y - y0, &walk.nearest);
             }
         });
+    }
+
+    /// Row `y`'s cells and each texel's site and foot, into `walk` (from the row above's cells
+    /// there, if any), `first` being the site nearest to the row's first texel.
+    fn walk_row(&self, y: usize, first: u32, walk: &mut RowWalk) {
+        walk.size_for(self.width);
+        let RowWalk { nearest, above, cells, ends } = walk;
+        self.cross_row(y, first, above, cells);
+        self.fill(cells, ends, nearest);
+        std::mem::swap(above, cells);
     }
 
     /// Each texel's site and foot from the cells its row crosses.
@@ -599,11 +610,26 @@ const STOP_CHUNK: usize = 8;
 #[derive(Default)]
 struct RowWalk {
     nearest: NearestRow,
-    /// The cells of the row above, and of the current row.
+    /// The cells of the row above (after a row: of that row), and of the current row.
     above: RowCells,
     cells: RowCells,
     /// Scratch: where each cell's texels end.
     ends: Vec<u32>,
+}
+
+impl RowWalk {
+    /// Room for rows of `width` texels: runs are written [`FILL`] texels at a time past the
+    /// row's end, and the texel pass reads whole chunks.
+    fn size_for(&mut self, width: usize) {
+        let nearest = &mut self.nearest;
+        nearest.width = width;
+        let padded = NearestRow::padded(width);
+        if nearest.site.len() != padded {
+            nearest.site.resize(padded, NO_SITE);
+            nearest.foot_x.resize(padded, 0.0);
+            nearest.foot_y.resize(padded, 0.0);
+        }
+    }
 }
 
 /// The circumcentre of a triangle (`None` for a degenerate one).

@@ -138,38 +138,85 @@ pub(super) fn delaunay_triangulation(
 }
 
 /// A biased randomized insertion order: a deterministic shuffle cut into rounds of doubling
-/// size, each sorted along a Z-order curve so the walks from one insertion to the next are
-/// short.
+/// size, each in Z-order so the walks from one insertion to the next are short. In linear time:
+/// a Fisher–Yates shuffle gives each point its round, a radix sort puts all points in Z-order,
+/// and a stable counting pass groups them by round (comparison sorts of the shuffle and of the
+/// rounds took ≈ 2.5 M instructions of a 1024² bake, on the thread everything else waits for).
 fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
-    let hash = |i: u64| {
-        let mut h = i.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let n = points.len();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut random = move || {
+        // SplitMix64.
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut h = state;
         h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         h ^ (h >> 31)
     };
-    let mut keyed: Vec<(u64, u32)> = (0..points.len() as u32).map(|i| (hash(i as u64), i)).collect();
-    keyed.sort_unstable();
+    let mut shuffled: Vec<u32> = (0..n as u32).collect();
+    for i in (1..n).rev() {
+        // A uniform place in 0..=i by multiply-shift (no division).
+        let j = (((random() >> 32) * (i as u64 + 1)) >> 32) as usize;
+        shuffled.swap(i, j);
+    }
+    // Rounds of 16, 16, 32, 64, … points of the shuffle.
+    let mut round = vec![0u8; n];
+    let (mut start, mut end, mut rounds) = (0, n.min(16), 0u8);
+    while start < n {
+        for &id in &shuffled[start..end] {
+            round[id as usize] = rounds;
+        }
+        rounds += 1;
+        (start, end) = (end, (end * 2).min(n));
+    }
     let scale = [65535.0 / (high[0] - low[0]).max(1e-9), 65535.0 / (high[1] - low[1]).max(1e-9)];
     let spread = |v: f64| {
         // An i32 cast: conversions to u64 take several instructions on baseline x86-64.
-        let mut x = (v as i32 as u64) & 0xffff;
+        let mut x = (v as i32 as u32) & 0xffff;
         x = (x | (x << 8)) & 0x00ff_00ff;
         x = (x | (x << 4)) & 0x0f0f_0f0f;
         x = (x | (x << 2)) & 0x3333_3333;
         (x | (x << 1)) & 0x5555_5555
     };
-    for entry in &mut keyed {
-        let p = points[entry.1 as usize];
-        entry.0 = spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1);
+    let mut keyed: Vec<(u32, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(id, p)| {
+            (spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1), id as u32)
+        })
+        .collect();
+    // Least significant digit first, 8 bits a pass: stable, so the Z-order is complete.
+    let mut other = vec![(0u32, 0u32); n];
+    for shift in [0, 8, 16, 24] {
+        let mut start = [0usize; 257];
+        for &(key, _) in &keyed {
+            start[((key >> shift) & 0xff) as usize + 1] += 1;
+        }
+        for digit in 0..256 {
+            start[digit + 1] += start[digit];
+        }
+        for &entry in &keyed {
+            let digit = ((entry.0 >> shift) & 0xff) as usize;
+            other[start[digit]] = entry;
+            start[digit] += 1;
+        }
+        std::mem::swap(&mut keyed, &mut other);
     }
-    let mut start = 0;
-    let mut end = keyed.len().min(16);
-    while start < keyed.len() {
-        keyed[start..end].sort_unstable();
-        start = end;
-        end = (end * 2).min(keyed.len());
+    // Grouped by round, each round keeping the Z-order.
+    let mut start = vec![0usize; rounds as usize + 1];
+    for &id in &shuffled {
+        start[round[id as usize] as usize + 1] += 1;
     }
-    keyed.into_iter().map(|(_, id)| id).collect()
+    for r in 0..rounds as usize {
+        start[r + 1] += start[r];
+    }
+    let mut order = vec![0u32; n];
+    for &(_, id) in &keyed {
+        let r = round[id as usize] as usize;
+        order[start[r]] = id;
+        start[r] += 1;
+    }
+    order
 }
 
 /// The fixed-point grid the points are triangulated on: coordinates from the points' lowest

@@ -107,7 +107,7 @@ pub(super) fn delaunay_triangulation(
     };
     let mut cell_triangle = vec![NONE; side * side];
     let mut last = 0u32;
-    for id in insertion_order(points, low, high) {
+    for id in insertion_order(points, &builder.points[..n], low, high) {
         let cell = cell_of(points[id as usize]);
         let hint = if cell_triangle[cell] == NONE { last } else { cell_triangle[cell] };
         if let Some(t) = builder.insert(id, hint) {
@@ -142,7 +142,10 @@ pub(super) fn delaunay_triangulation(
 /// a Fisher–Yates shuffle gives each point its round, a radix sort puts all points in Z-order,
 /// and a stable counting pass groups them by round (comparison sorts of the shuffle and of the
 /// rounds took ≈ 2.5 M instructions of a 1024² bake, on the thread everything else waits for).
-fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
+/// Points on the same grid point as one of lower index (`fixed`: the grid points) are left out:
+/// the Z-order puts them side by side (a fifth of the feet at 1024², both pixels across an
+/// axis-aligned hard edge), and each would otherwise cost a walk.
+fn insertion_order(points: &[[f64; 2]], fixed: &[[i64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
     let n = points.len();
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let mut random = move || {
@@ -202,19 +205,39 @@ fn insertion_order(points: &[[f64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u3
         }
         std::mem::swap(&mut keyed, &mut other);
     }
+    // Duplicates share a Z key: each run of equal keys (a point or two) is compared within.
+    const DUPLICATE: u8 = u8::MAX;
+    let mut run = 0;
+    for i in 1..n {
+        if keyed[i].0 != keyed[run].0 {
+            run = i;
+            continue;
+        }
+        let id = keyed[i].1;
+        for &(_, earlier) in &keyed[run..i] {
+            if fixed[earlier as usize] == fixed[id as usize] && round[earlier as usize] != DUPLICATE {
+                round[id.max(earlier) as usize] = DUPLICATE;
+                break;
+            }
+        }
+    }
     // Grouped by round, each round keeping the Z-order.
     let mut start = vec![0usize; rounds as usize + 1];
     for &id in &shuffled {
-        start[round[id as usize] as usize + 1] += 1;
+        if round[id as usize] != DUPLICATE {
+            start[round[id as usize] as usize + 1] += 1;
+        }
     }
     for r in 0..rounds as usize {
         start[r + 1] += start[r];
     }
-    let mut order = vec![0u32; n];
+    let mut order = vec![0u32; start[rounds as usize]];
     for &(_, id) in &keyed {
-        let r = round[id as usize] as usize;
-        order[start[r]] = id;
-        start[r] += 1;
+        let r = round[id as usize];
+        if r != DUPLICATE {
+            order[start[r as usize]] = id;
+            start[r as usize] += 1;
+        }
     }
     order
 }

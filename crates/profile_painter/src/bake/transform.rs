@@ -405,9 +405,10 @@ impl FootVoronoi {
             // or nothing, is beyond; a cell without texels is overwritten by the next).
             let mut t = x;
             loop {
-                site[t..t + FILL].fill(id);
-                foot_x[t..t + FILL].fill(fx);
-                foot_y[t..t + FILL].fill(fy);
+                // As whole arrays: one vector store each (`fill` stored lane by lane).
+                *<&mut [u32; FILL]>::try_from(&mut site[t..t + FILL]).expect("FILL texels") = [id; FILL];
+                *<&mut [f32; FILL]>::try_from(&mut foot_x[t..t + FILL]).expect("FILL texels") = [fx; FILL];
+                *<&mut [f32; FILL]>::try_from(&mut foot_y[t..t + FILL]).expect("FILL texels") = [fy; FILL];
                 t += FILL;
                 if t >= end {
                     break;

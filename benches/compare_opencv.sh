@@ -14,16 +14,23 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 images=target/bench-images
 cargo run --quiet --release -p profile_painter --example bench_profiles "$images"
-# OpenCV is timed before and after the criterion run (minutes apart: this machine's speed drifts,
-# so the table shows both and the ratio against their mean; a large gap marks a run to repeat).
-before=$("$venv/bin/python" benches/opencv_edt.py "$images")
-cargo bench --quiet -p profile_painter --bench bake >/dev/null
-after=$("$venv/bin/python" benches/opencv_edt.py "$images")
+# Size by size, OpenCV is timed right before and right after criterion's benchmarks of that size
+# (seconds apart: this machine's speed drifts within minutes, so the table shows both and the
+# ratio against their mean; a large gap marks a run to repeat).
+cargo bench --quiet -p profile_painter --bench bake --no-run 2>/dev/null
+before="" after=""
+for size in 512 1024 2048 4096; do
+  before+=$("$venv/bin/python" benches/opencv_edt.py "$images" "$size")$'\n'
+  cargo bench --quiet -p profile_painter --bench bake -- "/$size\$" >/dev/null
+  after+=$("$venv/bin/python" benches/opencv_edt.py "$images" "$size")$'\n'
+done
 "$venv/bin/python" - "$before" "$after" <<'PY'
 import json, sys
 def parse(text):
     table, header = {}, ""
     for line in text.splitlines():
+        if not line.strip():
+            continue
         if line.startswith("#"):
             header = line[1:].strip()
             continue

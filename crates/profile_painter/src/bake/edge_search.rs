@@ -146,7 +146,7 @@ impl NearField {
             let (low, high) = (segment.centre[axis] - reach - 0.5, segment.centre[axis] + reach - 0.5);
             // Rounded up and down by truncation (`ceil` and `floor` are library calls on
             // baseline x86-64).
-            if high.is_nan() || high < 0.0 || low >= size as f32 {
+            if size == 0 || high.is_nan() || high < 0.0 || low >= size as f32 {
                 return None;
             }
             let first = if low > 0.0 { low as usize + usize::from((low as usize as f32) < low) } else { 0 };

@@ -71,13 +71,7 @@ pub(super) fn delaunay_triangulation(
     if n < 2 || n >= NONE as usize - 3 {
         return;
     }
-    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in points {
-        for axis in 0..2 {
-            low[axis] = low[axis].min(p[axis]);
-            high[axis] = high[axis].max(p[axis]);
-        }
-    }
+    let (low, high) = bounds(points);
     let grid = FixedPoints::new(low, high);
     let span = grid.fixed(high).into_iter().max().unwrap_or(0).max(1);
     let (centre, extent) = (span / 2, span << 24);
@@ -135,6 +129,18 @@ pub(super) fn delaunay_triangulation(
             }
         }
     }
+}
+
+/// The lowest and highest coordinate of the points along each axis (±∞ reversed for none).
+fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for axis in 0..2 {
+            low[axis] = low[axis].min(p[axis]);
+            high[axis] = high[axis].max(p[axis]);
+        }
+    }
+    (low, high)
 }
 
 /// A biased randomized insertion order: a deterministic shuffle cut into rounds of doubling
@@ -504,13 +510,7 @@ mod tests {
 
     /// The points as the triangulation sees them: on its fixed-point grid.
     fn on_fixed_grid(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
-        let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for p in points {
-            for axis in 0..2 {
-                low[axis] = low[axis].min(p[axis]);
-                high[axis] = high[axis].max(p[axis]);
-            }
-        }
+        let (low, high) = bounds(points);
         let grid = FixedPoints::new(low, high);
         points.iter().map(|&p| grid.fixed(p).map(|v| v as f64)).collect()
     }

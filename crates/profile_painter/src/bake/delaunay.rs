@@ -148,9 +148,11 @@ fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
 /// a Fisher–Yates shuffle gives each point its round, a radix sort puts all points in Z-order,
 /// and a stable counting pass groups them by round (comparison sorts of the shuffle and of the
 /// rounds took ≈ 2.5 M instructions of a 1024² bake, on the thread everything else waits for).
-/// Points on the same grid point as one of lower index (`fixed`: the grid points) are left out:
-/// the Z-order puts them side by side (a fifth of the feet at 1024², both pixels across an
-/// axis-aligned hard edge), and each would otherwise cost a walk.
+/// Points on the same grid point as one of lower index (`fixed`: the grid points) and with the
+/// same Z key are left out: the Z-order puts them side by side (a fifth of the feet at 1024²,
+/// exact duplicates from both pixels across an axis-aligned hard edge), and each would otherwise
+/// cost a walk. Two points that round to one grid point across a Z cell's border are still both
+/// listed; [`Builder::insert`] skips the second.
 fn insertion_order(points: &[[f64; 2]], fixed: &[[i64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
     let n = points.len();
     let mut state = 0x9e37_79b9_7f4a_7c15u64;

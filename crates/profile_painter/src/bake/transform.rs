@@ -34,7 +34,7 @@ pub(super) const ROW_BAND: usize = 64;
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct RightGroup {
-    /// The bisector with neighbour k crosses row y (texel units) at x = a[k] + b[k]·y; unused
+    /// The bisector with neighbour k crosses row y (texel units) at `x = a[k] + b[k]·y`; unused
     /// lanes have a = +∞. Single precision: a crossing off by 10⁻³ texel only moves texels that
     /// are as near to both sites to within that.
     a: [f32; GROUP],

@@ -13,8 +13,8 @@
 //!    the Voronoi diagram of the feet it crosses (`bake::transform`, from their Delaunay
 //!    triangulation in `bake::delaunay`).
 //! 4. Within 3 texels of its foot point, a texel takes the nearest of all edge segments (exact,
-//!    from the segments' stamps of the texels near them: `bake::edge_search`); beyond, the foot point is
-//!    accurate to ≈ 1/(8 × distance) texel (`bake::texel`). The gradient is the unit vector from
+//!    from the segments' stamps of the texels near them: `bake::edge_search`); beyond, the foot
+//!    point is accurate to ≈ 1/(8 × distance) texel (`bake::texel`). The gradient is the unit vector from
 //!    the nearest point, so it is unit length by construction; the sign comes from the texel's
 //!    own solidity (negative inside).
 //! 5. The RGBA8 layout is packed in the same pass, its distance range bounded beforehand from
@@ -238,7 +238,7 @@ impl ShapeBaker {
         self.timings.refine_ms = lap();
 
         // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest,
-        // beside each site's neighbouring sites (the steps of step 4's walks along the edge).
+        // beside the near-edge stamps (step 4's segments for the texels near the edge).
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
         let (near, site_list) = (&mut self.near, &sites[..]);

@@ -23,9 +23,9 @@ pub(super) struct EdgeSite {
     pub foot: [f32; 2],
     pub normal: [f32; 2],
     pub pixel: (u32, u32),
-    /// A corner site ([`DomainCoverage::sharpen_corners`]): `foot` is the corner and the edge runs from it to
-    /// these two points (the neighbouring sites' feet on either edge) instead of along one
-    /// segment.
+    /// A corner site ([`DomainCoverage::sharpen_corners`]): `foot` is the corner and the edge
+    /// runs from it to these two points (the neighbouring sites' feet on either edge) instead of
+    /// along one segment.
     pub arms: Option<[[f32; 2]; 2]>,
 }
 

@@ -178,6 +178,7 @@ impl FootVoronoi {
         // texel would cross as many cells, each step measuring every neighbour).
         let row = |y: usize| {
             let mut walk = RowWalk::default();
+            walk.size_for(width);
             let first = self.nearest_from(self.entry, [0.5, y as f64 + 0.5]);
             self.walk_row(y, first, &mut walk);
             let sites = &walk.nearest.site[..width];
@@ -363,8 +364,8 @@ impl FootVoronoi {
 
     /// Row `y`'s cells and each texel's site and foot, into `walk` (from the row above's cells
     /// there, if any), `first` being the site nearest to the row's first texel.
+    /// `walk` is sized for the rows ([`RowWalk::size_for`]).
     fn walk_row(&self, y: usize, first: u32, walk: &mut RowWalk) {
-        walk.size_for(self.width);
         let RowWalk { nearest, above, cells, ends } = walk;
         self.cross_row(y, first, above, cells);
         self.fill(cells, ends, nearest);
@@ -392,8 +393,8 @@ impl FootVoronoi {
         }));
         ends.push(width as u32);
         let NearestRow { site, foot_x, foot_y, .. } = nearest;
-        // Slices of the padded length and runs that start at most at `width`: the compiler
-        // drops the bounds checks of the fixed-size writes.
+        // Slices of the padded length: runs start at most at `width`, so every write of FILL
+        // texels fits.
         let padded = width + FILL;
         let (site, foot_x, foot_y) = (&mut site[..padded], &mut foot_x[..padded], &mut foot_y[..padded]);
         let cell_by_rank = &self.cell_by_rank[..];

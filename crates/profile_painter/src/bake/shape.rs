@@ -440,6 +440,64 @@ mod nearest_foot {
 }
 
 #[cfg(test)]
+mod packing {
+    use super::*;
+
+    /// The packing pass compiled for this CPU (AVX2 on most x86-64 machines) and for any CPU
+    /// give the same words and the same distance ranges, bit for bit, on every row of a vase
+    /// and of noise (edges everywhere: every texel near the edge).
+    #[test]
+    fn packing_for_this_cpu_matches_packing_for_any_cpu() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let noise = Profile::from_fn(96, 64, |_, _| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % 1000) as f32 / 999.0
+        })
+        .unwrap();
+        for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
+            let mut baker = ShapeBaker::default();
+            let options = ShapeBakeOptions { pad_texels };
+            let (domain, sites) = baker.prepare(&profile, options, &mut stopwatch());
+            let solver = baker.solver(&profile, domain, &sites);
+            let blue = BlueMapping::new(-0.1, 0.4, solver.unit);
+            let width = domain.width as usize;
+            let rows: Vec<[u8; 4]> = vec![[0; 4]; width * domain.height as usize];
+            let (mut dispatched, mut portable) = (rows.clone(), rows);
+            let bands = dispatched.len().div_ceil(width * ROW_BAND);
+            let lanes = || vec![([f32::INFINITY; RANGE_LANES], [f32::NEG_INFINITY; RANGE_LANES]); bands];
+            let (mut ranges, mut portable_ranges) = (lanes(), lanes());
+            baker.voronoi.rows_in_bands(
+                dispatched
+                    .par_chunks_mut(width * ROW_BAND)
+                    .zip(portable.par_chunks_mut(width * ROW_BAND))
+                    .zip(ranges.par_iter_mut().zip(portable_ranges.par_iter_mut())),
+                |((texels, portable), ((low, high), (portable_low, portable_high))), y, dy, nearest| {
+                    let row = dy * width..(dy + 1) * width;
+                    let mut scratch = RowScratch::default();
+                    solver.pack_row(y, nearest, &mut scratch, blue, &mut texels[row.clone()], [low, high]);
+                    let out = &mut portable[row];
+                    solver.pack_row_portable(
+                        y,
+                        nearest,
+                        &mut scratch,
+                        blue,
+                        out,
+                        [portable_low, portable_high],
+                    );
+                },
+            );
+            assert!(dispatched == portable, "{}×{}: the words differ", domain.width, domain.height);
+            let bits = |r: &[([f32; RANGE_LANES], [f32; RANGE_LANES])]| -> Vec<u32> {
+                r.iter().flat_map(|(low, high)| low.iter().chain(high)).map(|v| v.to_bits()).collect()
+            };
+            assert_eq!(bits(&ranges), bits(&portable_ranges));
+        }
+    }
+}
+
+#[cfg(test)]
 mod timing {
     use super::*;
 

@@ -131,8 +131,45 @@ impl TexelSolver<'_> {
     /// it straight into the RGBA8 words of `out` (the row's texels): R, G and A as
     /// [`super::ShapeMap::to_rgba8`] packs them, B by `blue`. Keeps per lane the lowest and
     /// highest signed distance (texels) of the row's texels in `low` and `high`.
-    #[inline(always)]
+    ///
+    /// On x86-64 CPUs with AVX2 the same code runs compiled for it (8 lanes a vector instead
+    /// of 4): the same operations in the same order, so the words are bit-identical.
+    #[allow(unsafe_code)]
     pub fn pack_row(
+        &self,
+        y: usize,
+        nearest: &NearestRow,
+        scratch: &mut RowScratch,
+        blue: BlueMapping,
+        out: &mut [[u8; 4]],
+        range: [&mut [f32; RANGE_LANES]; 2],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.pack_row_avx2(y, nearest, scratch, blue, out, range) };
+        }
+        self.pack_row_portable(y, nearest, scratch, blue, out, range)
+    }
+
+    /// [`Self::pack_row`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn pack_row_avx2(
+        &self,
+        y: usize,
+        nearest: &NearestRow,
+        scratch: &mut RowScratch,
+        blue: BlueMapping,
+        out: &mut [[u8; 4]],
+        range: [&mut [f32; RANGE_LANES]; 2],
+    ) {
+        self.pack_row_portable(y, nearest, scratch, blue, out, range)
+    }
+
+    /// [`Self::pack_row`] for any CPU.
+    #[inline(always)]
+    pub(super) fn pack_row_portable(
         &self,
         y: usize,
         nearest: &NearestRow,

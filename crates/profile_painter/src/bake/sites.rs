@@ -483,7 +483,9 @@ impl DomainCoverage<'_> {
 
     /// Re-estimates every site's normal from the distance to the segments around it: the
     /// coverage gradient is a poor normal where a pixel is barely touched, while that first
-    /// distance estimate is smooth.
+    /// distance estimate is smooth. On x86-64 CPUs with AVX2 each site's search runs compiled
+    /// for it (8 lanes a vector instead of 4), the same operations in the same order.
+    #[allow(unsafe_code)]
     pub fn refine_normals(
         &self,
         sites: &[EdgeSite],
@@ -491,42 +493,114 @@ impl DomainCoverage<'_> {
         width: usize,
         height: usize,
     ) -> Vec<EdgeSite> {
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = std::arch::is_x86_feature_detected!("avx2");
         sites
             .par_iter()
             .map_init(AroundSegments::default, |around, site| {
-                let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
-                let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
-                let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
-                // The sites within 2 pixels (in both axes) of each of the four pixels around,
-                // gathered once (all lie within 3 pixels of this one), their segments in
-                // separate arrays so each pixel's search runs over whole lanes (it vectorizes).
-                around.count = 0;
-                rows.for_each_around(x, y, 3, |id| around.push(&sites[id as usize]));
-                around.pad();
-                let around = &*around;
-                // The first distance estimate at pixel (px, py): to the nearest of those
-                // segments, negative inside.
-                let local_signed = |px: usize, py: usize| {
-                    let best = around.nearest_sq([px as f32 + 0.5, py as f32 + 0.5]);
-                    let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
-                    if solid { -best.sqrt() } else { best.sqrt() }
-                };
-                let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
-                let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
-                let length = gx.hypot(gy);
-                if length.is_nan() || length <= 1e-3 {
-                    return *site;
+                #[cfg(target_arch = "x86_64")]
+                if avx2 {
+                    // SAFETY: the CPU has AVX2, checked above.
+                    return unsafe { self.refined_site_avx2(around, site, sites, rows, [width, height]) };
                 }
-                let normal = [gx / length, gy / length];
-                let offset = edge_offset(normal, self.at(x as i64, y as i64));
-                let centre = [x as f32 + 0.5, y as f32 + 0.5];
-                EdgeSite {
-                    foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
-                    normal,
-                    pixel: site.pixel,
-                    arms: None,
-                }
+                self.refined_site(around, site, sites, rows, [width, height])
             })
             .collect()
+    }
+
+    /// [`Self::refined_site`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn refined_site_avx2(
+        &self,
+        around: &mut AroundSegments,
+        site: &EdgeSite,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+        size: [usize; 2],
+    ) -> EdgeSite {
+        self.refined_site(around, site, sites, rows, size)
+    }
+
+    /// The first distance estimate at pixel (px, py): to the nearest of the segments
+    /// `around`, negative inside (a method, not a closure, so that it inlines into the AVX2
+    /// build).
+    #[inline(always)]
+    fn local_signed(&self, around: &AroundSegments, px: usize, py: usize) -> f32 {
+        let best = around.nearest_sq([px as f32 + 0.5, py as f32 + 0.5]);
+        let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
+        if solid { -best.sqrt() } else { best.sqrt() }
+    }
+
+    /// `site` with its normal re-estimated ([`Self::refine_normals`]), `around` being scratch
+    /// memory and `[width, height]` the domain's size.
+    #[inline(always)]
+    fn refined_site(
+        &self,
+        around: &mut AroundSegments,
+        site: &EdgeSite,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+        [width, height]: [usize; 2],
+    ) -> EdgeSite {
+        let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+        let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
+        let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
+        // The sites within 2 pixels (in both axes) of each of the four pixels around,
+        // gathered once (all lie within 3 pixels of this one), their segments in
+        // separate arrays so each pixel's search runs over whole lanes (it vectorizes).
+        around.count = 0;
+        rows.for_each_around(x, y, 3, |id| around.push(&sites[id as usize]));
+        around.pad();
+        let around = &*around;
+        let local_signed = |px: usize, py: usize| self.local_signed(around, px, py);
+        let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
+        let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
+        let length = gx.hypot(gy);
+        if length.is_nan() || length <= 1e-3 {
+            return *site;
+        }
+        let normal = [gx / length, gy / length];
+        let offset = edge_offset(normal, self.at(x as i64, y as i64));
+        let centre = [x as f32 + 0.5, y as f32 + 0.5];
+        EdgeSite {
+            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+            normal,
+            pixel: site.pixel,
+            arms: None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The normal refinement compiled for AVX2 gives every site of a vase the same foot and
+    /// normal, bit for bit, as the build for any CPU.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    fn refinement_for_avx2_matches_refinement_for_any_cpu() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("this CPU has no AVX2: only the build for any CPU runs here");
+            return;
+        }
+        let profile = crate::demo::vase(256, 256).unwrap();
+        let coverage = DomainCoverage { profile: &profile, pad: 3 };
+        let (width, height) = (259, 262);
+        let sites = coverage.find_sites(width, height);
+        let mut rows = SiteRows::default();
+        rows.rebuild(&sites, height);
+        let mut around = AroundSegments::default();
+        let bits = |site: EdgeSite| [site.foot, site.normal].map(|v| v.map(f32::to_bits));
+        assert!(sites.len() > 500);
+        for site in &sites {
+            let portable = coverage.refined_site(&mut around, site, &sites, &rows, [width, height]);
+            // SAFETY: the CPU has AVX2, checked above.
+            let avx2 =
+                unsafe { coverage.refined_site_avx2(&mut around, site, &sites, &rows, [width, height]) };
+            assert_eq!(bits(portable), bits(avx2), "site at {:?}", site.pixel);
+        }
     }
 }

@@ -225,11 +225,12 @@ impl EdgeSearch<'_> {
     /// Unsigned distance (texels) from the centre `p` of texel (x, y) to the nearest edge
     /// segment, and the unit gradient of the signed distance there (texel space, y down): away
     /// from the nearest edge point outside, towards it inside, the site's outward normal on the
-    /// edge itself. `own` is the site with the nearest foot point, within [`BAND`] of `p` (its
-    /// segment is the answer should no stamp have reached the texel, which rounding could only
-    /// do at the band's very edge).
-    pub fn nearest(&self, p: [f32; 2], solid: bool, own: u32) -> (f32, [f32; 2]) {
-        let number = self.near.stamped(p[0] as usize, p[1] as usize).unwrap_or(own * 2);
+    /// edge itself. `None` where no segment stamped the texel: every texel within [`BAND`] of
+    /// a foot point is stamped (by that foot's segment at least, with [`STAMP_SLACK`] to spare
+    /// for rounding), so the caller, which asks only for those, keeps the foot's distance
+    /// should this ever happen.
+    pub fn nearest(&self, p: [f32; 2], solid: bool) -> Option<(f32, [f32; 2])> {
+        let number = self.near.stamped(p[0] as usize, p[1] as usize)?;
         let segment = self.near.segment(number);
         // The offset from the nearest point, by the stamps' arithmetic.
         let (distance_sq, offset) = segment.offset_from(p);
@@ -241,6 +242,6 @@ impl EdgeSearch<'_> {
         } else {
             self.sites[number as usize / 2].normal
         };
-        (distance, gradient)
+        Some((distance, gradient))
     }
 }

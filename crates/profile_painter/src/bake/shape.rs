@@ -400,18 +400,19 @@ mod nearest_foot {
             for x in 0..domain.width {
                 let p = [x as f32 + 0.5, y as f32 + 0.5];
                 let distance_sq = |f: &[f32; 2]| (p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2);
-                let Some((own, foot)) = baker
-                    .feet
-                    .iter()
-                    .enumerate()
-                    .min_by(|a, b| distance_sq(a.1).total_cmp(&distance_sq(b.1)))
+                let Some(foot) = baker.feet.iter().min_by(|a, b| distance_sq(a).total_cmp(&distance_sq(b)))
                 else {
                     continue;
                 };
                 if distance_sq(foot) > 9.0 {
                     continue;
                 }
-                let (found, _) = search.nearest(p, false, own as u32);
+                let Some((found, _)) = search.nearest(p, false) else {
+                    return Some(format!(
+                        "texel ({x}, {y}) of {}×{}: not stamped",
+                        domain.width, domain.height
+                    ));
+                };
                 let best = baker.near.brute_force_distance(p);
                 if found - best > 1e-4 {
                     return Some(format!(
@@ -520,7 +521,7 @@ mod timing {
             for _ in 0..15 {
                 let start = std::time::Instant::now();
                 baker.voronoi.rows_in_bands(sink.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
-                    band[dy * width] = nearest.site[width / 2];
+                    band[dy * width] = nearest.foot_x[width / 2].to_bits();
                 });
                 best[0] = best[0].min(start.elapsed().as_secs_f64() * 1e3);
                 let solver = baker.solver(&profile, domain, &sites);

@@ -4,7 +4,6 @@
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
 use super::edge_search::{BAND, EdgeSearch};
-use super::edt::NO_SITE;
 use super::pack::{byte_in_range, rg_a_word};
 use super::transform::{NearestRow, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
@@ -60,15 +59,17 @@ impl TexelSolver<'_> {
     }
 
     /// A texel within [`BAND_SQ`] of its foot point (`p`: its centre, texels): the signed
-    /// distance (texels) to the nearest edge segment and the unit gradient (object space).
+    /// distance (texels) to the nearest edge segment and the unit gradient (object space);
+    /// `None` (the texel keeps its foot's) where no segment stamped it, which the stamps' reach
+    /// rules out.
     #[inline(always)]
-    fn near_texel(&self, p: [f32; 2], sign: f32, site: u32) -> (f32, [f32; 2]) {
-        let (length, gradient) = self.search.nearest(p, sign < 0.0, site);
+    fn near_texel(&self, p: [f32; 2], sign: f32) -> Option<(f32, [f32; 2])> {
+        let (length, gradient) = self.search.nearest(p, sign < 0.0)?;
         // Object space has +y up: flip the texel-space y component.
-        (sign * length, [gradient[0], -gradient[1]])
+        Some((sign * length, [gradient[0], -gradient[1]]))
     }
 
-    /// Solves row `y`, given each texel's nearest site and foot point (`nearest`; [`NO_SITE`]:
+    /// Solves row `y`, given each texel's nearest foot point (`nearest`, perhaps with no feet:
     /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
     /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
     /// each texel's signed distance (object units, negative inside), unit gradient (object
@@ -85,7 +86,7 @@ impl TexelSolver<'_> {
         let width = nearest.width;
         let signs = self.row_signs(y, width, scratch);
         let mut chunk = SolvedChunk::default();
-        let no_edge = nearest.site[0] == NO_SITE;
+        let no_edge = nearest.no_feet;
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
             chunk.sign.copy_from_slice(&signs[range.clone()]);
@@ -116,8 +117,9 @@ impl TexelSolver<'_> {
                 for k in 0..ROW_CHUNK.min(width - x) {
                     let p = [first_x + k as f32, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
-                    if dx * dx + dy * dy <= BAND_SQ {
-                        let (signed, gradient) = self.near_texel(p, chunk.sign[k], nearest.site[x + k]);
+                    if dx * dx + dy * dy <= BAND_SQ
+                        && let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k])
+                    {
                         chunk.distance[k] = signed * self.unit;
                         (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
                     }
@@ -181,7 +183,7 @@ impl TexelSolver<'_> {
         let centre_y = y as f32 + 0.5;
         let width = nearest.width;
         let signs = self.row_signs(y, width, scratch);
-        let no_edge = nearest.site[0] == NO_SITE;
+        let no_edge = nearest.no_feet;
         let (mut words, mut signed) = ([0u32; ROW_CHUNK], [0f32; ROW_CHUNK]);
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
@@ -209,9 +211,10 @@ impl TexelSolver<'_> {
                 for k in 0..texels {
                     let p = [first_x + k as f32, centre_y];
                     let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
-                    if dx * dx + dy * dy <= BAND_SQ {
-                        let gradient;
-                        (signed[k], gradient) = self.near_texel(p, sign[k], nearest.site[x + k]);
+                    if dx * dx + dy * dy <= BAND_SQ
+                        && let Some((near_signed, gradient)) = self.near_texel(p, sign[k])
+                    {
+                        signed[k] = near_signed;
                         words[k] = texel_word(signed[k], gradient, sign[k], blue);
                     }
                 }

@@ -72,9 +72,8 @@ pub(super) struct FootVoronoi {
     /// Site ids in increasing foot x, and each site's place in that order.
     by_x: Vec<u32>,
     rank: Vec<u32>,
-    /// The site and foot (f32, as the texel pass uses it) of each rank, one load for a row's
-    /// run of texels.
-    cell_by_rank: Vec<CellSite>,
+    /// The foot (f32, as the texel pass uses it) of each rank.
+    foot_by_rank: Vec<[f32; 2]>,
     /// The groups of right neighbours (larger x) of the site of rank `r`, as [`group_code`],
     /// and how many groups it has.
     code_of_rank: Vec<u32>,
@@ -107,7 +106,7 @@ impl FootVoronoi {
         let n = feet.len();
         let (mut edges, mut triangles) =
             (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
-        let Self { points, by_x, rank, cell_by_rank, .. } = self;
+        let Self { points, by_x, rank, foot_by_rank, .. } = self;
         let points = &*points;
         rayon::join(
             || delaunay_triangulation(points, &mut edges, &mut triangles),
@@ -122,8 +121,8 @@ impl FootVoronoi {
                 for (place, &id) in by_x.iter().enumerate() {
                     rank[id as usize] = place as u32;
                 }
-                cell_by_rank.clear();
-                cell_by_rank.extend(by_x.iter().map(|&id| CellSite { foot: feet[id as usize], id }));
+                foot_by_rank.clear();
+                foot_by_rank.extend(by_x.iter().map(|&id| feet[id as usize]));
                 beside()
             },
         );
@@ -181,11 +180,12 @@ impl FootVoronoi {
             walk.size_for(width);
             let first = self.nearest_from(self.entry, [0.5, y as f64 + 0.5]);
             self.walk_row(y, first, &mut walk);
-            let sites = &walk.nearest.site[..width];
-            let at = |(x, &site): (usize, &u32)| {
-                (x, y, self.distance_sq(site, [x as f64 + 0.5, y as f64 + 0.5]).sqrt() + 0.5)
+            let feet = walk.nearest.foot_x[..width].iter().zip(&walk.nearest.foot_y);
+            let at = |(x, (&foot_x, &foot_y)): (usize, (&f32, &f32))| {
+                let p = [x as f64 + 0.5, y as f64 + 0.5];
+                (x, y, (p[0] - f64::from(foot_x)).hypot(p[1] - f64::from(foot_y)) + 0.5)
             };
-            sites.iter().enumerate().map(at).fold([MIN_DISTANCE_BOUND; 2], count)
+            feet.enumerate().map(at).fold([MIN_DISTANCE_BOUND; 2], count)
         };
         // The left and right columns, each walked from one texel's nearest site to the next's.
         let side = |texels: &mut dyn Iterator<Item = (usize, usize)>| {
@@ -292,6 +292,7 @@ impl FootVoronoi {
         new.clear();
         let mut cell = self.rank[first as usize];
         new.rank.push(cell);
+        new.push_foot(self.foot_by_rank[cell as usize]);
         // The first cell of `old` not passed yet.
         let mut scan = 0;
         loop {
@@ -303,6 +304,8 @@ impl FootVoronoi {
                 let from = scan;
                 let to = old.first_stop(from, centre_y, last_centre);
                 new.rank.extend_from_slice(&old.rank[from + 1..=to]);
+                new.foot_x.extend_from_slice(&old.foot_x[from + 1..=to]);
+                new.foot_y.extend_from_slice(&old.foot_y[from + 1..=to]);
                 new.a.extend_from_slice(&old.a[from..to]);
                 new.b.extend_from_slice(&old.b[from..to]);
                 new.end.extend_from_slice(&old.end[from..to]);
@@ -318,6 +321,7 @@ impl FootVoronoi {
             match self.exit(cell, centre_y) {
                 Some(exit) if exit.cross < last_centre => {
                     new.push(exit);
+                    new.push_foot(self.foot_by_rank[exit.rank as usize]);
                     cell = exit.rank;
                 }
                 _ => return,
@@ -328,9 +332,8 @@ impl FootVoronoi {
     /// The nearest site of every texel, handed over row by row. `bands` yields one item per
     /// band of [`ROW_BAND`] rows (the caller's outputs for those rows, e.g. zipped
     /// `par_chunks_mut(width * ROW_BAND)`); for every row `y`, `visit(item, y, row_in_band,
-    /// nearest)` gets the site with each texel's nearest foot and that foot
-    /// ([`NearestRow::site`] is [`NO_SITE`] everywhere when there are no sites). Bands run in
-    /// parallel.
+    /// nearest)` gets each texel's nearest foot ([`NearestRow::no_feet`] when there are no
+    /// sites). Bands run in parallel.
     pub fn rows_in_bands<B: Send>(
         &self,
         bands: impl IndexedParallelIterator<Item = B>,
@@ -352,6 +355,7 @@ impl FootVoronoi {
             let mut first = band_starts[band];
             walk.above.clear();
             walk.size_for(width);
+            walk.nearest.no_feet = self.entry == NO_SITE;
             for y in y0..(y0 + ROW_BAND).min(height) {
                 if first != NO_SITE {
                     first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
@@ -362,7 +366,7 @@ impl FootVoronoi {
         });
     }
 
-    /// Row `y`'s cells and each texel's site and foot, into `walk` (from the row above's cells
+    /// Row `y`'s cells and each texel's foot, into `walk` (from the row above's cells
     /// there, if any), `first` being the site nearest to the row's first texel.
     /// `walk` is sized for the rows ([`RowWalk::size_for`]).
     fn walk_row(&self, y: usize, first: u32, walk: &mut RowWalk) {
@@ -372,7 +376,7 @@ impl FootVoronoi {
         std::mem::swap(above, cells);
     }
 
-    /// Each texel's site and foot from the cells its row crosses.
+    /// Each texel's foot from the cells its row crosses.
     #[inline(always)]
     fn fill(&self, cells: &RowCells, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
         let width = nearest.width;
@@ -392,22 +396,19 @@ impl FootVoronoi {
             (clamped + 8_388_608.0).to_bits() & 0x7f_ffff
         }));
         ends.push(width as u32);
-        let NearestRow { site, foot_x, foot_y, .. } = nearest;
+        let NearestRow { foot_x, foot_y, .. } = nearest;
         // Slices of the padded length: runs start at most at `width`, so every write of FILL
         // texels fits.
         let padded = width + FILL;
-        let (site, foot_x, foot_y) = (&mut site[..padded], &mut foot_x[..padded], &mut foot_y[..padded]);
-        let cell_by_rank = &self.cell_by_rank[..];
+        let (foot_x, foot_y) = (&mut foot_x[..padded], &mut foot_y[..padded]);
         let mut x = 0;
-        for (&rank, &end) in cells.rank.iter().zip(ends.iter()) {
+        for ((&end, &fx), &fy) in ends.iter().zip(&cells.foot_x).zip(&cells.foot_y) {
             let end = (end as usize).min(width);
-            let CellSite { foot: [fx, fy], id } = cell_by_rank[rank as usize];
             // Runs are written FILL texels at a time, one vector store per array (the next run,
             // or nothing, is beyond; a cell without texels is overwritten by the next).
             let mut t = x;
             loop {
                 // As whole arrays: one vector store each (`fill` stored lane by lane).
-                *<&mut [u32; FILL]>::try_from(&mut site[t..t + FILL]).expect("FILL texels") = [id; FILL];
                 *<&mut [f32; FILL]>::try_from(&mut foot_x[t..t + FILL]).expect("FILL texels") = [fx; FILL];
                 *<&mut [f32; FILL]>::try_from(&mut foot_y[t..t + FILL]).expect("FILL texels") = [fy; FILL];
                 t += FILL;
@@ -417,21 +418,13 @@ impl FootVoronoi {
             }
             x = x.max(end);
         }
-        // Texels past the end take the last one's site: every lane of the texel pass stays
+        // Texels past the end take the last one's foot: every lane of the texel pass stays
         // finite.
-        let last = (site[width - 1], foot_x[width - 1], foot_y[width - 1]);
-        for t in width..site.len() {
-            (site[t], foot_x[t], foot_y[t]) = last;
+        let last = (foot_x[width - 1], foot_y[width - 1]);
+        for t in width..foot_x.len() {
+            (foot_x[t], foot_y[t]) = last;
         }
     }
-}
-
-/// A cell's site and its foot (texel coordinates, y down).
-#[derive(Clone, Copy)]
-#[repr(C, align(16))]
-struct CellSite {
-    foot: [f32; 2],
-    id: u32,
 }
 
 /// The walk's tables: the Voronoi vertices (every triangle's circumcentre and radius, NaN for a
@@ -556,6 +549,10 @@ struct Boundary {
 #[derive(Default)]
 struct RowCells {
     rank: Vec<u32>,
+    /// Each cell's site's foot (texel coordinates, y down): read in order by the fill, copied
+    /// along with the cells (a load per cell through `rank` waited on the cache).
+    foot_x: Vec<f32>,
+    foot_y: Vec<f32>,
     a: Vec<f32>,
     b: Vec<f32>,
     end: Vec<f32>,
@@ -565,10 +562,17 @@ struct RowCells {
 impl RowCells {
     fn clear(&mut self) {
         self.rank.clear();
+        self.foot_x.clear();
+        self.foot_y.clear();
         self.a.clear();
         self.b.clear();
         self.end.clear();
         self.cross.clear();
+    }
+
+    fn push_foot(&mut self, [x, y]: [f32; 2]) {
+        self.foot_x.push(x);
+        self.foot_y.push(y);
     }
 
     /// The first boundary from `from` on whose Voronoi edge ends above the row at `centre_y` or
@@ -626,8 +630,7 @@ impl RowWalk {
         let nearest = &mut self.nearest;
         nearest.width = width;
         let padded = NearestRow::padded(width);
-        if nearest.site.len() != padded {
-            nearest.site.resize(padded, NO_SITE);
+        if nearest.foot_x.len() != padded {
             nearest.foot_x.resize(padded, 0.0);
             nearest.foot_y.resize(padded, 0.0);
         }
@@ -651,24 +654,30 @@ impl FootVoronoi {
     /// `tolerance` texels, described; `None` when every texel has its nearest.
     pub(super) fn first_wrong_texel(&self, feet: &[[f32; 2]], tolerance: f64) -> Option<String> {
         let width = self.width;
-        let mut found = vec![NO_SITE; width * self.height];
+        // Each texel's foot; NaN for none.
+        let mut found = vec![[f32::NAN; 2]; width * self.height];
         if width > 0 {
             self.rows_in_bands(found.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
-                band[dy * width..(dy + 1) * width].copy_from_slice(&nearest.site[..width])
+                if !nearest.no_feet {
+                    let feet = nearest.foot_x.iter().zip(&nearest.foot_y).map(|(&x, &y)| [x, y]);
+                    for (texel, foot) in band[dy * width..(dy + 1) * width].iter_mut().zip(feet) {
+                        *texel = foot;
+                    }
+                }
             });
         }
-        for (index, &id) in found.iter().enumerate() {
+        for (index, &foot) in found.iter().enumerate() {
             let (x, y) = (index % width, index / width);
             if feet.is_empty() {
-                if id != NO_SITE {
-                    return Some(format!("texel ({x}, {y}): site {id} without any feet"));
+                if !foot[0].is_nan() {
+                    return Some(format!("texel ({x}, {y}): foot {foot:?} without any feet"));
                 }
                 continue;
             }
             let p = [x as f64 + 0.5, y as f64 + 0.5];
             let distance = |f: [f32; 2]| (p[0] - f[0] as f64).hypot(p[1] - f[1] as f64);
             let best = feet.iter().map(|&f| distance(f)).fold(f64::INFINITY, f64::min);
-            let got = distance(feet[id as usize]);
+            let got = distance(foot);
             if got - best > tolerance {
                 return Some(format!(
                     "{width}×{} with {} feet, texel ({x}, {y}): {got} against {best}",
@@ -687,14 +696,15 @@ const FILL: usize = 4;
 /// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
 pub(super) const ROW_CHUNK: usize = 32;
 
-/// Per texel of a row: the site with the nearest foot point and that foot (texel coordinates,
-/// y down), in separate arrays so the texel pass loads them in vectors. Each holds
-/// [`NearestRow::padded`] entries; those past the row's end repeat its last texel's.
+/// Per texel of a row: the nearest foot point (texel coordinates, y down), in separate arrays
+/// so the texel pass loads them in vectors. Each holds [`NearestRow::padded`] entries; those
+/// past the row's end repeat its last texel's.
 #[derive(Default)]
 pub(super) struct NearestRow {
     /// Texels in the row.
     pub width: usize,
-    pub site: Vec<u32>,
+    /// There are no feet at all (nor edges): the arrays hold nothing meaningful.
+    pub no_feet: bool,
     pub foot_x: Vec<f32>,
     pub foot_y: Vec<f32>,
 }

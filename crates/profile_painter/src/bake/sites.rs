@@ -467,18 +467,21 @@ impl DomainCoverage<'_> {
     pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {
         let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
         let x_end = (self.profile.width() as i64 + 1).min(width as i64);
-        let rows: Vec<Vec<EdgeSite>> = (0..height)
+        // Folded into a list per task rather than one per row: a thousand allocations cost more
+        // than the rows' scan.
+        (0..height)
             .into_par_iter()
-            .map(|y| {
-                let mut sites = Vec::new();
+            .fold(Vec::new, |mut sites, y| {
                 // Only rows touching the profile can hold sites.
                 if y + 1 >= pad && y <= pad + profile_height {
                     self.for_each_site_in_row(y as i64, x_end, |x| sites.push(self.site(x, y as i64)));
                 }
                 sites
             })
-            .collect();
-        rows.into_iter().flatten().collect()
+            .reduce(Vec::new, |mut above, below| {
+                above.extend(below);
+                above
+            })
     }
 
     /// Re-estimates every site's normal from the distance to the segments around it: the

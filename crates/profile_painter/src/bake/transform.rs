@@ -183,7 +183,8 @@ impl FootVoronoi {
             let feet = walk.nearest.foot_x[..width].iter().zip(&walk.nearest.foot_y);
             let at = |(x, (&foot_x, &foot_y)): (usize, (&f32, &f32))| {
                 let p = [x as f64 + 0.5, y as f64 + 0.5];
-                (x, y, (p[0] - f64::from(foot_x)).hypot(p[1] - f64::from(foot_y)) + 0.5)
+                let (dx, dy) = (p[0] - f64::from(foot_x), p[1] - f64::from(foot_y));
+                (x, y, (dx * dx + dy * dy).sqrt() + 0.5)
             };
             feet.enumerate().map(at).fold([MIN_DISTANCE_BOUND; 2], count)
         };
@@ -291,26 +292,23 @@ impl FootVoronoi {
         }
         new.clear();
         let mut cell = self.rank[first as usize];
-        new.rank.push(cell);
-        new.push_foot(self.foot_by_rank[cell as usize]);
+        new.push_cell(cell, self.foot_by_rank[cell as usize]);
         // The first cell of `old` not passed yet.
         let mut scan = 0;
         loop {
-            while scan < old.rank.len() && old.rank[scan] < cell {
+            while scan < old.cell.len() && old.cell[scan].rank < cell {
                 scan += 1;
             }
-            if scan < old.rank.len() && old.rank[scan] == cell {
+            if scan < old.cell.len() && old.cell[scan].rank == cell {
                 // A cell of the row above: its edges go on until one ends above this row.
                 let from = scan;
                 let to = old.first_stop(from, centre_y, last_centre);
-                new.rank.extend_from_slice(&old.rank[from + 1..=to]);
-                new.foot_x.extend_from_slice(&old.foot_x[from + 1..=to]);
-                new.foot_y.extend_from_slice(&old.foot_y[from + 1..=to]);
+                new.cell.extend_from_slice(&old.cell[from + 1..=to]);
                 new.a.extend_from_slice(&old.a[from..to]);
                 new.b.extend_from_slice(&old.b[from..to]);
                 new.end.extend_from_slice(&old.end[from..to]);
                 new.cross.extend_from_slice(&old.cross[from..to]);
-                cell = old.rank[to];
+                cell = old.cell[to].rank;
                 scan = to;
                 if to < old.cross.len() && old.end[to] > centre_y {
                     // The next cell begins past the last texel centre.
@@ -320,8 +318,7 @@ impl FootVoronoi {
             // A walk step.
             match self.exit(cell, centre_y) {
                 Some(exit) if exit.cross < last_centre => {
-                    new.push(exit);
-                    new.push_foot(self.foot_by_rank[exit.rank as usize]);
+                    new.push(exit, self.foot_by_rank[exit.rank as usize]);
                     cell = exit.rank;
                 }
                 _ => return,
@@ -402,7 +399,7 @@ impl FootVoronoi {
         let padded = width + FILL;
         let (foot_x, foot_y) = (&mut foot_x[..padded], &mut foot_y[..padded]);
         let mut x = 0;
-        for ((&end, &fx), &fy) in ends.iter().zip(&cells.foot_x).zip(&cells.foot_y) {
+        for (&end, &RowCell { foot: [fx, fy], .. }) in ends.iter().zip(&cells.cell) {
             let end = (end as usize).min(width);
             // Runs are written FILL texels at a time, one vector store per array (the next run,
             // or nothing, is beyond; a cell without texels is overwritten by the next).
@@ -444,7 +441,12 @@ fn walk_tables(
         .with_min_len(1024)
         .map(|&[p, q, r]| {
             let (p, q, r) = (points[p as usize], points[q as usize], points[r as usize]);
-            circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| [x, y, (x - p[0]).hypot(y - p[1])])
+            // A square root, not `hypot` (a libm call, several times slower): texel-scale
+            // values neither overflow nor underflow.
+            circumcentre(p, q, r).map_or([f64::NAN; 3], |[x, y]| {
+                let (dx, dy) = (x - p[0], y - p[1]);
+                [x, y, (dx * dx + dy * dy).sqrt()]
+            })
         })
         .collect_into_vec(vertices);
     // Each site's edges to neighbours further right, in groups.
@@ -548,11 +550,7 @@ struct Boundary {
 /// computed in vectors.
 #[derive(Default)]
 struct RowCells {
-    rank: Vec<u32>,
-    /// Each cell's site's foot (texel coordinates, y down): read in order by the fill, copied
-    /// along with the cells (a load per cell through `rank` waited on the cache).
-    foot_x: Vec<f32>,
-    foot_y: Vec<f32>,
+    cell: Vec<RowCell>,
     a: Vec<f32>,
     b: Vec<f32>,
     end: Vec<f32>,
@@ -561,18 +559,16 @@ struct RowCells {
 
 impl RowCells {
     fn clear(&mut self) {
-        self.rank.clear();
-        self.foot_x.clear();
-        self.foot_y.clear();
+        self.cell.clear();
         self.a.clear();
         self.b.clear();
         self.end.clear();
         self.cross.clear();
     }
 
-    fn push_foot(&mut self, [x, y]: [f32; 2]) {
-        self.foot_x.push(x);
-        self.foot_y.push(y);
+    /// Starts the row in the cell of the site of x-order rank `rank`, with foot `foot`.
+    fn push_cell(&mut self, rank: u32, foot: [f32; 2]) {
+        self.cell.push(RowCell { rank, foot });
     }
 
     /// The first boundary from `from` on whose Voronoi edge ends above the row at `centre_y` or
@@ -599,14 +595,23 @@ impl RowCells {
         k
     }
 
-    /// Crosses `boundary` into its cell.
-    fn push(&mut self, boundary: Boundary) {
+    /// Crosses `boundary` into its cell, whose site's foot is `foot`.
+    fn push(&mut self, boundary: Boundary, foot: [f32; 2]) {
         self.a.push(boundary.a);
         self.b.push(boundary.b);
         self.end.push(boundary.end);
         self.cross.push(boundary.cross);
-        self.rank.push(boundary.rank);
+        self.cell.push(RowCell { rank: boundary.rank, foot });
     }
+}
+
+/// A cell a row crosses: its site's x-order rank and foot (texel coordinates, y down), together
+/// so that a stretch of cells copied from the row above is one copy and the fill reads the feet
+/// in order (a load per cell through the rank waited on the cache).
+#[derive(Clone, Copy)]
+struct RowCell {
+    rank: u32,
+    foot: [f32; 2],
 }
 
 /// Boundaries tested at once for the end of a stretch of unchanged cells.

@@ -1,46 +1,23 @@
 //! Delaunay triangulation of the edge sites' feet, for their Voronoi diagram.
 //!
-//! Randomized incremental construction with Lawson flips (Guibas, Knuth & Sharir), the points
-//! inserted in a biased randomized insertion order (Amenta, Choi & Rote: random rounds of
-//! doubling size, each sorted along a Z-order curve) and located by a visibility walk from the
-//! previous insertion. The feet lie along curves, often collinear and cocircular on straight
-//! and round edges; a sweep-hull construction (`delaunator`) needed ~100 flips per foot there
-//! (16 ms for 6 083 feet), against about 6 in random order.
+//! Guibas & Stolfi's divide and conquer on a quad-edge structure (kept primal: each directed
+//! edge knows its origin and its neighbours counterclockwise and clockwise around it): the
+//! points sorted by x (then y) are split in halves, each triangulated (the two halves of the
+//! top levels in parallel), and the halves are merged bottom-up along their common tangents.
+//! The feet lie along curves, often collinear and cocircular on straight and round edges; the
+//! merges cost about as much as the edges they cross, whatever the order of the feet, while the
+//! randomized incremental construction this replaces cost ≈ 400 ns a foot on one thread (3
+//! flips, 9 `incircle` tests and 5 walk steps each, the walks and flips waiting on memory).
 //!
 //! The predicates are exact in integers: the points are rounded onto a fixed-point grid
 //! ([`FixedPoints`], steps far below an f32 ulp of the coordinates) where `orient2d` fits 64
-//! bits and `incircle` 128. Shewchuk's adaptive floating-point predicates (the `robust` crate,
-//! which the tests check these against) took their slow exact path on every collinear run of
-//! feet, zeroing kilobytes of scratch each time: 5.7 M instructions of a 1024² bake's 110 M.
-//!
-//! The triangulation starts from a triangle far larger than the points (2²⁴ times their extent;
-//! its predicates take 128 and 256 bits), whose corners are then dropped: Delaunay edges between
-//! two real points are only lost where nearly collinear points on the convex hull put the dual
-//! Voronoi edge that far away, far outside any map.
+//! bits and `incircle` 128 (Shewchuk's adaptive floating-point predicates, the `robust` crate
+//! the tests check these against, took their slow exact path on every collinear run of feet).
+//! Points that round to the same grid point are duplicates: one of them is triangulated.
+//! The triangulation is the exact Delaunay triangulation of the rounded points: every convex
+//! hull edge is there, and no starting triangle's far corners are involved.
 
 const NONE: u32 = u32::MAX;
-
-/// `NEXT[k]` = (k + 1) mod 3, `NEXT[k + 1]` = (k + 2) mod 3.
-const NEXT: [usize; 4] = [1, 2, 0, 1];
-
-/// A counterclockwise triangle (by `orient2d`); `n[k]` is the triangle across the edge opposite
-/// `v[k]` (from `v[k + 1]` to `v[k + 2]`).
-#[derive(Clone, Copy)]
-struct Triangle {
-    v: [u32; 3],
-    n: [u32; 3],
-}
-
-struct Builder {
-    /// How many real points there are: `points` holds them, then the three far corners of the
-    /// starting triangle.
-    real: u32,
-    /// The points on the fixed-point grid (see [`FixedPoints`]), then the far corners.
-    points: Vec<[i64; 2]>,
-    triangles: Vec<Triangle>,
-    /// Triangles whose edge opposite the new point (`v[0]`) may be illegal.
-    stack: Vec<u32>,
-}
 
 /// A directed Delaunay edge between two points, and the triangles on either side of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,69 +42,399 @@ pub(super) fn delaunay_triangulation(
     edges: &mut Vec<DelaunayEdge>,
     triangles: &mut Vec<[u32; 3]>,
 ) {
+    // Few points are cut across x alone (no medians to find, no hulls to walk).
+    triangulate_with_cuts(points, edges, triangles, |distinct| distinct > ALTERNATING_CUTS_POINTS);
+}
+
+/// [`delaunay_triangulation`], cutting across the longer side at every level where
+/// `alternating(distinct points)` (see [`QuadEdges::triangulate`]).
+fn triangulate_with_cuts(
+    points: &[[f64; 2]],
+    edges: &mut Vec<DelaunayEdge>,
+    triangles: &mut Vec<[u32; 3]>,
+    alternating: impl Fn(usize) -> bool,
+) {
     edges.clear();
     triangles.clear();
     let n = points.len();
-    if n < 2 || n >= NONE as usize - 3 {
+    if n < 2 || n >= (NONE / 8) as usize {
         return;
     }
     let (low, high) = bounds(points);
     let grid = FixedPoints::new(low, high);
-    let span = grid.fixed(high).into_iter().max().unwrap_or(0).max(1);
-    let (centre, extent) = (span / 2, span << 24);
-    // Counterclockwise: +y is "up" to the predicates, whatever the texel convention.
-    let corners = [
-        [centre - 2 * extent, centre - extent],
-        [centre + 2 * extent, centre - extent],
-        [centre, centre + 2 * extent],
-    ];
-    let mut builder = Builder {
-        real: n as u32,
-        points: points.iter().map(|&p| grid.fixed(p)).chain(corners).collect(),
-        triangles: Vec::with_capacity(2 * n + 1),
-        stack: Vec::new(),
-    };
-    builder.triangles.push(Triangle { v: [n as u32, n as u32 + 1, n as u32 + 2], n: [NONE; 3] });
-    // Jump and walk: each cell of a grid over the points (about 4 cells per point) remembers a
-    // triangle touching the last point inserted in it, and a point's walk starts there (or at
-    // the last point's triangle while its cell is empty). Along a curve the previous point of
-    // the insertion order lies beyond many thin triangles; a point of the same cell is near.
-    let side = ((4 * n) as f64).sqrt().ceil() as usize;
-    let cell_size = [(high[0] - low[0]).max(1e-9) / side as f64, (high[1] - low[1]).max(1e-9) / side as f64];
-    let cell_of = |[x, y]: [f64; 2]| {
-        let column = (((x - low[0]) / cell_size[0]) as usize).min(side - 1);
-        let row = (((y - low[1]) / cell_size[1]) as usize).min(side - 1);
-        row * side + column
-    };
-    let mut cell_triangle = vec![NONE; side * side];
-    let mut last = 0u32;
-    for id in insertion_order(points, &builder.points[..n], low, high) {
-        let cell = cell_of(points[id as usize]);
-        let hint = if cell_triangle[cell] == NONE { last } else { cell_triangle[cell] };
-        if let Some(t) = builder.insert(id, hint) {
-            (last, cell_triangle[cell]) = (t, t);
+    let fixed: Vec<[i64; 2]> = points.iter().map(|&p| grid.fixed(p)).collect();
+    let mut ids = distinct(&fixed);
+    if ids.len() < 2 {
+        return;
+    }
+    let mut mesh = QuadEdges::with_capacity(ids.len());
+    // `distinct` lists the points by x then y.
+    let sorted = !alternating(ids.len());
+    mesh.triangulate(&fixed, &mut ids, sorted);
+    mesh.extract(&fixed, edges, triangles);
+}
+
+/// Triangulations of more points cut across the longer side at every level (see
+/// [`QuadEdges::triangulate`]; at 1024² a smooth edge has 3 000 feet, noise a million).
+const ALTERNATING_CUTS_POINTS: usize = 1 << 16;
+
+/// The ids of the distinct grid points, by x then y (of a point and its duplicates, the
+/// lowest id).
+fn distinct(fixed: &[[i64; 2]]) -> Vec<u32> {
+    // Coordinates lie within [0, 2³⁰]: x and y side by side in one key.
+    let mut keyed: Vec<(u64, u32)> =
+        fixed.iter().enumerate().map(|(id, &[x, y])| (((x as u64) << 31) | y as u64, id as u32)).collect();
+    keyed.sort_unstable();
+    keyed.dedup_by_key(|entry| entry.0);
+    keyed.into_iter().map(|(_, id)| id).collect()
+}
+
+/// The order a cut splits points in: by x then y (a cut across x), or by y then −x (across y:
+/// the same order turned a quarter, which keeps orientations, so one merge serves both).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Frame {
+    AcrossX,
+    AcrossY,
+}
+
+impl Frame {
+    /// The frame that cuts the longer side of the bounding box of `ids`.
+    fn across_longer_side(points: &[[i64; 2]], ids: &[u32]) -> Self {
+        let (mut low, mut high) = ([i64::MAX; 2], [i64::MIN; 2]);
+        for &id in ids {
+            let p = points[id as usize];
+            for axis in 0..2 {
+                low[axis] = low[axis].min(p[axis]);
+                high[axis] = high[axis].max(p[axis]);
+            }
+        }
+        if high[0] - low[0] >= high[1] - low[1] { Frame::AcrossX } else { Frame::AcrossY }
+    }
+
+    /// A point's place in the frame's order.
+    #[inline(always)]
+    fn key(self, [x, y]: [i64; 2]) -> (i64, i64) {
+        match self {
+            Frame::AcrossX => (x, y),
+            Frame::AcrossY => (y, -x),
         }
     }
-    let renumbered: Vec<u32> = builder
-        .triangles
-        .iter()
-        .map(|t| {
-            if t.v.iter().all(|&v| (v as usize) < n) {
-                triangles.push(t.v);
-                triangles.len() as u32 - 1
-            } else {
-                NONE
+}
+
+/// Halves of at least this many points are triangulated in parallel.
+const PARALLEL_POINTS: usize = 1024;
+
+/// A triangulation as directed edges: edge `e` and its reverse `e ^ 1` are made together.
+#[derive(Default)]
+struct QuadEdges {
+    /// The point each directed edge leaves from ([`NONE`]: deleted).
+    origin: Vec<u32>,
+    /// The next directed edge counterclockwise around the same origin, and the next clockwise.
+    onext: Vec<u32>,
+    oprev: Vec<u32>,
+}
+
+/// The reverse of directed edge `e`.
+#[inline(always)]
+fn sym(e: u32) -> u32 {
+    e ^ 1
+}
+
+impl QuadEdges {
+    #[inline(always)]
+    fn dest(&self, e: u32) -> u32 {
+        self.origin[sym(e) as usize]
+    }
+
+    #[inline(always)]
+    fn onext(&self, e: u32) -> u32 {
+        self.onext[e as usize]
+    }
+
+    #[inline(always)]
+    fn oprev(&self, e: u32) -> u32 {
+        self.oprev[e as usize]
+    }
+
+    /// The next edge counterclockwise around the face on the left of `e`.
+    #[inline(always)]
+    fn lnext(&self, e: u32) -> u32 {
+        self.oprev(sym(e))
+    }
+
+    /// The previous edge around the face on the right of `e`.
+    #[inline(always)]
+    fn rprev(&self, e: u32) -> u32 {
+        self.onext(sym(e))
+    }
+
+    /// A new edge from point `from` to point `to`, alone in its rings.
+    fn make_edge(&mut self, from: u32, to: u32) -> u32 {
+        let e = self.origin.len() as u32;
+        self.origin.extend([from, to]);
+        self.onext.extend([e, e + 1]);
+        self.oprev.extend([e, e + 1]);
+        e
+    }
+
+    /// Guibas & Stolfi's splice on the origin rings: joins the rings of `a` and `b` if they are
+    /// apart, splits them if they are one.
+    fn splice(&mut self, a: u32, b: u32) {
+        let (a_next, b_next) = (self.onext(a), self.onext(b));
+        self.onext[a as usize] = b_next;
+        self.onext[b as usize] = a_next;
+        self.oprev[b_next as usize] = a;
+        self.oprev[a_next as usize] = b;
+    }
+
+    /// A new edge from the destination of `a` to the origin of `b`, with the faces of `a` and `b`
+    /// on its left.
+    fn connect(&mut self, a: u32, b: u32) -> u32 {
+        let e = self.make_edge(self.dest(a), self.origin[b as usize]);
+        self.splice(e, self.lnext(a));
+        self.splice(sym(e), b);
+        e
+    }
+
+    fn delete(&mut self, e: u32) {
+        self.splice(e, self.oprev(e));
+        self.splice(sym(e), self.oprev(sym(e)));
+        self.origin[e as usize] = NONE;
+        self.origin[sym(e) as usize] = NONE;
+    }
+
+    /// Triangulates the points `ids` (into `points`; distinct, at least 2; reordered here) into
+    /// `self`. Returns the frame of its last cut and, in that frame's order, the
+    /// counterclockwise convex hull edge leaving the first point and the clockwise one leaving
+    /// the last.
+    ///
+    /// With `sorted` (`ids` by x then y), every cut is across x, at the middle of the list.
+    /// Otherwise each cut is across the longer side of the points' bounding box, at the median
+    /// (Dwyer's alternating cuts): cutting only across x, the feet of a dense edge (noise)
+    /// split into slivers a texel wide and a map tall, each of whose merges runs the whole
+    /// height. The halves of the top levels are triangulated in parallel.
+    fn triangulate(&mut self, points: &[[i64; 2]], ids: &mut [u32], sorted: bool) -> (Frame, [u32; 2]) {
+        if ids.len() <= 3 {
+            if !sorted {
+                ids.sort_unstable_by_key(|&id| points[id as usize]);
             }
-        })
-        .collect();
-    for (index, t) in builder.triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (from, to) = (t.v[(k + 1) % 3], t.v[(k + 2) % 3]);
-            if (from as usize) < n && (to as usize) < n {
-                let right = if t.n[k] == NONE { NONE } else { renumbered[t.n[k] as usize] };
-                edges.push(DelaunayEdge { from, to, left: renumbered[index], right });
+            return (Frame::AcrossX, self.base_case(points, ids));
+        }
+        let frame = if sorted { Frame::AcrossX } else { Frame::across_longer_side(points, ids) };
+        let middle = ids.len() / 2;
+        if !sorted {
+            ids.select_nth_unstable_by_key(middle, |&id| frame.key(points[id as usize]));
+        }
+        let (left, right) = ids.split_at_mut(middle);
+        let (left_hull, right_hull) = if left.len() + right.len() >= 2 * PARALLEL_POINTS {
+            let mut right_mesh = QuadEdges::with_capacity(right.len());
+            let (left_hull, (right_frame, right_hull)) = rayon::join(
+                || self.triangulate(points, left, sorted),
+                || right_mesh.triangulate(points, right, sorted),
+            );
+            let offset = self.append(right_mesh);
+            (left_hull, (right_frame, right_hull.map(|e| e + offset)))
+        } else {
+            (self.triangulate(points, left, sorted), self.triangulate(points, right, sorted))
+        };
+        // The hull edges in this cut's frame: as returned, or found around the hull.
+        let in_frame = |mesh: &Self, (hull_frame, hull): (Frame, [u32; 2])| {
+            if hull_frame == frame { hull } else { mesh.extremes(points, frame, hull[0]) }
+        };
+        let [left_out, left_in] = in_frame(self, left_hull);
+        let [right_in, right_out] = in_frame(self, right_hull);
+        (frame, self.merge(points, [left_out, left_in], [right_in, right_out]).into())
+    }
+
+    /// Moves `other`'s edges after `self`'s; returns the offset added to their numbers.
+    fn append(&mut self, other: QuadEdges) -> u32 {
+        let offset = self.origin.len() as u32;
+        self.origin.extend(other.origin);
+        self.onext.extend(other.onext.into_iter().map(|e| e + offset));
+        self.oprev.extend(other.oprev.into_iter().map(|e| e + offset));
+        offset
+    }
+
+    /// Room for the edges of a triangulation of `points` points.
+    fn with_capacity(points: usize) -> Self {
+        // At most 3n − 3 edges, two directed edges each.
+        let half_edges = 6 * points;
+        Self {
+            origin: Vec::with_capacity(half_edges),
+            onext: Vec::with_capacity(half_edges),
+            oprev: Vec::with_capacity(half_edges),
+        }
+    }
+
+    /// Two or three points (by x then y): an edge, a triangle, or a chain of two edges
+    /// (collinear). Returns the counterclockwise hull edge leaving the first point and the
+    /// clockwise one leaving the last.
+    fn base_case(&mut self, points: &[[i64; 2]], ids: &[u32]) -> [u32; 2] {
+        let ccw = |a: u32, b: u32, c: u32| {
+            fixed_orient(points[a as usize], points[b as usize], points[c as usize]) > 0
+        };
+        match *ids {
+            [a, b] => {
+                let e = self.make_edge(a, b);
+                [e, sym(e)]
+            }
+            [a, b, c] => {
+                let first = self.make_edge(a, b);
+                let second = self.make_edge(b, c);
+                self.splice(sym(first), second);
+                if ccw(a, b, c) {
+                    self.connect(second, first);
+                    [first, sym(second)]
+                } else if ccw(a, c, b) {
+                    let third = self.connect(second, first);
+                    [sym(third), third]
+                } else {
+                    // Collinear: a chain along the line.
+                    [first, sym(second)]
+                }
+            }
+            _ => unreachable!("two or three points"),
+        }
+    }
+
+    /// From `hull`, a convex hull edge with the outer face on its right: the counterclockwise
+    /// hull edge leaving the first point in `frame`'s order and the clockwise one leaving the
+    /// last, the hull edges a merge along a cut of that frame starts from. A walk around the
+    /// hull (every edge of a collinear chain, both ways).
+    fn extremes(&self, points: &[[i64; 2]], frame: Frame, hull: u32) -> [u32; 2] {
+        let key = |e: u32| frame.key(points[self.origin[e as usize] as usize]);
+        let (mut first, mut last_into) = (hull, hull);
+        let mut e = self.rprev(hull);
+        while e != hull {
+            if key(e) < key(first) {
+                first = e;
+            }
+            if key(sym(e)) > key(sym(last_into)) {
+                last_into = e;
+            }
+            e = self.rprev(e);
+        }
+        [first, sym(last_into)]
+    }
+
+    /// Merges two triangulations side by side (every point of the left one before every point
+    /// of the right one in a [`Frame`]'s order), each given by its outer and inner convex hull
+    /// edges as [`Self::extremes`] finds them (`[left_out, left_in]`, `[right_in, right_out]`);
+    /// returns the counterclockwise hull edge leaving the first point and the clockwise one
+    /// leaving the last.
+    fn merge(
+        &mut self,
+        points: &[[i64; 2]],
+        [mut left_out, mut left_in]: [u32; 2],
+        [mut right_in, mut right_out]: [u32; 2],
+    ) -> (u32, u32) {
+        let p = |v: u32| points[v as usize];
+        let ccw = |a: u32, b: u32, c: u32| fixed_orient(p(a), p(b), p(c)) > 0;
+        let in_circle = |a: u32, b: u32, c: u32, d: u32| fixed_incircle(p(a), p(b), p(c), p(d)) > 0;
+        // The lower common tangent.
+        loop {
+            if ccw(self.origin[right_in as usize], self.origin[left_in as usize], self.dest(left_in)) {
+                left_in = self.lnext(left_in);
+            } else if ccw(self.origin[left_in as usize], self.dest(right_in), self.origin[right_in as usize])
+            {
+                right_in = self.rprev(right_in);
+            } else {
+                break;
             }
         }
+        let mut base = self.connect(sym(right_in), left_in);
+        if self.origin[left_in as usize] == self.origin[left_out as usize] {
+            left_out = sym(base);
+        }
+        if self.origin[right_in as usize] == self.origin[right_out as usize] {
+            right_out = base;
+        }
+        // Up from the tangent: each step joins the base's ends to the next point on one side,
+        // deleting the edges that point's circle shows are no longer Delaunay.
+        loop {
+            // Above the base: right of it, as it runs from the right side to the left.
+            let above = |mesh: &Self, e: u32, base: u32| {
+                ccw(mesh.dest(e), mesh.dest(base), mesh.origin[base as usize])
+            };
+            let mut left_candidate = self.onext(sym(base));
+            let left_valid = above(self, left_candidate, base);
+            if left_valid {
+                while in_circle(
+                    self.dest(base),
+                    self.origin[base as usize],
+                    self.dest(left_candidate),
+                    self.dest(self.onext(left_candidate)),
+                ) {
+                    let next = self.onext(left_candidate);
+                    self.delete(left_candidate);
+                    left_candidate = next;
+                }
+            }
+            let mut right_candidate = self.oprev(base);
+            let right_valid = above(self, right_candidate, base);
+            if right_valid {
+                while in_circle(
+                    self.dest(base),
+                    self.origin[base as usize],
+                    self.dest(right_candidate),
+                    self.dest(self.oprev(right_candidate)),
+                ) {
+                    let next = self.oprev(right_candidate);
+                    self.delete(right_candidate);
+                    right_candidate = next;
+                }
+            }
+            if !left_valid && !right_valid {
+                break;
+            }
+            let take_right = !left_valid
+                || (right_valid
+                    && in_circle(
+                        self.dest(left_candidate),
+                        self.origin[left_candidate as usize],
+                        self.origin[right_candidate as usize],
+                        self.dest(right_candidate),
+                    ));
+            base = if take_right {
+                self.connect(right_candidate, sym(base))
+            } else {
+                self.connect(sym(base), sym(left_candidate))
+            };
+        }
+        (left_out, right_out)
+    }
+
+    /// The triangulation's directed edges and triangles (counterclockwise), in the layout
+    /// [`delaunay_triangulation`] returns.
+    fn extract(&self, points: &[[i64; 2]], edges: &mut Vec<DelaunayEdge>, triangles: &mut Vec<[u32; 3]>) {
+        let mut face = vec![NONE; self.origin.len()];
+        let mut seen = vec![false; self.origin.len()];
+        for e in 0..self.origin.len() as u32 {
+            if self.origin[e as usize] == NONE || seen[e as usize] {
+                continue;
+            }
+            let (second, third) = (self.lnext(e), self.lnext(self.lnext(e)));
+            let corners = [e, second, third].map(|edge| self.origin[edge as usize]);
+            let [a, b, c] = corners.map(|v| points[v as usize]);
+            let is_triangle = self.lnext(third) == e && fixed_orient(a, b, c) > 0;
+            if is_triangle {
+                for edge in [e, second, third] {
+                    face[edge as usize] = triangles.len() as u32;
+                    seen[edge as usize] = true;
+                }
+                triangles.push(corners);
+            } else {
+                seen[e as usize] = true;
+            }
+        }
+        edges.extend((0..self.origin.len() as u32).filter(|&e| self.origin[e as usize] != NONE).map(|e| {
+            DelaunayEdge {
+                from: self.origin[e as usize],
+                to: self.dest(e),
+                left: face[e as usize],
+                right: face[sym(e) as usize],
+            }
+        }));
     }
 }
 
@@ -141,113 +448,6 @@ fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
         }
     }
     (low, high)
-}
-
-/// A biased randomized insertion order: a deterministic shuffle cut into rounds of doubling
-/// size, each in Z-order so the walks from one insertion to the next are short. In linear time:
-/// a Fisher–Yates shuffle gives each point its round, a radix sort puts all points in Z-order,
-/// and a stable counting pass groups them by round (comparison sorts of the shuffle and of the
-/// rounds took ≈ 2.5 M instructions of a 1024² bake, on the thread everything else waits for).
-/// Points on the same grid point as one of lower index (`fixed`: the grid points) and with the
-/// same Z key are left out: the Z-order puts them side by side (a fifth of the feet at 1024²,
-/// exact duplicates from both pixels across an axis-aligned hard edge), and each would otherwise
-/// cost a walk. Two points that round to one grid point across a Z cell's border are still both
-/// listed; [`Builder::insert`] skips the second.
-fn insertion_order(points: &[[f64; 2]], fixed: &[[i64; 2]], low: [f64; 2], high: [f64; 2]) -> Vec<u32> {
-    let n = points.len();
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut random = move || {
-        // SplitMix64.
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut h = state;
-        h = (h ^ (h >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        h = (h ^ (h >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        h ^ (h >> 31)
-    };
-    let mut shuffled: Vec<u32> = (0..n as u32).collect();
-    for i in (1..n).rev() {
-        // A uniform place in 0..=i by multiply-shift (no division).
-        let j = (((random() >> 32) * (i as u64 + 1)) >> 32) as usize;
-        shuffled.swap(i, j);
-    }
-    // Rounds of 16, 16, 32, 64, … points of the shuffle.
-    let mut round = vec![0u8; n];
-    let (mut start, mut end, mut rounds) = (0, n.min(16), 0u8);
-    while start < n {
-        for &id in &shuffled[start..end] {
-            round[id as usize] = rounds;
-        }
-        rounds += 1;
-        (start, end) = (end, (end * 2).min(n));
-    }
-    let scale = [65535.0 / (high[0] - low[0]).max(1e-9), 65535.0 / (high[1] - low[1]).max(1e-9)];
-    let spread = |v: f64| {
-        // An i32 cast: conversions to u64 take several instructions on baseline x86-64.
-        let mut x = (v as i32 as u32) & 0xffff;
-        x = (x | (x << 8)) & 0x00ff_00ff;
-        x = (x | (x << 4)) & 0x0f0f_0f0f;
-        x = (x | (x << 2)) & 0x3333_3333;
-        (x | (x << 1)) & 0x5555_5555
-    };
-    let mut keyed: Vec<(u32, u32)> = points
-        .iter()
-        .enumerate()
-        .map(|(id, p)| {
-            (spread((p[0] - low[0]) * scale[0]) | (spread((p[1] - low[1]) * scale[1]) << 1), id as u32)
-        })
-        .collect();
-    // Least significant digit first, 8 bits a pass: stable, so the Z-order is complete.
-    let mut other = vec![(0u32, 0u32); n];
-    for shift in [0, 8, 16, 24] {
-        let mut start = [0usize; 257];
-        for &(key, _) in &keyed {
-            start[((key >> shift) & 0xff) as usize + 1] += 1;
-        }
-        for digit in 0..256 {
-            start[digit + 1] += start[digit];
-        }
-        for &entry in &keyed {
-            let digit = ((entry.0 >> shift) & 0xff) as usize;
-            other[start[digit]] = entry;
-            start[digit] += 1;
-        }
-        std::mem::swap(&mut keyed, &mut other);
-    }
-    // Duplicates share a Z key: each run of equal keys (a point or two) is compared within.
-    const DUPLICATE: u8 = u8::MAX;
-    let mut run = 0;
-    for i in 1..n {
-        if keyed[i].0 != keyed[run].0 {
-            run = i;
-            continue;
-        }
-        let id = keyed[i].1;
-        for &(_, earlier) in &keyed[run..i] {
-            if fixed[earlier as usize] == fixed[id as usize] && round[earlier as usize] != DUPLICATE {
-                round[id.max(earlier) as usize] = DUPLICATE;
-                break;
-            }
-        }
-    }
-    // Grouped by round, each round keeping the Z-order.
-    let mut start = vec![0usize; rounds as usize + 1];
-    for &id in &shuffled {
-        if round[id as usize] != DUPLICATE {
-            start[round[id as usize] as usize + 1] += 1;
-        }
-    }
-    for r in 0..rounds as usize {
-        start[r + 1] += start[r];
-    }
-    let mut order = vec![0u32; start[rounds as usize]];
-    for &(_, id) in &keyed {
-        let r = round[id as usize];
-        if r != DUPLICATE {
-            order[start[r as usize]] = id;
-            start[r as usize] += 1;
-        }
-    }
-    order
 }
 
 /// The fixed-point grid the points are triangulated on: coordinates from the points' lowest
@@ -303,203 +503,6 @@ fn fixed_incircle(a: [i64; 2], b: [i64; 2], c: [i64; 2], d: [i64; 2]) -> i128 {
         + lift(cdx, cdy) * i128::from(adx * bdy - bdx * ady)
 }
 
-/// The sign of [`fixed_orient`] (−1, 0 or 1) where some of the points may be far corners
-/// (coordinates within 2⁵⁶): differences within 2⁵⁷, products within 2¹¹⁴, in 128 bits.
-fn far_orient(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
-    let d = |p: [i64; 2], q: [i64; 2], axis: usize| i128::from(p[axis] - q[axis]);
-    (d(b, a, 0) * d(c, a, 1) - d(b, a, 1) * d(c, a, 0)).signum() as i64
-}
-
-/// Whether [`fixed_incircle`] is positive where some of the points may be far corners
-/// (coordinates within 2⁵⁶): lifts and cross products within 2¹¹⁵, their products within
-/// 2²³⁰, summed in 256 bits.
-fn far_incircle_is_positive(a: [i64; 2], b: [i64; 2], c: [i64; 2], d: [i64; 2]) -> bool {
-    let [adx, ady] = [a[0] - d[0], a[1] - d[1]].map(i128::from);
-    let [bdx, bdy] = [b[0] - d[0], b[1] - d[1]].map(i128::from);
-    let [cdx, cdy] = [c[0] - d[0], c[1] - d[1]].map(i128::from);
-    let lift = |x: i128, y: i128| x * x + y * y;
-    let sum = Wide::product(lift(adx, ady), bdx * cdy - cdx * bdy)
-        .plus(Wide::product(lift(bdx, bdy), cdx * ady - adx * cdy))
-        .plus(Wide::product(lift(cdx, cdy), adx * bdy - bdx * ady));
-    sum.high > 0 || (sum.high == 0 && sum.low > 0)
-}
-
-/// A signed 256-bit integer, `high × 2¹²⁸ + low` (two's complement), for
-/// [`far_incircle_is_positive`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Wide {
-    high: i128,
-    low: u128,
-}
-
-impl Wide {
-    /// The exact product of `a` and `b`.
-    fn product(a: i128, b: i128) -> Self {
-        let (x, y) = (a.unsigned_abs(), b.unsigned_abs());
-        let halves = |v: u128| (v >> 64, v & u128::from(u64::MAX));
-        let ((x1, x0), (y1, y0)) = (halves(x), halves(y));
-        let (middle, middle_carry) = (x0 * y1).overflowing_add(x1 * y0);
-        let (low, low_carry) = (x0 * y0).overflowing_add(middle << 64);
-        let high = (x1 * y1)
-            .wrapping_add(middle >> 64)
-            .wrapping_add(u128::from(middle_carry) << 64)
-            .wrapping_add(u128::from(low_carry));
-        let magnitude = Self { high: high as i128, low };
-        if (a < 0) != (b < 0) { magnitude.negated() } else { magnitude }
-    }
-
-    fn negated(self) -> Self {
-        let low = (!self.low).wrapping_add(1);
-        Self { high: (!self.high).wrapping_add(i128::from(low == 0)), low }
-    }
-
-    fn plus(self, other: Self) -> Self {
-        let (low, carry) = self.low.overflowing_add(other.low);
-        Self { high: self.high.wrapping_add(other.high).wrapping_add(i128::from(carry)), low }
-    }
-}
-
-impl Builder {
-    fn point(&self, id: u32) -> [i64; 2] {
-        self.points[id as usize]
-    }
-
-    /// The sign of twice the signed area of a, b, c (positive counterclockwise), exactly.
-    #[inline(always)]
-    fn orient(&self, a: u32, b: u32, c: u32) -> i64 {
-        let (pa, pb, pc) = (self.point(a), self.point(b), self.point(c));
-        if a < self.real && b < self.real && c < self.real {
-            fixed_orient(pa, pb, pc)
-        } else {
-            far_orient(pa, pb, pc)
-        }
-    }
-
-    /// Whether `d` lies strictly inside the circle through `a`, `b`, `c` (counterclockwise),
-    /// exactly.
-    #[inline(always)]
-    fn in_circle(&self, a: u32, b: u32, c: u32, d: u32) -> bool {
-        let (pa, pb, pc, pd) = (self.point(a), self.point(b), self.point(c), self.point(d));
-        if a < self.real && b < self.real && c < self.real && d < self.real {
-            fixed_incircle(pa, pb, pc, pd) > 0
-        } else {
-            far_incircle_is_positive(pa, pb, pc, pd)
-        }
-    }
-
-    /// The triangle containing point `p` (inside or on its border), by a visibility walk: on a
-    /// Delaunay triangulation it always ends, so it needs no random edge order; the edge just
-    /// crossed is not tested again.
-    fn locate(&self, p: u32, mut t: u32) -> u32 {
-        let mut from = NONE;
-        for _ in 0..4 * self.triangles.len() + 16 {
-            let triangle = self.triangles[t as usize];
-            let crossed = (0..3).find(|&k| {
-                triangle.n[k] != from && self.orient(triangle.v[NEXT[k]], triangle.v[NEXT[k + 1]], p) < 0
-            });
-            match crossed {
-                Some(k) => (from, t) = (t, triangle.n[k]),
-                None => return t,
-            }
-        }
-        (0..self.triangles.len() as u32)
-            .find(|&t| {
-                let v = self.triangles[t as usize].v;
-                (0..3).all(|k| self.orient(v[(k + 1) % 3], v[(k + 2) % 3], p) >= 0)
-            })
-            .unwrap_or(0)
-    }
-
-    /// In triangle `t`, points the neighbour entry that was `old` to `new`.
-    fn relink(&mut self, t: u32, old: u32, new: u32) {
-        if t == NONE {
-            return;
-        }
-        for k in 0..3 {
-            if self.triangles[t as usize].n[k] == old {
-                self.triangles[t as usize].n[k] = new;
-                return;
-            }
-        }
-    }
-
-    /// Triangle `t` rotated so that index 0 is vertex position `k`.
-    fn rotated(&self, t: u32, k: usize) -> Triangle {
-        let old = self.triangles[t as usize];
-        Triangle {
-            v: [old.v[k], old.v[(k + 1) % 3], old.v[(k + 2) % 3]],
-            n: [old.n[k], old.n[(k + 1) % 3], old.n[(k + 2) % 3]],
-        }
-    }
-
-    /// Inserts point `p`, searching from triangle `hint`; returns a triangle touching it, or
-    /// `None` for a duplicate point.
-    fn insert(&mut self, p: u32, hint: u32) -> Option<u32> {
-        let t = self.locate(p, hint);
-        let triangle = self.triangles[t as usize];
-        let position = self.point(p);
-        if triangle.v.iter().any(|&v| self.point(v) == position) {
-            return None;
-        }
-        let on_edge = (0..3).find(|&k| self.orient(triangle.v[(k + 1) % 3], triangle.v[(k + 2) % 3], p) == 0);
-        match on_edge {
-            None => self.split_in_three(p, t),
-            Some(k) => self.split_in_four(p, t, k),
-        }
-        while let Some(t) = self.stack.pop() {
-            self.legalize(t);
-        }
-        Some(t)
-    }
-
-    fn split_in_three(&mut self, p: u32, t: u32) {
-        let Triangle { v: [v0, v1, v2], n: [n0, n1, n2] } = self.triangles[t as usize];
-        let t1 = self.triangles.len() as u32;
-        let t2 = t1 + 1;
-        self.triangles[t as usize] = Triangle { v: [p, v1, v2], n: [n0, t1, t2] };
-        self.triangles.push(Triangle { v: [p, v2, v0], n: [n1, t2, t] });
-        self.triangles.push(Triangle { v: [p, v0, v1], n: [n2, t, t1] });
-        self.relink(n1, t, t1);
-        self.relink(n2, t, t2);
-        self.stack.extend([t, t1, t2]);
-    }
-
-    /// `p` lies on the edge of `t` opposite its vertex position `k`.
-    fn split_in_four(&mut self, p: u32, t: u32, k: usize) {
-        let Triangle { v: [c, a, b], n: [u, n_bc, n_ca] } = self.rotated(t, k);
-        let j = (0..3).find(|&j| self.triangles[u as usize].n[j] == t).expect("neighbours are mutual");
-        let Triangle { v: [d, _, _], n: [_, n_ad, n_db] } = self.rotated(u, j);
-        let t2 = self.triangles.len() as u32;
-        let t4 = t2 + 1;
-        self.triangles[t as usize] = Triangle { v: [p, c, a], n: [n_ca, u, t2] };
-        self.triangles.push(Triangle { v: [p, b, c], n: [n_bc, t, t4] });
-        self.triangles[u as usize] = Triangle { v: [p, a, d], n: [n_ad, t4, t] };
-        self.triangles.push(Triangle { v: [p, d, b], n: [n_db, t2, u] });
-        self.relink(n_bc, t, t2);
-        self.relink(n_db, u, t4);
-        self.stack.extend([t, t2, u, t4]);
-    }
-
-    /// Flips the edge of `t` opposite its new point `v[0]` if the triangle across it has its
-    /// far vertex inside `t`'s circumcircle.
-    fn legalize(&mut self, t: u32) {
-        let Triangle { v: [p, a, b], n: [u, n_bp, n_pa] } = self.triangles[t as usize];
-        if u == NONE {
-            return;
-        }
-        let j = (0..3).find(|&j| self.triangles[u as usize].n[j] == t).expect("neighbours are mutual");
-        let Triangle { v: [q, _, _], n: [_, n_aq, n_qb] } = self.rotated(u, j);
-        if !self.in_circle(p, a, b, q) {
-            return;
-        }
-        self.triangles[t as usize] = Triangle { v: [p, a, q], n: [n_aq, u, n_pa] };
-        self.triangles[u as usize] = Triangle { v: [p, q, b], n: [n_qb, n_bp, t] };
-        self.relink(n_aq, u, t);
-        self.relink(n_bp, t, u);
-        self.stack.extend([t, u]);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use robust::{Coord, incircle, orient2d};
@@ -517,20 +520,54 @@ mod tests {
         points.iter().map(|&p| grid.fixed(p).map(|v| v as f64)).collect()
     }
 
+    /// The convex hull's corners, counterclockwise (Andrew's monotone chain).
+    fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let mut sorted = points.to_vec();
+        sorted.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+        sorted.dedup();
+        if sorted.len() < 3 {
+            return sorted;
+        }
+        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+            (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+        };
+        let mut hull: Vec<[f64; 2]> = Vec::new();
+        for pass in [sorted.clone(), sorted.iter().rev().copied().collect()] {
+            let start = hull.len();
+            for p in pass {
+                while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
+                    hull.pop();
+                }
+                hull.push(p);
+            }
+            hull.pop();
+        }
+        hull
+    }
+
     /// Every triangle of real points (on the fixed-point grid) has no point strictly inside its
     /// circumcircle, and the edges come in pairs.
     fn assert_delaunay(points: &[[f64; 2]]) {
-        let (mut edges, mut triangles) = (Vec::new(), Vec::new());
-        delaunay_triangulation(points, &mut edges, &mut triangles);
+        for alternating in [false, true] {
+            let (mut edges, mut triangles) = (Vec::new(), Vec::new());
+            triangulate_with_cuts(points, &mut edges, &mut triangles, |_| alternating);
+            assert_triangulation_is_delaunay(points, &edges, &triangles);
+        }
+    }
+
+    /// See [`assert_delaunay`]; of many edges only a sample is checked against every point.
+    fn assert_triangulation_is_delaunay(points: &[[f64; 2]], edges: &[DelaunayEdge], triangles: &[[u32; 3]]) {
         let points = &on_fixed_grid(points)[..];
-        for &[a, b, c] in &triangles {
-            let edge = |u: u32, w: u32| edges.iter().any(|e| (e.from, e.to) == (u, w));
+        let index: std::collections::HashMap<(u32, u32), usize> =
+            edges.iter().enumerate().map(|(k, e)| ((e.from, e.to), k)).collect();
+        for &[a, b, c] in triangles {
+            let edge = |u: u32, w: u32| index.contains_key(&(u, w));
             assert!(edge(a, b) && edge(b, c) && edge(c, a), "triangle {a} {b} {c} has its edges");
             assert!(orient2d(coord(points, a), coord(points, b), coord(points, c)) > 0.0, "counterclockwise");
         }
         // Each edge's side triangles hold it, on the side named; the reverse edge has them
         // swapped.
-        for e in &edges {
+        for e in edges {
             for (t, sign) in [(e.left, 1.0), (e.right, -1.0)] {
                 if t == NO_TRIANGLE {
                     continue;
@@ -541,9 +578,25 @@ mod tests {
                 let o = orient2d(coord(points, e.from), coord(points, e.to), coord(points, apex));
                 assert!(o * sign > 0.0, "{e:?}: apex {apex} on the wrong side");
             }
-            let reverse = edges.iter().find(|r| (r.from, r.to) == (e.to, e.from)).unwrap();
+            let reverse = &edges[index[&(e.to, e.from)]];
             assert_eq!((reverse.left, reverse.right), (e.right, e.left));
         }
+        // The triangles tile the convex hull of the distinct points: their areas add up to
+        // the hull's (twice the areas, exact in these magnitudes).
+        let twice_area = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        };
+        let triangles_area: f64 = triangles
+            .iter()
+            .map(|&[a, b, c]| twice_area(points[a as usize], points[b as usize], points[c as usize]))
+            .sum();
+        let hull = convex_hull(points);
+        let hull_area: f64 =
+            (1..hull.len().saturating_sub(1)).map(|k| twice_area(hull[0], hull[k], hull[k + 1])).sum();
+        assert!(
+            (triangles_area - hull_area).abs() <= 1e-9 * hull_area.abs().max(1.0),
+            "triangles {triangles_area} for a hull of {hull_area}"
+        );
         let edges: Vec<(u32, u32)> = edges.iter().map(|e| (e.from, e.to)).collect();
         let set: std::collections::HashSet<(u32, u32)> = edges.iter().copied().collect();
         assert_eq!(set.len(), edges.len(), "each directed edge once");
@@ -551,7 +604,7 @@ mod tests {
             assert!(set.contains(&(b, a)), "edge {a}–{b} in both directions");
         }
         let c = |i: u32| coord(points, i);
-        for &(a, b) in &edges {
+        for &(a, b) in edges.iter().step_by((edges.len() / 3000).max(1)) {
             // Some empty circle passes through a and b: the edge is locally Delaunay against
             // every third point on either side, checked through the triangles they form.
             let (mut left, mut right) = (None::<u32>, None::<u32>);
@@ -583,49 +636,22 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
 
-        /// The integer predicates agree in sign with Shewchuk's exact ones: on the grid
+        /// The integer predicates agree in sign with Shewchuk's exact ones on the grid
         /// (coordinates within [0, 2³⁰], on a coarse lattice so that degenerate cases are
-        /// common), and with far corners (within 2⁵⁶, multiples of 8 so that floats hold them
-        /// exactly).
+        /// common).
         #[test]
         fn integer_predicates_agree_with_shewchuks(
             grid in proptest::collection::vec((0i64..6, 0i64..6), 4),
             scale in 0u32..28,
-            far in proptest::collection::vec((-(1i64 << 53)..(1i64 << 53), -(1i64 << 53)..(1i64 << 53)), 4),
-            far_count in 0usize..4,
         ) {
-            let mut points: Vec<[i64; 2]> = grid.iter().map(|&(x, y)| [x << scale, y << scale]).collect();
-            for (point, &(x, y)) in points.iter_mut().zip(&far).take(far_count) {
-                *point = [x * 8, y * 8];
-            }
+            let points: Vec<[i64; 2]> = grid.iter().map(|&(x, y)| [x << scale, y << scale]).collect();
             let c = |p: [i64; 2]| Coord { x: p[0] as f64, y: p[1] as f64 };
             let [a, b, q, d] = [points[0], points[1], points[2], points[3]];
             let orient = orient2d(c(a), c(b), c(q));
             let orient_sign = if orient > 0.0 { 1 } else if orient < 0.0 { -1 } else { 0 };
-            proptest::prop_assert_eq!(far_orient(a, b, q), orient_sign);
-            let inside = incircle(c(a), c(b), c(q), c(d)) > 0.0;
-            proptest::prop_assert_eq!(far_incircle_is_positive(a, b, q, d), inside);
-            if far_count == 0 {
-                proptest::prop_assert_eq!(fixed_orient(a, b, q).signum(), far_orient(a, b, q));
-                proptest::prop_assert_eq!(fixed_incircle(a, b, q, d) > 0, inside);
-            }
+            proptest::prop_assert_eq!(fixed_orient(a, b, q).signum(), orient_sign);
+            proptest::prop_assert_eq!(fixed_incircle(a, b, q, d) > 0, incircle(c(a), c(b), c(q), c(d)) > 0.0);
         }
-    }
-
-    /// The 256-bit product against 128-bit products where those fit, and one that does not.
-    #[test]
-    fn wide_products_are_exact() {
-        for (a, b) in [(3i128, -7i128), (-(1 << 60), 1 << 60), (0, -5), (-(1 << 100), -(1 << 20))] {
-            let product = a * b;
-            let expected = Wide { high: if product < 0 { -1 } else { 0 }, low: product as u128 };
-            assert_eq!(Wide::product(a, b), expected, "{a} × {b}");
-        }
-        // (2¹¹⁵ + 1)² = 2²³⁰ + 2¹¹⁶ + 1.
-        let big = (1i128 << 115) + 1;
-        assert_eq!(Wide::product(big, big), Wide { high: 1 << 102, low: (1u128 << 116) + 1 });
-        assert_eq!(Wide::product(-big, big), Wide { high: 1 << 102, low: (1u128 << 116) + 1 }.negated());
-        let sum = Wide::product(-big, big).plus(Wide::product(big, big));
-        assert_eq!(sum, Wide { high: 0, low: 0 });
     }
 
     proptest::proptest! {
@@ -643,6 +669,30 @@ mod tests {
             points.extend(arc.iter().map(|&a| [20.0 + radius * a.cos(), 20.0 + radius * a.sin()]));
             assert_delaunay(&points);
         }
+    }
+
+    /// Enough points for the top levels' halves to be triangulated in parallel and merged across
+    /// the two meshes: feet along a vase-like outline (long straight and round runs), a lattice
+    /// patch and random points.
+    #[test]
+    fn halves_triangulated_in_parallel_merge_to_delaunay() {
+        let mut points: Vec<[f64; 2]> = (0..1500)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 1500.0;
+                [300.0 + 180.0 * a.cos() + 40.0 * (3.0 * a).sin(), 300.0 + 250.0 * a.sin()]
+            })
+            .collect();
+        points.extend((0..600).map(|k| [120.5, 40.5 + k as f64 * 0.75]));
+        points.extend((0..400).map(|k| [400.5 + (k % 20) as f64, 500.5 + (k / 20) as f64]));
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        points.extend((0..800).map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            [(seed % 60_000) as f64 / 100.0, ((seed >> 20) % 60_000) as f64 / 100.0]
+        }));
+        assert!(points.len() >= 2 * PARALLEL_POINTS);
+        assert_delaunay(&points);
     }
 
     #[test]

@@ -96,8 +96,8 @@ pub(super) struct FootVoronoi {
 
 impl FootVoronoi {
     /// Triangulates the feet (texel coordinates, y down) of the sites of a `width × height`
-    /// grid, running the caller's `beside` on the other thread meanwhile (the triangulation
-    /// runs on one).
+    /// grid, running the caller's `beside` meanwhile (rayon shares both between the threads:
+    /// the triangulation's halves are tasks of their own).
     pub fn prepare(&mut self, feet: &[[f32; 2]], width: usize, height: usize, beside: impl FnOnce() + Send) {
         self.width = width;
         self.height = height;

@@ -25,8 +25,9 @@ use super::edt::NO_SITE;
 /// within a texel or two of the edge may be counted on the wrong side.
 pub(super) const MIN_DISTANCE_BOUND: f64 = 2.0;
 
-/// Rows per task of the row walk.
-pub(super) const ROW_BAND: usize = 64;
+/// Rows per task of the row walk (32: 33 tasks at 1024², which two threads share evenly; each
+/// band's first row walks every cell, about 1 % more instructions than bands of 64).
+pub(super) const ROW_BAND: usize = 32;
 
 /// Up to [`GROUP`] Delaunay neighbours further right of a site, with the bisectors between
 /// them: one cache line, and a fixed-size group keeps the walk's inner loop free of

@@ -180,6 +180,17 @@ pub(super) struct DomainCoverage<'a> {
     pub pad: i64,
 }
 
+/// Whether the [`SKIP_RUN`] pixels of `row` from `x` on all hold `value` (no row: the padding,
+/// all 0). Without early exits, so that the test vectorizes; a function that always inlines (as
+/// a closure or through `Option::map_or` the compiler left it a call).
+#[inline(always)]
+fn run_is_uniform(row: Option<&[u16]>, x: usize, value: u16) -> bool {
+    match row {
+        Some(row) => row[x..x + SKIP_RUN].iter().fold(0, |any, &c| any | (c ^ value)) == 0,
+        None => value == 0,
+    }
+}
+
 impl DomainCoverage<'_> {
     /// Coverage in [0, 1] of domain pixel (x, y).
     pub fn at(&self, x: i64, y: i64) -> f32 {
@@ -214,12 +225,7 @@ impl DomainCoverage<'_> {
                 && let Some(here) = here
             {
                 let value = here[x];
-                // Without early exits, so that the test vectorizes.
-                let uniform = |r: Option<&[u16]>| {
-                    r.map_or(value == 0, |r| {
-                        r[x..x + SKIP_RUN].iter().fold(0, |any, &c| any | (c ^ value)) == 0
-                    })
-                };
+                let uniform = |r: Option<&[u16]>| run_is_uniform(r, x, value);
                 if (value == 0 || value == COVERAGE_ONE) && here[x - 1] == value {
                     if here[x + SKIP_RUN] == value && uniform(Some(here)) && uniform(above) && uniform(below)
                     {
@@ -229,7 +235,10 @@ impl DomainCoverage<'_> {
                     // Not the whole run: skip the pixels before the first one that differs in
                     // any of the three rows (their 4-neighbours all equal theirs), less the last
                     // (its right neighbour differs).
-                    let differs = |r: Option<&[u16]>, k: usize| r.map_or(value != 0, |r| r[x + k] != value);
+                    let differs = |r: Option<&[u16]>, k: usize| match r {
+                        Some(r) => r[x + k] != value,
+                        None => value != 0,
+                    };
                     let uniform_length = (0..SKIP_RUN)
                         .position(|k| differs(Some(here), k) || differs(above, k) || differs(below, k))
                         .unwrap_or(SKIP_RUN);

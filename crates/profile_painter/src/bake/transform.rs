@@ -400,19 +400,19 @@ impl FootVoronoi {
         let padded = width + FILL;
         let (foot_x, foot_y) = (&mut foot_x[..padded], &mut foot_y[..padded]);
         let mut x = 0;
+        // The ends lie within 0..=width (clamped above).
         for (&end, &RowCell { foot: [fx, fy], .. }) in ends.iter().zip(&cells.cell) {
-            let end = (end as usize).min(width);
-            // Runs are written FILL texels at a time, one vector store per array (the next run,
-            // or nothing, is beyond; a cell without texels is overwritten by the next).
-            let mut t = x;
-            loop {
-                // As whole arrays: one vector store each (`fill` stored lane by lane).
+            let end = end as usize;
+            // FILL texels whatever the run's length (the next run, or nothing, is beyond; a cell
+            // without texels is overwritten by the next): most runs are shorter, and a loop on
+            // their length mispredicted its exit.
+            *<&mut [f32; FILL]>::try_from(&mut foot_x[x..x + FILL]).expect("FILL texels") = [fx; FILL];
+            *<&mut [f32; FILL]>::try_from(&mut foot_y[x..x + FILL]).expect("FILL texels") = [fy; FILL];
+            let mut t = x + FILL;
+            while t < end {
                 *<&mut [f32; FILL]>::try_from(&mut foot_x[t..t + FILL]).expect("FILL texels") = [fx; FILL];
                 *<&mut [f32; FILL]>::try_from(&mut foot_y[t..t + FILL]).expect("FILL texels") = [fy; FILL];
                 t += FILL;
-                if t >= end {
-                    break;
-                }
             }
             x = x.max(end);
         }
@@ -697,7 +697,7 @@ impl FootVoronoi {
 }
 
 /// Texels a run writes at once.
-const FILL: usize = 4;
+const FILL: usize = 8;
 
 /// The texel pass's chunk of texels: [`NearestRow`] holds whole chunks.
 pub(super) const ROW_CHUNK: usize = 32;

@@ -37,41 +37,73 @@ pub(super) const NO_TRIANGLE: u32 = NONE;
 /// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and every
 /// triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both cleared
 /// first). Duplicate points are left out (they have no edges).
+#[cfg(test)]
 pub(super) fn delaunay_triangulation(
     points: &[[f64; 2]],
     edges: &mut Vec<DelaunayEdge>,
     triangles: &mut Vec<[u32; 3]>,
 ) {
-    // Few points are cut across x alone (no medians to find, no hulls to walk).
-    triangulate_with_cuts(points, edges, triangles, |distinct| distinct > ALTERNATING_CUTS_POINTS);
+    Triangulator::default().triangulate(points, edges, triangles);
 }
 
-/// [`delaunay_triangulation`], cutting across the longer side at every level where
-/// `alternating(distinct points)` (see [`QuadEdges::triangulate`]).
-fn triangulate_with_cuts(
-    points: &[[f64; 2]],
-    edges: &mut Vec<DelaunayEdge>,
-    triangles: &mut Vec<[u32; 3]>,
-    alternating: impl Fn(usize) -> bool,
-) {
-    edges.clear();
-    triangles.clear();
-    let n = points.len();
-    if n < 2 || n >= (NONE / 8) as usize {
-        return;
+/// The Delaunay triangulation's memory, kept from one bake to the next (fresh arrays of this
+/// size are mapped page by page: their first touches cost more than the triangulation).
+#[derive(Default)]
+pub(super) struct Triangulator {
+    fixed: Vec<[i64; 2]>,
+    keyed: Vec<(u64, u32)>,
+    ids: Vec<u32>,
+    mesh: QuadEdges,
+    /// The top level's right half, triangulated beside the left one.
+    right: QuadEdges,
+    face: Vec<u32>,
+    seen: Vec<bool>,
+}
+
+impl Triangulator {
+    /// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and
+    /// every triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both
+    /// cleared first). Duplicate points are left out (they have no edges).
+    pub fn triangulate(
+        &mut self,
+        points: &[[f64; 2]],
+        edges: &mut Vec<DelaunayEdge>,
+        triangles: &mut Vec<[u32; 3]>,
+    ) {
+        // Few points are cut across x alone (no medians to find, no hulls to walk).
+        self.triangulate_with_cuts(points, edges, triangles, |distinct| distinct > ALTERNATING_CUTS_POINTS);
     }
-    let (low, high) = bounds(points);
-    let grid = FixedPoints::new(low, high);
-    let fixed: Vec<[i64; 2]> = points.iter().map(|&p| grid.fixed(p)).collect();
-    let mut ids = distinct(&fixed);
-    if ids.len() < 2 {
-        return;
+
+    /// [`Self::triangulate`], cutting across the longer side at every level where
+    /// `alternating(distinct points)` (see [`QuadEdges::triangulate`]).
+    fn triangulate_with_cuts(
+        &mut self,
+        points: &[[f64; 2]],
+        edges: &mut Vec<DelaunayEdge>,
+        triangles: &mut Vec<[u32; 3]>,
+        alternating: impl Fn(usize) -> bool,
+    ) {
+        edges.clear();
+        triangles.clear();
+        let n = points.len();
+        if n < 2 || n >= (NONE / 8) as usize {
+            return;
+        }
+        let (low, high) = bounds(points);
+        let grid = FixedPoints::new(low, high);
+        let Self { fixed, keyed, ids, mesh, right, face, seen } = self;
+        fixed.clear();
+        fixed.extend(points.iter().map(|&p| grid.fixed(p)));
+        distinct(fixed, keyed, ids);
+        if ids.len() < 2 {
+            return;
+        }
+        mesh.clear(ids.len());
+        // `distinct` lists the points by x then y.
+        let sorted = !alternating(ids.len());
+        mesh.triangulate(fixed, ids, sorted, right);
+        mesh.extract(fixed, (face, seen), edges, triangles);
     }
-    let mut mesh = QuadEdges::with_capacity(ids.len());
-    // `distinct` lists the points by x then y.
-    let sorted = !alternating(ids.len());
-    mesh.triangulate(&fixed, &mut ids, sorted);
-    mesh.extract(&fixed, edges, triangles);
 }
 
 /// Triangulations of more points cut across the longer side at every level (see
@@ -79,14 +111,15 @@ fn triangulate_with_cuts(
 const ALTERNATING_CUTS_POINTS: usize = 1 << 16;
 
 /// The ids of the distinct grid points, by x then y (of a point and its duplicates, the
-/// lowest id).
-fn distinct(fixed: &[[i64; 2]]) -> Vec<u32> {
+/// lowest id), into `ids`; `keyed` is scratch memory.
+fn distinct(fixed: &[[i64; 2]], keyed: &mut Vec<(u64, u32)>, ids: &mut Vec<u32>) {
     // Coordinates lie within [0, 2³⁰]: x and y side by side in one key.
-    let mut keyed: Vec<(u64, u32)> =
-        fixed.iter().enumerate().map(|(id, &[x, y])| (((x as u64) << 31) | y as u64, id as u32)).collect();
+    keyed.clear();
+    keyed.extend(fixed.iter().enumerate().map(|(id, &[x, y])| (((x as u64) << 31) | y as u64, id as u32)));
     keyed.sort_unstable();
     keyed.dedup_by_key(|entry| entry.0);
-    keyed.into_iter().map(|(_, id)| id).collect()
+    ids.clear();
+    ids.extend(keyed.iter().map(|&(_, id)| id));
 }
 
 /// The order a cut splits points in: by x then y (a cut across x), or by y then −x (across y:
@@ -213,7 +246,15 @@ impl QuadEdges {
     /// (Dwyer's alternating cuts): cutting only across x, the feet of a dense edge (noise)
     /// split into slivers a texel wide and a map tall, each of whose merges runs the whole
     /// height. The halves of the top levels are triangulated in parallel.
-    fn triangulate(&mut self, points: &[[i64; 2]], ids: &mut [u32], sorted: bool) -> (Frame, [u32; 2]) {
+    ///
+    /// `spare` is memory for the right half where the halves are triangulated in parallel.
+    fn triangulate(
+        &mut self,
+        points: &[[i64; 2]],
+        ids: &mut [u32],
+        sorted: bool,
+        spare: &mut QuadEdges,
+    ) -> (Frame, [u32; 2]) {
         if ids.len() <= 3 {
             if !sorted {
                 ids.sort_unstable_by_key(|&id| points[id as usize]);
@@ -227,15 +268,16 @@ impl QuadEdges {
         }
         let (left, right) = ids.split_at_mut(middle);
         let (left_hull, right_hull) = if left.len() + right.len() >= 2 * PARALLEL_POINTS {
-            let mut right_mesh = QuadEdges::with_capacity(right.len());
+            spare.clear(right.len());
+            // Halves this large split again in parallel: in fresh memory (large maps only).
             let (left_hull, (right_frame, right_hull)) = rayon::join(
-                || self.triangulate(points, left, sorted),
-                || right_mesh.triangulate(points, right, sorted),
+                || self.triangulate(points, left, sorted, &mut QuadEdges::default()),
+                || spare.triangulate(points, right, sorted, &mut QuadEdges::default()),
             );
-            let offset = self.append(right_mesh);
+            let offset = self.append(spare);
             (left_hull, (right_frame, right_hull.map(|e| e + offset)))
         } else {
-            (self.triangulate(points, left, sorted), self.triangulate(points, right, sorted))
+            (self.triangulate(points, left, sorted, spare), self.triangulate(points, right, sorted, spare))
         };
         // The hull edges in this cut's frame: as returned, or found around the hull.
         let in_frame = |mesh: &Self, (hull_frame, hull): (Frame, [u32; 2])| {
@@ -246,23 +288,22 @@ impl QuadEdges {
         (frame, self.merge(points, [left_out, left_in], [right_in, right_out]).into())
     }
 
-    /// Moves `other`'s edges after `self`'s; returns the offset added to their numbers.
-    fn append(&mut self, other: QuadEdges) -> u32 {
+    /// Copies `other`'s edges after `self`'s; returns the offset added to their numbers.
+    fn append(&mut self, other: &QuadEdges) -> u32 {
         let offset = self.origin.len() as u32;
-        self.origin.extend(other.origin);
-        self.onext.extend(other.onext.into_iter().map(|e| e + offset));
-        self.oprev.extend(other.oprev.into_iter().map(|e| e + offset));
+        self.origin.extend_from_slice(&other.origin);
+        self.onext.extend(other.onext.iter().map(|&e| e + offset));
+        self.oprev.extend(other.oprev.iter().map(|&e| e + offset));
         offset
     }
 
-    /// Room for the edges of a triangulation of `points` points.
-    fn with_capacity(points: usize) -> Self {
+    /// No edges, and room for a triangulation of `points` points.
+    fn clear(&mut self, points: usize) {
         // At most 3n − 3 edges, two directed edges each.
         let half_edges = 6 * points;
-        Self {
-            origin: Vec::with_capacity(half_edges),
-            onext: Vec::with_capacity(half_edges),
-            oprev: Vec::with_capacity(half_edges),
+        for list in [&mut self.origin, &mut self.onext, &mut self.oprev] {
+            list.clear();
+            list.reserve(half_edges);
         }
     }
 
@@ -406,9 +447,18 @@ impl QuadEdges {
 
     /// The triangulation's directed edges and triangles (counterclockwise), in the layout
     /// [`delaunay_triangulation`] returns.
-    fn extract(&self, points: &[[i64; 2]], edges: &mut Vec<DelaunayEdge>, triangles: &mut Vec<[u32; 3]>) {
-        let mut face = vec![NONE; self.origin.len()];
-        let mut seen = vec![false; self.origin.len()];
+    /// `face` and `seen` are scratch memory.
+    fn extract(
+        &self,
+        points: &[[i64; 2]],
+        (face, seen): (&mut Vec<u32>, &mut Vec<bool>),
+        edges: &mut Vec<DelaunayEdge>,
+        triangles: &mut Vec<[u32; 3]>,
+    ) {
+        face.clear();
+        face.resize(self.origin.len(), NONE);
+        seen.clear();
+        seen.resize(self.origin.len(), false);
         for e in 0..self.origin.len() as u32 {
             if self.origin[e as usize] == NONE || seen[e as usize] {
                 continue;
@@ -550,7 +600,8 @@ mod tests {
     fn assert_delaunay(points: &[[f64; 2]]) {
         for alternating in [false, true] {
             let (mut edges, mut triangles) = (Vec::new(), Vec::new());
-            triangulate_with_cuts(points, &mut edges, &mut triangles, |_| alternating);
+            Triangulator::default()
+                .triangulate_with_cuts(points, &mut edges, &mut triangles, |_| alternating);
             assert_triangulation_is_delaunay(points, &edges, &triangles);
         }
     }

@@ -18,7 +18,7 @@
 
 use rayon::prelude::*;
 
-use super::delaunay::{DelaunayEdge, NO_TRIANGLE, delaunay_triangulation};
+use super::delaunay::{DelaunayEdge, NO_TRIANGLE, Triangulator};
 use super::edt::NO_SITE;
 
 /// The least distance bound (texels) [`FootVoronoi::distance_bounds`] gives a side: texels
@@ -85,7 +85,8 @@ pub(super) struct FootVoronoi {
     /// The Voronoi vertices: the circumcentres of the triangles and their radii (texel
     /// units; NaN for a degenerate triangle).
     vertices: Vec<[f64; 3]>,
-    /// The triangulation's edges and triangles (scratch memory kept between bakes).
+    /// The triangulation's edges and triangles, and its memory (kept between bakes).
+    triangulator: Triangulator,
     edges: Vec<DelaunayEdge>,
     triangles: Vec<[u32; 3]>,
     /// A site in the triangulation (duplicate points are left out of it), [`NO_SITE`] when
@@ -107,10 +108,10 @@ impl FootVoronoi {
         let n = feet.len();
         let (mut edges, mut triangles) =
             (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
-        let Self { points, by_x, rank, foot_by_rank, .. } = self;
+        let Self { points, by_x, rank, foot_by_rank, triangulator, .. } = self;
         let points = &*points;
         rayon::join(
-            || delaunay_triangulation(points, &mut edges, &mut triangles),
+            || triangulator.triangulate(points, &mut edges, &mut triangles),
             || {
                 // The walk visits sites in increasing x: numbered that way (`by_x`), their data
                 // lie in the order a row reads them.

@@ -51,7 +51,7 @@ pub(super) fn delaunay_triangulation(
 #[derive(Default)]
 pub(super) struct Triangulator {
     fixed: Vec<[i64; 2]>,
-    keyed: Vec<(u64, u32)>,
+    keyed: [Vec<(u64, u32)>; 2],
     ids: Vec<u32>,
     mesh: QuadEdges,
     /// The top level's right half, triangulated beside the left one.
@@ -112,11 +112,32 @@ const ALTERNATING_CUTS_POINTS: usize = 1 << 16;
 
 /// The ids of the distinct grid points, by x then y (of a point and its duplicates, the
 /// lowest id), into `ids`; `keyed` is scratch memory.
-fn distinct(fixed: &[[i64; 2]], keyed: &mut Vec<(u64, u32)>, ids: &mut Vec<u32>) {
+fn distinct(fixed: &[[i64; 2]], [keyed, other]: &mut [Vec<(u64, u32)>; 2], ids: &mut Vec<u32>) {
     // Coordinates lie within [0, 2³⁰]: x and y side by side in one key.
     keyed.clear();
     keyed.extend(fixed.iter().enumerate().map(|(id, &[x, y])| (((x as u64) << 31) | y as u64, id as u32)));
-    keyed.sort_unstable();
+    // Least significant byte first: stable, so duplicates stay in id order (a comparison sort
+    // of the pairs took 40 ns a point). A byte all keys share is skipped.
+    other.resize(keyed.len(), (0, 0));
+    for shift in (0..64).step_by(8) {
+        let digit = |key: u64| ((key >> shift) & 0xff) as usize;
+        let mut start = [0usize; 257];
+        for &(key, _) in keyed.iter() {
+            start[digit(key) + 1] += 1;
+        }
+        if start.contains(&keyed.len()) {
+            continue;
+        }
+        for d in 0..256 {
+            start[d + 1] += start[d];
+        }
+        for &entry in keyed.iter() {
+            let d = digit(entry.0);
+            other[start[d]] = entry;
+            start[d] += 1;
+        }
+        std::mem::swap(keyed, other);
+    }
     keyed.dedup_by_key(|entry| entry.0);
     ids.clear();
     ids.extend(keyed.iter().map(|&(_, id)| id));
@@ -524,10 +545,13 @@ impl FixedPoints {
         Self { low, steps_per_unit }
     }
 
+    /// The grid point nearest to a point of the bounding box (halves rounded up: the offsets
+    /// from the lowest corner are never negative, so adding ½ and truncating rounds them, where
+    /// `round` is a library call on baseline x86-64).
     fn fixed(&self, [x, y]: [f64; 2]) -> [i64; 2] {
         [
-            ((x - self.low[0]) * self.steps_per_unit).round() as i64,
-            ((y - self.low[1]) * self.steps_per_unit).round() as i64,
+            ((x - self.low[0]) * self.steps_per_unit + 0.5) as i64,
+            ((y - self.low[1]) * self.steps_per_unit + 0.5) as i64,
         ]
     }
 }

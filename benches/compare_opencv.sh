@@ -52,3 +52,21 @@ for size in sorted(before):
     opencv = 0.5 * (before[size] + after[size])
     print(f"| {size}² | {full:.1f} ms | {cold:.1f} ms | {edt:.1f} ms | {before[size]:.1f} / {after[size]:.1f} ms | {full / opencv:.2f} |")
 PY
+# Alternating rounds at the goal's sizes: OpenCV's median and the bake's median, timed back to
+# back (about a second a round), and the ratio per round; the median of the rounds' ratios is
+# the least disturbed by the machine's drift (criterion's runs above take seconds per size).
+cargo build --quiet --release -p profile_painter --example bake_median
+echo
+echo "| size | rounds: full bake / OpenCV (ms) | ratio per round | median ratio |"
+echo "|---:|---|---|---:|"
+for size in 1024 2048; do
+  pairs="" ratios=()
+  for round in 1 2 3 4 5 6 7; do
+    opencv=$("$venv/bin/python" benches/opencv_edt.py "$images" "$size" | awk '!/^#/{print $2}')
+    ours=$(target/release/examples/bake_median "$size" 21 | awk '{print $2}')
+    pairs+="$(printf '%.1f/%.1f ' "$ours" "$opencv")"
+    ratios+=("$(awk -v a="$ours" -v b="$opencv" 'BEGIN{printf "%.2f", a / b}')")
+  done
+  median=$(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 4p)
+  echo "| ${size}² | ${pairs% } | ${ratios[*]} | **${median}** |"
+done

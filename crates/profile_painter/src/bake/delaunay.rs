@@ -116,28 +116,32 @@ fn distinct(fixed: &[[i64; 2]], [keyed, other]: &mut [Vec<(u64, u32)>; 2], ids: 
     // Coordinates lie within [0, 2³⁰]: x and y side by side in one key.
     keyed.clear();
     keyed.extend(fixed.iter().enumerate().map(|(id, &[x, y])| (((x as u64) << 31) | y as u64, id as u32)));
-    // Least significant byte first: stable, so duplicates stay in id order (a comparison sort
-    // of the pairs took 40 ns a point). A byte all keys share is skipped.
-    other.resize(keyed.len(), (0, 0));
-    for shift in (0..64).step_by(8) {
-        let digit = |key: u64| ((key >> shift) & 0xff) as usize;
-        let mut start = [0usize; 257];
-        for &(key, _) in keyed.iter() {
-            start[digit(key) + 1] += 1;
-        }
-        if start.contains(&keyed.len()) {
-            continue;
-        }
-        for d in 0..256 {
-            start[d + 1] += start[d];
-        }
-        for &entry in keyed.iter() {
-            let d = digit(entry.0);
-            other[start[d]] = entry;
-            start[d] += 1;
-        }
-        std::mem::swap(keyed, other);
+    // By the key's top 12 bits (x's) into buckets, then each bucket by comparison (points of
+    // one vertical run share a bucket): two passes and small sorts, where a comparison sort of
+    // all the pairs took 40 ns a point and a byte-wise radix sort 30.
+    const BUCKET_BITS: u32 = 12;
+    // Keys lie below 2⁶² (x within 2³⁰, shifted by 31).
+    let shift = 62 - BUCKET_BITS;
+    let mut start = vec![0usize; (1 << BUCKET_BITS) + 1];
+    for &(key, _) in keyed.iter() {
+        start[(key >> shift) as usize + 1] += 1;
     }
+    for bucket in 0..1 << BUCKET_BITS {
+        start[bucket + 1] += start[bucket];
+    }
+    other.resize(keyed.len(), (0, 0));
+    let mut next = start.clone();
+    for &entry in keyed.iter() {
+        let bucket = (entry.0 >> shift) as usize;
+        other[next[bucket]] = entry;
+        next[bucket] += 1;
+    }
+    for bucket in start.windows(2) {
+        if bucket[1] - bucket[0] > 1 {
+            other[bucket[0]..bucket[1]].sort_unstable();
+        }
+    }
+    std::mem::swap(keyed, other);
     keyed.dedup_by_key(|entry| entry.0);
     ids.clear();
     ids.extend(keyed.iter().map(|&(_, id)| id));
@@ -776,6 +780,10 @@ mod tests {
         assert_delaunay(&grid);
         let line: Vec<[f64; 2]> = (0..12).map(|i| [i as f64 * 0.75, 3.0]).collect();
         assert_delaunay(&line);
+        // A span of a power of two: the largest grid coordinate is 2³⁰ itself.
+        let span: Vec<[f64; 2]> =
+            vec![[0.0, 0.0], [8.0, 0.0], [4.0, 3.0], [8.0, 8.0], [0.0, 8.0], [2.5, 6.0]];
+        assert_delaunay(&span);
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut unit = move || {
             seed ^= seed << 13;

@@ -101,8 +101,8 @@ impl Triangulator {
         mesh.clear(ids.len());
         // `distinct` lists the points by x then y.
         let sorted = !alternating(ids.len());
-        mesh.triangulate(fixed, ids, sorted, right);
-        mesh.extract(fixed, (face, seen), edges, triangles);
+        let (_, [hull, _]) = mesh.triangulate(fixed, ids, sorted, right);
+        mesh.extract(hull, (face, seen), edges, triangles);
     }
 }
 
@@ -471,11 +471,11 @@ impl QuadEdges {
     }
 
     /// The triangulation's directed edges and triangles (counterclockwise), in the layout
-    /// [`delaunay_triangulation`] returns.
-    /// `face` and `seen` are scratch memory.
+    /// [`delaunay_triangulation`] returns; `hull` is a convex hull edge with the outer face on
+    /// its right. `face` and `seen` are scratch memory.
     fn extract(
         &self,
-        points: &[[i64; 2]],
+        hull: u32,
         (face, seen): (&mut Vec<u32>, &mut Vec<bool>),
         edges: &mut Vec<DelaunayEdge>,
         triangles: &mut Vec<[u32; 3]>,
@@ -484,23 +484,27 @@ impl QuadEdges {
         face.resize(self.origin.len(), NONE);
         seen.clear();
         seen.resize(self.origin.len(), false);
+        // The outer face first (every edge of a collinear chain, both ways): every other face
+        // is a triangle, counterclockwise, so no orientation need be tested.
+        let mut e = sym(hull);
+        loop {
+            seen[e as usize] = true;
+            e = self.lnext(e);
+            if e == sym(hull) {
+                break;
+            }
+        }
         for e in 0..self.origin.len() as u32 {
             if self.origin[e as usize] == NONE || seen[e as usize] {
                 continue;
             }
             let (second, third) = (self.lnext(e), self.lnext(self.lnext(e)));
-            let corners = [e, second, third].map(|edge| self.origin[edge as usize]);
-            let [a, b, c] = corners.map(|v| points[v as usize]);
-            let is_triangle = self.lnext(third) == e && fixed_orient(a, b, c) > 0;
-            if is_triangle {
-                for edge in [e, second, third] {
-                    face[edge as usize] = triangles.len() as u32;
-                    seen[edge as usize] = true;
-                }
-                triangles.push(corners);
-            } else {
-                seen[e as usize] = true;
+            debug_assert_eq!(self.lnext(third), e, "an inner face is a triangle");
+            for edge in [e, second, third] {
+                face[edge as usize] = triangles.len() as u32;
+                seen[edge as usize] = true;
             }
+            triangles.push([e, second, third].map(|edge| self.origin[edge as usize]));
         }
         edges.extend((0..self.origin.len() as u32).filter(|&e| self.origin[e as usize] != NONE).map(|e| {
             DelaunayEdge {

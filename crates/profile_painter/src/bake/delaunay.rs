@@ -471,7 +471,7 @@ impl QuadEdges {
     }
 
     /// The triangulation's directed edges and triangles (counterclockwise), in the layout
-    /// [`delaunay_triangulation`] returns; `hull` is a convex hull edge with the outer face on
+    /// [`Triangulator::triangulate`] returns; `hull` is a convex hull edge with the outer face on
     /// its right. `face` and `seen` are scratch memory.
     fn extract(
         &self,

@@ -47,7 +47,8 @@ pub(super) fn delaunay_triangulation(
 }
 
 /// The Delaunay triangulation's memory, kept from one bake to the next (fresh arrays of this
-/// size are mapped page by page: their first touches cost more than the triangulation).
+/// size are mapped page by page: their first touches cost more than the triangulation), up to
+/// [`KEPT_MEMORY_POINTS`] points.
 #[derive(Default)]
 pub(super) struct Triangulator {
     fixed: Vec<[i64; 2]>,
@@ -102,9 +103,21 @@ impl Triangulator {
         // `distinct` lists the points by x then y.
         let sorted = !alternating(ids.len());
         let (_, [hull, _]) = mesh.triangulate(fixed, ids, sorted, right);
+        let keep = n <= KEPT_MEMORY_POINTS;
+        if !keep {
+            // Hundreds of megabytes for noise: given back as soon as they are done with, rather
+            // than held through the extraction and the rows.
+            (*keyed, *ids, *right) = Default::default();
+        }
         mesh.extract(hull, (face, seen), edges, triangles);
+        if !keep {
+            *self = Self::default();
+        }
     }
 }
+
+/// Triangulations of up to this many points keep their memory for the next bake.
+const KEPT_MEMORY_POINTS: usize = 1 << 16;
 
 /// Triangulations of more points cut across the longer side at every level (see
 /// [`QuadEdges::triangulate`]; at 1024² a smooth edge has 3 000 feet, noise a million).

@@ -431,56 +431,54 @@ impl QuadEdges {
         // Up from the tangent: each step joins the base's ends to the next point on one side,
         // deleting the edges that point's circle shows are no longer Delaunay.
         loop {
-            // Above the base: right of it, as it runs from the right side to the left.
-            let above = |mesh: &Self, e: u32, base: u32| {
-                ccw(mesh.dest(e), mesh.dest(base), mesh.origin[base as usize])
-            };
-            let mut left_candidate = self.onext(sym(base));
-            let left_valid = above(self, left_candidate, base);
-            if left_valid {
-                while in_circle(
-                    self.dest(base),
-                    self.origin[base as usize],
-                    self.dest(left_candidate),
-                    self.dest(self.onext(left_candidate)),
-                ) {
-                    let next = self.onext(left_candidate);
-                    self.delete(left_candidate);
-                    left_candidate = next;
+            let left = self.candidate(points, base, self.onext(sym(base)), Self::onext);
+            let right = self.candidate(points, base, self.oprev(base), Self::oprev);
+            base = match (left, right) {
+                (None, None) => break,
+                (Some(left), Some(right))
+                    if !in_circle(
+                        self.dest(left),
+                        self.origin[left as usize],
+                        self.origin[right as usize],
+                        self.dest(right),
+                    ) =>
+                {
+                    self.connect(sym(base), sym(left))
                 }
-            }
-            let mut right_candidate = self.oprev(base);
-            let right_valid = above(self, right_candidate, base);
-            if right_valid {
-                while in_circle(
-                    self.dest(base),
-                    self.origin[base as usize],
-                    self.dest(right_candidate),
-                    self.dest(self.oprev(right_candidate)),
-                ) {
-                    let next = self.oprev(right_candidate);
-                    self.delete(right_candidate);
-                    right_candidate = next;
-                }
-            }
-            if !left_valid && !right_valid {
-                break;
-            }
-            let take_right = !left_valid
-                || (right_valid
-                    && in_circle(
-                        self.dest(left_candidate),
-                        self.origin[left_candidate as usize],
-                        self.origin[right_candidate as usize],
-                        self.dest(right_candidate),
-                    ));
-            base = if take_right {
-                self.connect(right_candidate, sym(base))
-            } else {
-                self.connect(sym(base), sym(left_candidate))
+                (Some(left), None) => self.connect(sym(base), sym(left)),
+                (_, Some(right)) => self.connect(right, sym(base)),
             };
         }
         (left_out, right_out)
+    }
+
+    /// A merge step's candidate on one side of `base` (which runs from the right side to the
+    /// left): from `first`, an edge out of one of the base's ends, each next by `next` around
+    /// that end, the first whose circle through the base's ends holds the one after it not,
+    /// deleting those before it (no longer Delaunay); `None` where `first` does not rise above
+    /// the base.
+    #[inline(always)]
+    fn candidate(
+        &mut self,
+        points: &[[i64; 2]],
+        base: u32,
+        first: u32,
+        next: impl Fn(&Self, u32) -> u32,
+    ) -> Option<u32> {
+        let p = |v: u32| points[v as usize];
+        let (from, to) = (self.origin[base as usize], self.dest(base));
+        // Above the base: on its right.
+        if fixed_orient(p(self.dest(first)), p(to), p(from)) <= 0 {
+            return None;
+        }
+        let mut candidate = first;
+        while fixed_incircle(p(to), p(from), p(self.dest(candidate)), p(self.dest(next(self, candidate)))) > 0
+        {
+            let following = next(self, candidate);
+            self.delete(candidate);
+            candidate = following;
+        }
+        Some(candidate)
     }
 
     /// The triangulation's directed edges and triangles (counterclockwise), in the layout

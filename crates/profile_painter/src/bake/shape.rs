@@ -428,16 +428,22 @@ mod nearest_foot {
     /// Noise: edges everywhere, every texel stamped by many segments, still the nearest.
     #[test]
     fn texels_in_noise_find_the_nearest_segment() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let profile = Profile::from_fn(40, 40, |_, _| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 1000) as f32 / 999.0
-        })
-        .unwrap();
+        let profile = noise_profile(40, 40, 0x9e37_79b9_7f4a_7c15);
         assert_eq!(first_texel_missing_its_nearest_segment(&profile), None);
     }
+}
+
+/// A `width × height` profile of random coverage (xorshift from `seed`): an edge through every
+/// pixel.
+#[cfg(test)]
+fn noise_profile(width: u32, height: u32, mut seed: u64) -> Profile {
+    Profile::from_fn(width, height, |_, _| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % 1000) as f32 / 999.0
+    })
+    .unwrap()
 }
 
 #[cfg(test)]
@@ -449,14 +455,7 @@ mod packing {
     /// and of noise (edges everywhere: every texel near the edge).
     #[test]
     fn packing_for_this_cpu_matches_packing_for_any_cpu() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let noise = Profile::from_fn(96, 64, |_, _| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 1000) as f32 / 999.0
-        })
-        .unwrap();
+        let noise = noise_profile(96, 64, 0x2545_f491_4f6c_dd1d);
         for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
             let mut baker = ShapeBaker::default();
             let options = ShapeBakeOptions { pad_texels };

@@ -328,7 +328,7 @@ impl FootVoronoi {
         }
     }
 
-    /// The nearest site of every texel, handed over row by row. `bands` yields one item per
+    /// The nearest foot of every texel, handed over row by row. `bands` yields one item per
     /// band of [`ROW_BAND`] rows (the caller's outputs for those rows, e.g. zipped
     /// `par_chunks_mut(width * ROW_BAND)`); for every row `y`, `visit(item, y, row_in_band,
     /// nearest)` gets each texel's nearest foot ([`NearestRow::no_feet`] when there are no

@@ -367,12 +367,37 @@ impl FootVoronoi {
 
     /// Row `y`'s cells and each texel's foot, into `walk` (from the row above's cells
     /// there, if any), `first` being the site nearest to the row's first texel.
-    /// `walk` is sized for the rows ([`RowWalk::size_for`]).
+    /// `walk` is sized for the rows ([`RowWalk::size_for`]). On x86-64 CPUs with AVX2 the
+    /// fill runs compiled for it.
     fn walk_row(&self, y: usize, first: u32, walk: &mut RowWalk) {
+        #[cfg(target_arch = "x86_64")]
+        let fill = if std::arch::is_x86_feature_detected!("avx2") { Fill::Avx2 } else { Fill::Portable };
+        #[cfg(not(target_arch = "x86_64"))]
+        let fill = Fill::Portable;
+        self.walk_row_with(y, first, walk, fill);
+    }
+
+    /// [`Self::walk_row`] with the fill built as `fill` says.
+    #[inline(always)]
+    fn walk_row_with(&self, y: usize, first: u32, walk: &mut RowWalk, fill: Fill) {
         let RowWalk { nearest, above, cells, ends } = walk;
         self.cross_row(y, first, above, cells);
-        self.fill(cells, ends, nearest);
+        match fill {
+            Fill::Portable => self.fill(cells, ends, nearest),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Fill::Avx2` is chosen only where the CPU has AVX2.
+            #[allow(unsafe_code)]
+            Fill::Avx2 => unsafe { self.fill_avx2(cells, ends, nearest) },
+        }
         std::mem::swap(above, cells);
+    }
+
+    /// [`Self::fill`] compiled for AVX2: a run's [`FILL`] feet are one store per coordinate (two
+    /// with SSE), and the fill is bound by its stores (most runs are one or two texels).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fill_avx2(&self, cells: &RowCells, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
+        self.fill(cells, ends, nearest)
     }
 
     /// Each texel's foot from the cells its row crosses.
@@ -619,6 +644,14 @@ struct RowCell {
 /// Boundaries tested at once for the end of a stretch of unchanged cells.
 const STOP_CHUNK: usize = 8;
 
+/// How [`FootVoronoi::fill`] is built: for any CPU, or for AVX2 (only where the CPU has it).
+#[derive(Clone, Copy)]
+enum Fill {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
 /// One worker's memory for the rows of its bands.
 #[derive(Default)]
 struct RowWalk {
@@ -790,6 +823,41 @@ mod tests {
     }
 
     /// Sub-texel points, duplicates and all-collinear sets.
+    /// The fill compiled for AVX2 hands over the same feet, bit for bit, as the build for any
+    /// CPU, row after row (rows that follow the row above included).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn fill_for_avx2_matches_fill_for_any_cpu() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("this CPU has no AVX2: only the build for any CPU runs here");
+            return;
+        }
+        let mut random = random_source(0x7f4a_7c15);
+        let mut unit = move || (random() % 8192) as f32 / 8192.0;
+        let (width, height) = (203, 3 * ROW_BAND + 5);
+        let mut feet: Vec<[f32; 2]> =
+            (0..40).map(|_| [unit() * width as f32, unit() * height as f32]).collect();
+        for k in 0..500 {
+            let a = k as f32 * std::f32::consts::TAU / 500.0;
+            feet.push([100.0 + 70.25 * a.cos(), 50.0 + 30.5 * a.sin()]);
+        }
+        let mut voronoi = FootVoronoi::default();
+        voronoi.prepare(&feet, width, height, || ());
+        let [mut portable, mut avx2] = [RowWalk::default(), RowWalk::default()];
+        let mut first = voronoi.entry;
+        for y in 0..height {
+            first = voronoi.nearest_from(first, [0.5, y as f64 + 0.5]);
+            for (walk, fill) in [(&mut portable, Fill::Portable), (&mut avx2, Fill::Avx2)] {
+                walk.size_for(width);
+                voronoi.walk_row_with(y, first, walk, fill);
+            }
+            let bits = |row: &NearestRow| -> Vec<[u32; 2]> {
+                row.foot_x[..width].iter().zip(&row.foot_y).map(|(x, y)| [x.to_bits(), y.to_bits()]).collect()
+            };
+            assert_eq!(bits(&portable.nearest), bits(&avx2.nearest), "row {y}");
+        }
+    }
+
     #[test]
     fn sub_texel_points_give_the_nearest() {
         let mut random = random_source(0x9e37_79b9);

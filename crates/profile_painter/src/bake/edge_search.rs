@@ -5,13 +5,12 @@
 //! lies on its own site's segment. So every segment stamps, once per bake, the texels within
 //! [`BAND`] of its bounding box with its distance to them, and each texel keeps the nearest
 //! segment that stamped it: every texel near the edge holds the nearest of *all* segments,
-//! exactly, for about 64 texel evaluations per segment, whatever the edge's shape (corners with
-//! long arms, edges a texel apart, noise). The stamped texels are kept in tiles of
+//! exactly, for about 18 rows of a tile (8 texels each, one vector with AVX2) per segment,
+//! whatever the edge's shape (corners with long arms, edges a texel apart, noise). The stamped texels are kept in tiles of
 //! [`TILE`] × [`TILE`] allocated where the edge passes, so the memory follows the edge's length.
 //! The stamps run on the thread beside the triangulation; the texel pass only looks a texel up.
 
-use wide::f32x4;
-
+use super::build::Build;
 use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH};
 
 /// Distance (texels) to the nearest foot point within which a texel searches the edge
@@ -25,26 +24,21 @@ const STAMP_SLACK: f32 = 1e-3;
 /// Side of the square tiles of stamped texels.
 const TILE: usize = 8;
 
-/// Texels stamped at once (along a row, within one tile).
-const LANES: usize = 4;
-
 /// No tile (the edge does not pass near) or no segment (not stamped).
 const NONE: u32 = u32::MAX;
 
-/// A tile's texels, by row and then [`LANES`] at a time: the nearest segment's squared distance
-/// (texels²) and number (site × 2 + arm, its bits in a float lane so that the stamps' selects are
-/// blends), [`NONE`] where none stamped it.
+/// A tile's texels, by row: the nearest segment's squared distance (texels²) and number (site ×
+/// 2 + arm, its bits in a float lane so that the stamps' selects are blends), [`NONE`] where
+/// none stamped it. A stamp computes a whole row of a tile at once.
 #[derive(Clone, Copy)]
 #[repr(C, align(64))]
 struct Tile {
-    distance_sq: [[f32x4; TILE / LANES]; TILE],
-    segment: [[f32x4; TILE / LANES]; TILE],
+    distance_sq: [[f32; TILE]; TILE],
+    segment: [[f32; TILE]; TILE],
 }
 
-const EMPTY_TILE: Tile = Tile {
-    distance_sq: [[f32x4::new([f32::INFINITY; LANES]); TILE / LANES]; TILE],
-    segment: [[f32x4::new([f32::from_bits(NONE); LANES]); TILE / LANES]; TILE],
-};
+const EMPTY_TILE: Tile =
+    Tile { distance_sq: [[f32::INFINITY; TILE]; TILE], segment: [[f32::from_bits(NONE); TILE]; TILE] };
 
 /// One edge segment: its centre, unit direction and half length (texels, y down).
 #[derive(Clone, Copy)]
@@ -119,8 +113,16 @@ pub(super) struct NearField {
 }
 
 impl NearField {
-    /// Stamps the segments of `sites` into the texels of a `width × height` domain.
+    /// Stamps the segments of `sites` into the texels of a `width × height` domain. On x86-64
+    /// CPUs with AVX2 the stamps run compiled for it (a tile's row is one vector instead of two),
+    /// the same operations in the same order.
     pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+        self.rebuild_with(sites, width, height, Build::for_this_cpu());
+    }
+
+    /// [`Self::rebuild`] with the stamps built as `build` says.
+    #[allow(unsafe_code)]
+    pub fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, build: Build) {
         self.segments.clear();
         self.segments.extend(sites.iter().map(SiteSegments::of));
         self.tiles_wide = width.div_ceil(TILE);
@@ -128,15 +130,36 @@ impl NearField {
         self.tile_of.resize(self.tiles_wide * height.div_ceil(TILE), NONE);
         self.tiles.clear();
         let segments = std::mem::take(&mut self.segments);
+        match build {
+            Build::Portable => self.stamp_all(&segments, width, height),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
+            Build::Avx2 => unsafe { self.stamp_all_avx2(&segments, width, height) },
+        }
+        self.segments = segments;
+    }
+
+    /// [`Self::stamp_all`] compiled for AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn stamp_all_avx2(&mut self, segments: &[SiteSegments], width: usize, height: usize) {
+        self.stamp_all(segments, width, height)
+    }
+
+    /// Stamps every site's segments, in site order.
+    #[inline(always)]
+    fn stamp_all(&mut self, segments: &[SiteSegments], width: usize, height: usize) {
         for (id, site) in segments.iter().enumerate() {
             for (arm, segment) in site.segments[..site.count].iter().enumerate() {
                 self.stamp(segment, (id * 2 + arm) as u32, width, height);
             }
         }
-        self.segments = segments;
     }
 
-    /// Stamps `segment` (number `number`) into the texels within [`BAND`] of its bounding box.
+    /// Stamps `segment` (number `number`) into the texels within [`BAND`] of its bounding box,
+    /// and the rest of those texels' tile rows (which changes no texel's nearest segment: a
+    /// texel takes a segment only where it is strictly nearer than all stamped before).
+    #[inline(always)]
     fn stamp(&mut self, segment: &Segment, number: u32, width: usize, height: usize) {
         let margin = BAND + STAMP_SLACK;
         // The texels whose centre (x + ½) lies within the box, clipped to the domain (`None`:
@@ -164,29 +187,35 @@ impl NearField {
                 }
             }
         }
-        let centre = [f32x4::splat(segment.centre[0]), f32x4::splat(segment.centre[1])];
-        let direction = [f32x4::splat(segment.direction[0]), f32x4::splat(segment.direction[1])];
-        let half_length = f32x4::splat(segment.half_length);
-        let number = f32x4::splat(f32::from_bits(number));
-        let lane_offset = f32x4::from([0.5, 1.5, 2.5, 3.5]);
+        let ([centre_x, centre_y], [direction_x, direction_y]) = (segment.centre, segment.direction);
+        let (half_length, number) = (segment.half_length, f32::from_bits(number));
+        // Texel centres across a tile, from its left side.
+        let lane_offset: [f32; TILE] = std::array::from_fn(|k| k as f32 + 0.5);
         for y in rows {
-            let vy = f32x4::splat(y as f32 + 0.5) - centre[1];
+            let vy = (y as f32 + 0.5) - centre_y;
             let tile_row = &self.tile_of[(y / TILE) * self.tiles_wide..];
-            for quad in columns.start() / LANES..=columns.end() / LANES {
-                let x = quad * LANES;
-                // The same arithmetic as `Segment::offset_from`, four texels at once.
-                let vx = f32x4::splat(x as f32) + lane_offset - centre[0];
-                let along =
-                    (vx * direction[0] + vy * direction[1]).fast_min(half_length).fast_max(-half_length);
-                let (dx, dy) = (vx - along * direction[0], vy - along * direction[1]);
-                let distance_sq = dx * dx + dy * dy;
-                let tile = &mut self.tiles[tile_row[x / TILE] as usize];
-                let (row, lanes) = (y % TILE, (x % TILE) / LANES);
-                let (best, owner) = (&mut tile.distance_sq[row][lanes], &mut tile.segment[row][lanes]);
-                // Strictly nearer: of equally near segments the first stamped stays.
-                let nearer = distance_sq.simd_lt(*best);
-                *best = nearer.bitselect(distance_sq, *best);
-                *owner = nearer.bitselect(number, *owner);
+            for tile_column in columns.start() / TILE..=columns.end() / TILE {
+                let left = (tile_column * TILE) as f32;
+                let tile = &mut self.tiles[tile_row[tile_column] as usize];
+                let (best, owner) = (&mut tile.distance_sq[y % TILE], &mut tile.segment[y % TILE]);
+                for k in 0..TILE {
+                    // The same arithmetic as `Segment::offset_from`, a tile's row at once.
+                    let vx = left + lane_offset[k] - centre_x;
+                    let along = vx * direction_x + vy * direction_y;
+                    // Comparisons, not `clamp` (it carries NaN handling that does not vectorize).
+                    let along = if along > half_length { half_length } else { along };
+                    let along = if along < -half_length { -half_length } else { along };
+                    let (dx, dy) = (vx - along * direction_x, vy - along * direction_y);
+                    let distance_sq = dx * dx + dy * dy;
+                    // Strictly nearer: of equally near segments the first stamped stays.
+                    // As a mask and bit operations: selects the compiler keeps as branches.
+                    let nearer = 0u32.wrapping_sub(u32::from(distance_sq < best[k]));
+                    let select = |new: f32, old: f32| {
+                        f32::from_bits((new.to_bits() & nearer) | (old.to_bits() & !nearer))
+                    };
+                    best[k] = select(distance_sq, best[k]);
+                    owner[k] = select(number, owner[k]);
+                }
             }
         }
     }
@@ -195,8 +224,7 @@ impl NearField {
     #[inline(always)]
     fn stamped(&self, x: usize, y: usize) -> Option<u32> {
         let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
-        let lanes = self.tiles.get(tile as usize)?.segment[y % TILE][(x % TILE) / LANES];
-        let number = lanes.to_array()[x % LANES].to_bits();
+        let number = self.tiles.get(tile as usize)?.segment[y % TILE][x % TILE].to_bits();
         (number != NONE).then_some(number)
     }
 
@@ -208,6 +236,14 @@ impl NearField {
 
 #[cfg(test)]
 impl NearField {
+    /// Every tile's stamps as bits, in the domain's tile order (`None` for a tile without).
+    pub fn stamp_bits(&self) -> Vec<Option<Vec<u32>>> {
+        let tile_bits = |tile: &Tile| {
+            tile.distance_sq.iter().chain(&tile.segment).flatten().map(|v| v.to_bits()).collect()
+        };
+        self.tile_of.iter().map(|&t| (t != NONE).then(|| tile_bits(&self.tiles[t as usize]))).collect()
+    }
+
     /// The distance (texels) from `p` to the nearest segment of any site, by brute force.
     pub fn brute_force_distance(&self, p: [f32; 2]) -> f32 {
         let all = self.segments.iter().flat_map(|site| site.segments[..site.count].iter());

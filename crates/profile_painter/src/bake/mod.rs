@@ -1,5 +1,6 @@
 //! Baking: from the painted profile and height map to the maps the renderer samples.
 
+mod build;
 mod delaunay;
 pub mod depth;
 mod edge_search;

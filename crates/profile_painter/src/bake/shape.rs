@@ -449,6 +449,7 @@ fn noise_profile(width: u32, height: u32, mut seed: u64) -> Profile {
 #[cfg(test)]
 mod packing {
     use super::*;
+    use crate::bake::build::Build;
 
     /// The packing pass compiled for this CPU (AVX2 on most x86-64 machines) and for any CPU
     /// give the same words and the same distance ranges, bit for bit, on every row of a vase
@@ -493,6 +494,23 @@ mod packing {
                 r.iter().flat_map(|(low, high)| low.iter().chain(high)).map(|v| v.to_bits()).collect()
             };
             assert_eq!(bits(&ranges), bits(&portable_ranges));
+        }
+    }
+
+    /// The near-edge stamps compiled for this CPU and for any CPU stamp every tile alike, bit for
+    /// bit, on a vase and on noise (corners, edges a texel apart).
+    #[test]
+    fn stamps_for_this_cpu_match_stamps_for_any_cpu() {
+        let noise = noise_profile(96, 64, 0x9e37_79b9_7f4a_7c15);
+        for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
+            let mut baker = ShapeBaker::default();
+            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions { pad_texels }, &mut stopwatch());
+            let (width, height) = (domain.width as usize, domain.height as usize);
+            let mut portable = NearField::default();
+            portable.rebuild_with(&sites, width, height, Build::Portable);
+            let stamped = baker.near.stamp_bits();
+            assert!(stamped.iter().any(Option::is_some));
+            assert!(stamped == portable.stamp_bits(), "{width}×{height}: the stamps differ");
         }
     }
 }

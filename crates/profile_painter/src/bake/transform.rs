@@ -18,6 +18,7 @@
 
 use rayon::prelude::*;
 
+use super::build::Build;
 use super::delaunay::{DelaunayEdge, NO_TRIANGLE, Triangulator};
 use super::edt::NO_SITE;
 
@@ -370,24 +371,20 @@ impl FootVoronoi {
     /// `walk` is sized for the rows ([`RowWalk::size_for`]). On x86-64 CPUs with AVX2 the
     /// fill runs compiled for it.
     fn walk_row(&self, y: usize, first: u32, walk: &mut RowWalk) {
-        #[cfg(target_arch = "x86_64")]
-        let fill = if std::arch::is_x86_feature_detected!("avx2") { Fill::Avx2 } else { Fill::Portable };
-        #[cfg(not(target_arch = "x86_64"))]
-        let fill = Fill::Portable;
-        self.walk_row_with(y, first, walk, fill);
+        self.walk_row_with(y, first, walk, Build::for_this_cpu());
     }
 
-    /// [`Self::walk_row`] with the fill built as `fill` says.
+    /// [`Self::walk_row`] with the fill built as `build` says.
     #[inline(always)]
-    fn walk_row_with(&self, y: usize, first: u32, walk: &mut RowWalk, fill: Fill) {
+    fn walk_row_with(&self, y: usize, first: u32, walk: &mut RowWalk, build: Build) {
         let RowWalk { nearest, above, cells, ends } = walk;
         self.cross_row(y, first, above, cells);
-        match fill {
-            Fill::Portable => self.fill(cells, ends, nearest),
+        match build {
+            Build::Portable => self.fill(cells, ends, nearest),
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Fill::Avx2` is chosen only where the CPU has AVX2.
+            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
             #[allow(unsafe_code)]
-            Fill::Avx2 => unsafe { self.fill_avx2(cells, ends, nearest) },
+            Build::Avx2 => unsafe { self.fill_avx2(cells, ends, nearest) },
         }
         std::mem::swap(above, cells);
     }
@@ -644,14 +641,6 @@ struct RowCell {
 /// Boundaries tested at once for the end of a stretch of unchanged cells.
 const STOP_CHUNK: usize = 8;
 
-/// How [`FootVoronoi::fill`] is built: for any CPU, or for AVX2 (only where the CPU has it).
-#[derive(Clone, Copy)]
-enum Fill {
-    Portable,
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-}
-
 /// One worker's memory for the rows of its bands.
 #[derive(Default)]
 struct RowWalk {
@@ -847,9 +836,9 @@ mod tests {
         let mut first = voronoi.entry;
         for y in 0..height {
             first = voronoi.nearest_from(first, [0.5, y as f64 + 0.5]);
-            for (walk, fill) in [(&mut portable, Fill::Portable), (&mut avx2, Fill::Avx2)] {
+            for (walk, build) in [(&mut portable, Build::Portable), (&mut avx2, Build::Avx2)] {
                 walk.size_for(width);
-                voronoi.walk_row_with(y, first, walk, fill);
+                voronoi.walk_row_with(y, first, walk, build);
             }
             let bits = |row: &NearestRow| -> Vec<[u32; 2]> {
                 row.foot_x[..width].iter().zip(&row.foot_y).map(|(x, y)| [x.to_bits(), y.to_bits()]).collect()

@@ -1,0 +1,25 @@
+//! Which build of a hot loop runs: the bake's few loops that gain from wider vectors are
+//! compiled twice, for any CPU and for AVX2, and pick one at run time.
+
+/// A build of a hot loop. [`Build::Avx2`] must only be chosen where the CPU has AVX2 (the
+/// loops' AVX2 builds are called on that promise): take [`Build::for_this_cpu`], or check
+/// first as the tests do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Build {
+    /// Compiled for any CPU of the target.
+    Portable,
+    /// Compiled for x86-64 with AVX2.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Build {
+    /// The widest build this CPU runs.
+    pub fn for_this_cpu() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Self::Avx2;
+        }
+        Self::Portable
+    }
+}

@@ -104,12 +104,11 @@ pub struct BakeTimings {
     pub sites_ms: f64,
     /// Refining the site normals and making corner sites.
     pub refine_ms: f64,
-    /// The Delaunay triangulation of the sites' feet and the Voronoi walk's tables (beside the
-    /// sites' neighbour lists).
+    /// The Delaunay triangulation of the sites' feet, then the Voronoi walk's tables and the
+    /// sites' neighbour lists (and for RGBA8 the distance bounds) beside the near-edge stamps.
     pub triangulation_ms: f64,
     /// Every row through the feet's Voronoi diagram, fused with every texel's sub-texel
-    /// distance, gradient and packing (for RGBA8 with the distance bounds before, and both
-    /// passes where it packs twice).
+    /// distance, gradient and packing (for RGBA8 both passes where it packs twice).
     pub distance_ms: f64,
     /// How many times the RGBA8 bake packed the texels: 1, or 2 where a distance fell outside
     /// the range bounded beforehand.
@@ -144,7 +143,7 @@ impl ShapeBaker {
     /// baker's.
     pub fn bake_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMap) {
         let mut lap = stopwatch();
-        let (domain, sites) = self.prepare(profile, options, &mut lap);
+        let (domain, sites, ()) = self.prepare(profile, options, &mut lap, |_, _| ());
         let width = domain.width as usize;
         map.domain = domain;
         // Every texel is written below: resizing without clearing saves a pass over memory.
@@ -178,17 +177,16 @@ impl ShapeBaker {
     /// ([`BakeTimings::rgba8_passes`] is then 2).
     pub fn bake_rgba8_into(&mut self, profile: &Profile, options: ShapeBakeOptions, map: &mut ShapeMapRgba8) {
         let mut lap = stopwatch();
-        let (domain, sites) = self.prepare(profile, options, &mut lap);
+        let (domain, sites, bounds) = self.prepare(profile, options, &mut lap, |voronoi, coverage| {
+            voronoi.distance_bounds(|x, y| coverage.solid(x, y))
+        });
         map.domain = domain;
         map.texels.resize(domain.width as usize * domain.height as usize, [0; 4]);
         let mut band_ranges = std::mem::take(&mut self.band_ranges);
         let mut row_scratch = std::mem::take(&mut self.row_scratch);
         let solver = self.solver(profile, domain, &sites);
         let unit = solver.unit as f64;
-        let predicted = self
-            .voronoi
-            .distance_bounds(|x, y| solver.solid(x, y))
-            .map(|[inside, outside]| ((-inside * unit) as f32, (outside * unit) as f32));
+        let predicted = bounds.map(|[inside, outside]| ((-inside * unit) as f32, (outside * unit) as f32));
         let (offset, scale) = predicted.map_or((0.0, 1.0), |(low, high)| distance_range(low, high));
         let (min, max) =
             pack_rows(&self.voronoi, &solver, map, &mut band_ranges, &mut row_scratch, offset, scale);
@@ -209,13 +207,15 @@ impl ShapeBaker {
     }
 
     /// Steps 1–3: edge sites, refined normals, and the Voronoi diagram of their feet (into
-    /// `self`; the rows are walked through it in step 4).
-    fn prepare(
+    /// `self`; the rows are walked through it in step 4), with `with_diagram(diagram,
+    /// coverage)`'s result: it runs once the diagram is done, beside the near-edge stamps.
+    fn prepare<R: Send>(
         &mut self,
         profile: &Profile,
         options: ShapeBakeOptions,
         lap: &mut impl FnMut() -> f64,
-    ) -> (MapDomain, Vec<EdgeSite>) {
+        with_diagram: impl FnOnce(&FootVoronoi, &DomainCoverage) -> R + Send,
+    ) -> (MapDomain, Vec<EdgeSite>, R) {
         let pad = options.pad_texels.min(MAX_PAD_TEXELS) as usize;
         let width = profile.width() as usize + pad;
         let height = profile.height() as usize + 2 * pad;
@@ -237,14 +237,23 @@ impl ShapeBaker {
         let sites = coverage.sharpen_corners(&sites, &self.site_rows);
         self.timings.refine_ms = lap();
 
-        // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest,
-        // beside the near-edge stamps (step 4's segments for the texels near the edge).
+        // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest:
+        // the triangulation (both threads: its halves), then the walk's tables beside the
+        // near-edge stamps (step 4's segments for the texels near the edge), which wait until
+        // then so that the halves do not wait for them.
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
-        let (near, site_list) = (&mut self.near, &sites[..]);
-        self.voronoi.prepare(&self.feet, width, height, || near.rebuild(site_list, width, height));
+        self.voronoi.triangulate(&self.feet, width, height);
+        let (voronoi, near, site_list, coverage) = (&mut self.voronoi, &mut self.near, &sites[..], &coverage);
+        let (diagram_result, ()) = rayon::join(
+            || {
+                voronoi.build_tables();
+                with_diagram(voronoi, coverage)
+            },
+            || near.rebuild(site_list, width, height),
+        );
         self.timings.triangulation_ms = lap();
-        (domain, sites)
+        (domain, sites, diagram_result)
     }
 
     fn solver<'a>(
@@ -338,7 +347,7 @@ mod nearest_foot {
             let options = ShapeBakeOptions { pad_texels: pad };
             let mut baker = ShapeBaker::default();
             let mut lap = stopwatch();
-            let (domain, _) = baker.prepare(&profile, options, &mut lap);
+            let (domain, _, ()) = baker.prepare(&profile, options, &mut lap, |_, _| ());
             let wrong = baker.voronoi.first_wrong_texel(&baker.feet, 1e-3);
             prop_assert!(wrong.is_none(), "{}×{}: {:?}", domain.width, domain.height, wrong);
         }
@@ -394,7 +403,7 @@ mod nearest_foot {
     fn first_texel_missing_its_nearest_segment(profile: &Profile) -> Option<String> {
         let mut baker = ShapeBaker::default();
         let mut lap = stopwatch();
-        let (domain, sites) = baker.prepare(profile, ShapeBakeOptions::default(), &mut lap);
+        let (domain, sites, ()) = baker.prepare(profile, ShapeBakeOptions::default(), &mut lap, |_, _| ());
         let search = EdgeSearch { near: &baker.near, sites: &sites };
         for y in 0..domain.height {
             for x in 0..domain.width {
@@ -460,7 +469,7 @@ mod packing {
         for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
             let mut baker = ShapeBaker::default();
             let options = ShapeBakeOptions { pad_texels };
-            let (domain, sites) = baker.prepare(&profile, options, &mut stopwatch());
+            let (domain, sites, ()) = baker.prepare(&profile, options, &mut stopwatch(), |_, _| ());
             let solver = baker.solver(&profile, domain, &sites);
             let blue = BlueMapping::new(-0.1, 0.4, solver.unit);
             let width = domain.width as usize;
@@ -504,7 +513,8 @@ mod packing {
         let noise = noise_profile(96, 64, 0x9e37_79b9_7f4a_7c15);
         for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
             let mut baker = ShapeBaker::default();
-            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions { pad_texels }, &mut stopwatch());
+            let (domain, sites, ()) =
+                baker.prepare(&profile, ShapeBakeOptions { pad_texels }, &mut stopwatch(), |_, _| ());
             let (width, height) = (domain.width as usize, domain.height as usize);
             let mut portable = NearField::default();
             portable.rebuild_with(&sites, width, height, Build::Portable);
@@ -531,7 +541,8 @@ mod timing {
             let mut map = ShapeMapRgba8::default();
             baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
             let mut lap = stopwatch();
-            let (domain, sites) = baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap);
+            let (domain, sites, ()) =
+                baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap, |_, _| ());
             let width = domain.width as usize;
             let mut sink = vec![0u32; width * domain.height as usize];
             let mut best = [f64::INFINITY; 2];
@@ -560,19 +571,20 @@ mod timing {
                 baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
                 full = full.min(baker.last_timings().distance_ms);
             }
-            println!("1 thread, 1024²: distance bounds + walk + texel pass + packing {full:.2} ms");
-            let solver = baker.solver(&profile, domain, &sites);
+            println!("1 thread, 1024²: walk + texel pass + packing {full:.2} ms");
+            let coverage =
+                DomainCoverage { profile: &profile, pad: (width - profile.width() as usize) as i64 };
             let mut bounds = f64::INFINITY;
             for _ in 0..15 {
                 let start = std::time::Instant::now();
-                std::hint::black_box(baker.voronoi.distance_bounds(|x, y| solver.solid(x, y)));
+                std::hint::black_box(baker.voronoi.distance_bounds(|x, y| coverage.solid(x, y)));
                 bounds = bounds.min(start.elapsed().as_secs_f64() * 1e3);
             }
             println!("1 thread, 1024²: distance bounds {bounds:.2} ms");
             let mut triangulation = f64::INFINITY;
             for _ in 0..15 {
                 let start = std::time::Instant::now();
-                baker.voronoi.prepare(&baker.feet, width, domain.height as usize, || ());
+                baker.voronoi.prepare(&baker.feet, width, domain.height as usize);
                 triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
             }
             let points: Vec<[f64; 2]> = baker.feet.iter().map(|&[x, y]| [x as f64, y as f64]).collect();

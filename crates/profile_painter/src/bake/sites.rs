@@ -197,6 +197,11 @@ impl DomainCoverage<'_> {
         self.raw(x, y) as f32 / COVERAGE_ONE as f32
     }
 
+    /// Whether domain pixel (x, y) is solid (by the contract's coverage rule).
+    pub fn solid(&self, x: usize, y: usize) -> bool {
+        self.raw(x as i64, y as i64) >= SOLID_THRESHOLD
+    }
+
     /// Stored coverage of domain pixel (x, y): mirrored across the axis, 0 beyond the profile.
     pub fn raw(&self, x: i64, y: i64) -> u16 {
         let x = if x < 0 { -1 - x } else { x };

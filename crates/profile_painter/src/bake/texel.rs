@@ -25,11 +25,6 @@ pub(super) struct TexelSolver<'a> {
 }
 
 impl TexelSolver<'_> {
-    /// Whether texel (x, y) of the domain is solid.
-    pub fn solid(&self, x: usize, y: usize) -> bool {
-        self.coverage_row(y).and_then(|row| row.get(x)).is_some_and(|&c| c >= SOLID_THRESHOLD)
-    }
-
     /// The profile's coverage along domain row `y` (`None` in the padding).
     fn coverage_row(&self, y: usize) -> Option<&[u16]> {
         let (width, height) = (self.profile.width() as usize, self.profile.height() as usize);

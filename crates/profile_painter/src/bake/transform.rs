@@ -98,10 +98,18 @@ pub(super) struct FootVoronoi {
 }
 
 impl FootVoronoi {
+    /// The diagram of the feet (texel coordinates, y down) of the sites of a `width × height`
+    /// grid: [`Self::triangulate`], then [`Self::build_tables`].
+    #[cfg(test)]
+    pub fn prepare(&mut self, feet: &[[f32; 2]], width: usize, height: usize) {
+        self.triangulate(feet, width, height);
+        self.build_tables();
+    }
+
     /// Triangulates the feet (texel coordinates, y down) of the sites of a `width × height`
-    /// grid, running the caller's `beside` meanwhile (rayon shares both between the threads:
-    /// the triangulation's halves are tasks of their own).
-    pub fn prepare(&mut self, feet: &[[f32; 2]], width: usize, height: usize, beside: impl FnOnce() + Send) {
+    /// grid, ordering them by x meanwhile (the triangulation's halves are tasks of their own: the
+    /// other thread takes one once the order is done).
+    pub fn triangulate(&mut self, feet: &[[f32; 2]], width: usize, height: usize) {
         self.width = width;
         self.height = height;
         self.points.clear();
@@ -126,24 +134,29 @@ impl FootVoronoi {
                 }
                 foot_by_rank.clear();
                 foot_by_rank.extend(by_x.iter().map(|&id| feet[id as usize]));
-                beside()
             },
         );
-        // The neighbour lists beside the walk's tables.
-        let Self { graph, vertices, right, code_of_rank, group_count, rank, points, .. } = self;
+        (self.edges, self.triangles) = (edges, triangles);
+    }
+
+    /// The sites' neighbour lists and the walk's tables, from the triangulation
+    /// ([`Self::triangulate`] first).
+    pub fn build_tables(&mut self) {
+        let n = self.points.len();
+        let Self {
+            graph, vertices, right, code_of_rank, group_count, rank, points, edges, triangles, ..
+        } = self;
+        let (edges, triangles) = (&*edges, &*triangles);
         rayon::join(
-            || {
-                graph.rebuild(n, &edges);
-            },
-            || walk_tables(points, rank, &edges, &triangles, vertices, [code_of_rank, group_count], right),
+            || graph.rebuild(n, edges),
+            || walk_tables(points, rank, edges, triangles, vertices, [code_of_rank, group_count], right),
         );
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {
             0 => NO_SITE,
             1 => 0,
-            _ => edges.first().map_or(0, |edge| edge.from),
+            _ => self.edges.first().map_or(0, |edge| edge.from),
         };
-        (self.edges, self.triangles) = (edges, triangles);
     }
 
     /// Bounds of the distance (texels) from the texel centres to their nearest foot, on the
@@ -752,7 +765,7 @@ mod tests {
 
     fn check(feet: &[[f32; 2]], width: usize, height: usize, tolerance: f64) {
         let mut voronoi = FootVoronoi::default();
-        voronoi.prepare(feet, width, height, || ());
+        voronoi.prepare(feet, width, height);
         if let Some(wrong) = voronoi.first_wrong_texel(feet, tolerance) {
             panic!("{wrong}");
         }
@@ -831,7 +844,7 @@ mod tests {
             feet.push([100.0 + 70.25 * a.cos(), 50.0 + 30.5 * a.sin()]);
         }
         let mut voronoi = FootVoronoi::default();
-        voronoi.prepare(&feet, width, height, || ());
+        voronoi.prepare(&feet, width, height);
         let [mut portable, mut avx2] = [RowWalk::default(), RowWalk::default()];
         let mut first = voronoi.entry;
         for y in 0..height {

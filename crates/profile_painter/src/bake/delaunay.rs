@@ -196,7 +196,10 @@ impl Frame {
 const PARALLEL_POINTS: usize = 1024;
 
 /// A triangulation as directed edges: edge `e` and its reverse `e ^ 1` are made together.
+/// Aligned to its own cache lines: the halves triangulated in parallel push edges into two of
+/// these side by side in [`Triangulator`], and lengths sharing a line ran both at half speed.
 #[derive(Default)]
+#[repr(align(128))]
 struct QuadEdges {
     /// The point each directed edge leaves from ([`NONE`]: deleted).
     origin: Vec<u32>,

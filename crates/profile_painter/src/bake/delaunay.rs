@@ -59,40 +59,45 @@ pub(super) struct Triangulator {
     right: QuadEdges,
     face: Vec<u32>,
     seen: Vec<bool>,
+    /// The mesh's counterclockwise hull edge leaving its first point, until it is extracted
+    /// (`None`: no mesh, fewer than two distinct points).
+    hull: Option<u32>,
 }
 
 impl Triangulator {
     /// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and
     /// every triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both
-    /// cleared first). Duplicate points are left out (they have no edges).
+    /// cleared first): [`Self::mesh`], then [`Self::extract`]. Duplicate points are left out
+    /// (they have no edges).
+    #[cfg(test)]
     pub fn triangulate(
         &mut self,
         points: &[[f64; 2]],
         edges: &mut Vec<DelaunayEdge>,
         triangles: &mut Vec<[u32; 3]>,
     ) {
-        // Few points are cut across x alone (no medians to find, no hulls to walk).
-        self.triangulate_with_cuts(points, edges, triangles, |distinct| distinct > ALTERNATING_CUTS_POINTS);
+        self.mesh(points);
+        self.extract(edges, triangles);
     }
 
-    /// [`Self::triangulate`], cutting across the longer side at every level where
+    /// The Delaunay triangulation of `points` as a mesh, for [`Self::extract`].
+    pub fn mesh(&mut self, points: &[[f64; 2]]) {
+        // Few points are cut across x alone (no medians to find, no hulls to walk).
+        self.mesh_with_cuts(points, |distinct| distinct > ALTERNATING_CUTS_POINTS);
+    }
+
+    /// [`Self::mesh`], cutting across the longer side at every level where
     /// `alternating(distinct points)` (see [`QuadEdges::triangulate`]).
-    fn triangulate_with_cuts(
-        &mut self,
-        points: &[[f64; 2]],
-        edges: &mut Vec<DelaunayEdge>,
-        triangles: &mut Vec<[u32; 3]>,
-        alternating: impl Fn(usize) -> bool,
-    ) {
-        edges.clear();
-        triangles.clear();
+    fn mesh_with_cuts(&mut self, points: &[[f64; 2]], alternating: impl Fn(usize) -> bool) {
+        self.hull = None;
         let n = points.len();
         if n < 2 || n >= (NONE / 8) as usize {
+            self.fixed.clear();
             return;
         }
         let (low, high) = bounds(points);
         let grid = FixedPoints::new(low, high);
-        let Self { fixed, keyed, ids, mesh, right, face, seen } = self;
+        let Self { fixed, keyed, ids, mesh, right, hull, .. } = self;
         fixed.clear();
         fixed.extend(points.iter().map(|&p| grid.fixed(p)));
         distinct(fixed, keyed, ids);
@@ -102,15 +107,24 @@ impl Triangulator {
         mesh.clear(ids.len());
         // `distinct` lists the points by x then y.
         let sorted = !alternating(ids.len());
-        let (_, [hull, _]) = mesh.triangulate(fixed, ids, sorted, right);
-        let keep = n <= KEPT_MEMORY_POINTS;
-        if !keep {
+        let (_, [first_hull, _]) = mesh.triangulate(fixed, ids, sorted, right);
+        if n > KEPT_MEMORY_POINTS {
             // Hundreds of megabytes for noise: given back as soon as they are done with, rather
             // than held through the extraction and the rows.
             (*keyed, *ids, *right) = Default::default();
         }
-        mesh.extract(hull, (face, seen), edges, triangles);
-        if !keep {
+        *hull = Some(first_hull);
+    }
+
+    /// The last mesh's edges and triangles (see [`Self::triangulate`]; none without a mesh).
+    pub fn extract(&mut self, edges: &mut Vec<DelaunayEdge>, triangles: &mut Vec<[u32; 3]>) {
+        edges.clear();
+        triangles.clear();
+        let Some(hull) = self.hull.take() else {
+            return;
+        };
+        self.mesh.extract(hull, (&mut self.face, &mut self.seen), edges, triangles);
+        if self.fixed.len() > KEPT_MEMORY_POINTS {
             *self = Self::default();
         }
     }
@@ -646,8 +660,9 @@ mod tests {
     fn assert_delaunay(points: &[[f64; 2]]) {
         for alternating in [false, true] {
             let (mut edges, mut triangles) = (Vec::new(), Vec::new());
-            Triangulator::default()
-                .triangulate_with_cuts(points, &mut edges, &mut triangles, |_| alternating);
+            let mut triangulator = Triangulator::default();
+            triangulator.mesh_with_cuts(points, |_| alternating);
+            triangulator.extract(&mut edges, &mut triangles);
             assert_triangulation_is_delaunay(points, &edges, &triangles);
         }
     }

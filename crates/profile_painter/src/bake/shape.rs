@@ -238,9 +238,9 @@ impl ShapeBaker {
         self.timings.refine_ms = lap();
 
         // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest:
-        // the triangulation (both threads: its halves), then the walk's tables beside the
-        // near-edge stamps (step 4's segments for the texels near the edge), which wait until
-        // then so that the halves do not wait for them.
+        // the triangulation's mesh (both threads: its halves), then its edges and triangles and
+        // the walk's tables beside the near-edge stamps (step 4's segments for the texels near
+        // the edge), which wait until then so that the halves do not wait for them.
         self.feet.clear();
         self.feet.extend(sites.iter().map(|site| site.foot));
         self.voronoi.triangulate(&self.feet, width, height);

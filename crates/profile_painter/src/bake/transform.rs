@@ -107,20 +107,19 @@ impl FootVoronoi {
     }
 
     /// Triangulates the feet (texel coordinates, y down) of the sites of a `width × height`
-    /// grid, ordering them by x meanwhile (the triangulation's halves are tasks of their own: the
-    /// other thread takes one once the order is done).
+    /// grid (its mesh: [`Self::build_tables`] takes its edges and triangles out), ordering them
+    /// by x meanwhile (the triangulation's halves are tasks of their own: the other thread takes
+    /// one once the order is done).
     pub fn triangulate(&mut self, feet: &[[f32; 2]], width: usize, height: usize) {
         self.width = width;
         self.height = height;
         self.points.clear();
         self.points.extend(feet.iter().map(|&[x, y]| [x as f64, y as f64]));
         let n = feet.len();
-        let (mut edges, mut triangles) =
-            (std::mem::take(&mut self.edges), std::mem::take(&mut self.triangles));
         let Self { points, by_x, rank, foot_by_rank, triangulator, .. } = self;
         let points = &*points;
         rayon::join(
-            || triangulator.triangulate(points, &mut edges, &mut triangles),
+            || triangulator.mesh(points),
             || {
                 // The walk visits sites in increasing x: numbered that way (`by_x`), their data
                 // lie in the order a row reads them.
@@ -136,20 +135,22 @@ impl FootVoronoi {
                 foot_by_rank.extend(by_x.iter().map(|&id| feet[id as usize]));
             },
         );
-        (self.edges, self.triangles) = (edges, triangles);
     }
 
-    /// The sites' neighbour lists and the walk's tables, from the triangulation
-    /// ([`Self::triangulate`] first).
+    /// The triangulation's edges and triangles ([`Self::triangulate`] first), then the sites'
+    /// neighbour lists and the walk's tables from them.
     pub fn build_tables(&mut self) {
         let n = self.points.len();
+        self.triangulator.extract(&mut self.edges, &mut self.triangles);
         let Self {
             graph, vertices, right, code_of_rank, group_count, rank, points, edges, triangles, ..
         } = self;
         let (edges, triangles) = (&*edges, &*triangles);
+        // The longer first: this thread starts on it, and the other joins in with the lists when
+        // it is free.
         rayon::join(
-            || graph.rebuild(n, edges),
             || walk_tables(points, rank, edges, triangles, vertices, [code_of_rank, group_count], right),
+            || graph.rebuild(n, edges),
         );
         // Any site with a neighbour (a duplicate foot has none), or the only site.
         self.entry = match n {

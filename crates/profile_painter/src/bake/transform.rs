@@ -73,6 +73,8 @@ pub(super) struct FootVoronoi {
     graph: NeighbourLists,
     /// Site ids in increasing foot x, and each site's place in that order.
     by_x: Vec<u32>,
+    /// Scratch: the sort keys of `by_x`.
+    by_x_keys: Vec<u64>,
     rank: Vec<u32>,
     /// The foot (f32, as the texel pass uses it) of each rank.
     foot_by_rank: Vec<[f32; 2]>,
@@ -116,16 +118,24 @@ impl FootVoronoi {
         self.points.clear();
         self.points.extend(feet.iter().map(|&[x, y]| [x as f64, y as f64]));
         let n = feet.len();
-        let Self { points, by_x, rank, foot_by_rank, triangulator, .. } = self;
+        let Self { points, by_x, by_x_keys, rank, foot_by_rank, triangulator, .. } = self;
         let points = &*points;
         rayon::join(
             || triangulator.mesh(points),
             || {
                 // The walk visits sites in increasing x: numbered that way (`by_x`), their data
                 // lie in the order a row reads them.
+                // Sorted as keys (x's bits in an order-preserving form, then the id), not through
+                // the ids: a third of the time.
+                by_x_keys.clear();
+                by_x_keys.extend(
+                    feet.iter()
+                        .enumerate()
+                        .map(|(id, &[x, _])| (u64::from(ordered_bits(x)) << 32) | id as u64),
+                );
+                by_x_keys.sort_unstable();
                 by_x.clear();
-                by_x.extend(0..n as u32);
-                by_x.sort_unstable_by(|&i, &j| points[i as usize][0].total_cmp(&points[j as usize][0]));
+                by_x.extend(by_x_keys.iter().map(|&key| key as u32));
                 rank.clear();
                 rank.resize(n, 0);
                 for (place, &id) in by_x.iter().enumerate() {
@@ -680,6 +690,12 @@ impl RowWalk {
     }
 }
 
+/// `value`'s bits as an unsigned number in [`f32::total_cmp`]'s order.
+fn ordered_bits(value: f32) -> u32 {
+    let bits = value.to_bits();
+    if bits >> 31 == 1 { !bits } else { bits | 1 << 31 }
+}
+
 /// The circumcentre of a triangle (`None` for a degenerate one).
 fn circumcentre(p: [f64; 2], q: [f64; 2], r: [f64; 2]) -> Option<[f64; 2]> {
     let (bx, by) = (q[0] - p[0], q[1] - p[1]);
@@ -858,6 +874,18 @@ mod tests {
                 row.foot_x[..width].iter().zip(&row.foot_y).map(|(x, y)| [x.to_bits(), y.to_bits()]).collect()
             };
             assert_eq!(bits(&portable.nearest), bits(&avx2.nearest), "row {y}");
+        }
+    }
+
+    #[test]
+    fn ordered_bits_sort_as_total_cmp() {
+        let mut values =
+            vec![0.0f32, -0.0, 1.5, -1.5, 1e-40, -1e-40, f32::INFINITY, f32::NEG_INFINITY, 3.0e9];
+        values.extend([f32::NAN, -f32::NAN, f32::MIN_POSITIVE, 4095.75, 0.5]);
+        for &a in &values {
+            for &b in &values {
+                assert_eq!(ordered_bits(a).cmp(&ordered_bits(b)), a.total_cmp(&b), "{a} against {b}");
+            }
         }
     }
 

@@ -304,7 +304,7 @@ impl FootVoronoi {
     }
 
     /// The cells row `y` crosses, into `new`, from those of the row above (`old`, empty for a
-    /// band's first row; its crossings are overwritten), `first` being the site nearest to the
+    /// band's first row), `first` being the site nearest to the
     /// row's first texel. Between two rows the cells change only where the row above crossed a
     /// Voronoi edge that ends before this row (or at the row's ends): elsewhere the cells are
     /// copied and only the crossings recomputed, one multiply-add each; from a changed place the
@@ -314,9 +314,6 @@ impl FootVoronoi {
         let centre_y = y as f32 + 0.5;
         // Cells entered at or past the last texel centre hold no texel.
         let last_centre = self.width as f32 - 0.5;
-        for ((cross, &a), &b) in old.cross.iter_mut().zip(&old.a).zip(&old.b) {
-            *cross = a + b * centre_y;
-        }
         new.clear();
         let mut cell = self.rank[first as usize];
         new.push_cell(cell, self.foot_by_rank[cell as usize]);
@@ -334,10 +331,9 @@ impl FootVoronoi {
                 new.a.extend_from_slice(&old.a[from..to]);
                 new.b.extend_from_slice(&old.b[from..to]);
                 new.end.extend_from_slice(&old.end[from..to]);
-                new.cross.extend_from_slice(&old.cross[from..to]);
                 cell = old.cell[to].rank;
                 scan = to;
-                if to < old.cross.len() && old.end[to] > centre_y {
+                if to < old.a.len() && old.end[to] > centre_y {
                     // The next cell begins past the last texel centre.
                     return;
                 }
@@ -404,11 +400,11 @@ impl FootVoronoi {
         let RowWalk { nearest, above, cells, ends } = walk;
         self.cross_row(y, first, above, cells);
         match build {
-            Build::Portable => self.fill(cells, ends, nearest),
+            Build::Portable => self.fill(cells, y as f32 + 0.5, ends, nearest),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
             #[allow(unsafe_code)]
-            Build::Avx2 => unsafe { self.fill_avx2(cells, ends, nearest) },
+            Build::Avx2 => unsafe { self.fill_avx2(cells, y as f32 + 0.5, ends, nearest) },
         }
         std::mem::swap(above, cells);
     }
@@ -417,20 +413,21 @@ impl FootVoronoi {
     /// with SSE), and the fill is bound by its stores (most runs are one or two texels).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn fill_avx2(&self, cells: &RowCells, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
-        self.fill(cells, ends, nearest)
+    fn fill_avx2(&self, cells: &RowCells, centre_y: f32, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
+        self.fill(cells, centre_y, ends, nearest)
     }
 
-    /// Each texel's foot from the cells its row crosses.
+    /// Each texel's foot from the cells its row (texel centres at `centre_y`) crosses.
     #[inline(always)]
-    fn fill(&self, cells: &RowCells, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
+    fn fill(&self, cells: &RowCells, centre_y: f32, ends: &mut Vec<u32>, nearest: &mut NearestRow) {
         let width = nearest.width;
         // The texel each cell ends before: texels whose centre x + ½ lies before the crossing (a
         // centre right on it is as near to both sites). Rounded by adding 2²³, so the loop
         // vectorizes (casts from float saturate lane by lane on baseline x86-64).
         let limit = width as f32;
         ends.clear();
-        ends.extend(cells.cross.iter().map(|&cross| {
+        ends.extend(cells.a.iter().zip(&cells.b).map(|(&a, &b)| {
+            let cross = a + b * centre_y;
             let clamped = if cross > limit {
                 limit
             } else if cross >= 0.0 {
@@ -594,15 +591,15 @@ struct Boundary {
 }
 
 /// The cells a row crosses, left to right, and the boundaries between them (boundary k lies
-/// between cells k and k + 1), in separate arrays so that the crossings of a new row are
-/// computed in vectors.
+/// between cells k and k + 1, where the row crosses it at x = a + b·y), in separate arrays so
+/// that the crossings are computed in vectors where they are needed (not stored: a stretch of
+/// cells copied from the row above is one copy fewer).
 #[derive(Default)]
 struct RowCells {
     cell: Vec<RowCell>,
     a: Vec<f32>,
     b: Vec<f32>,
     end: Vec<f32>,
-    cross: Vec<f32>,
 }
 
 impl RowCells {
@@ -611,7 +608,6 @@ impl RowCells {
         self.a.clear();
         self.b.clear();
         self.end.clear();
-        self.cross.clear();
     }
 
     /// Starts the row in the cell of the site of x-order rank `rank`, with foot `foot`.
@@ -623,21 +619,22 @@ impl RowCells {
     /// that the row crosses at or past `last_centre` (the number of boundaries if none).
     #[inline(always)]
     fn first_stop(&self, from: usize, centre_y: f32, last_centre: f32) -> usize {
-        let stops = |k: usize| self.end[k] <= centre_y || self.cross[k] >= last_centre;
+        let stops = |k: usize| self.end[k] <= centre_y || self.a[k] + self.b[k] * centre_y >= last_centre;
         let mut k = from;
         // Whole chunks first: their test vectorizes.
-        while k + STOP_CHUNK <= self.cross.len() {
-            let (end, cross) = (&self.end[k..k + STOP_CHUNK], &self.cross[k..k + STOP_CHUNK]);
+        while k + STOP_CHUNK <= self.a.len() {
+            let (end, a, b) =
+                (&self.end[k..k + STOP_CHUNK], &self.a[k..k + STOP_CHUNK], &self.b[k..k + STOP_CHUNK]);
             let mut any = false;
             for j in 0..STOP_CHUNK {
-                any |= (end[j] <= centre_y) | (cross[j] >= last_centre);
+                any |= (end[j] <= centre_y) | (a[j] + b[j] * centre_y >= last_centre);
             }
             if any {
                 break;
             }
             k += STOP_CHUNK;
         }
-        while k < self.cross.len() && !stops(k) {
+        while k < self.a.len() && !stops(k) {
             k += 1;
         }
         k
@@ -648,7 +645,6 @@ impl RowCells {
         self.a.push(boundary.a);
         self.b.push(boundary.b);
         self.end.push(boundary.end);
-        self.cross.push(boundary.cross);
         self.cell.push(RowCell { rank: boundary.rank, foot });
     }
 }

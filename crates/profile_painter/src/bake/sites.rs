@@ -421,7 +421,17 @@ impl AroundSegments {
                 best[k] = if within & (distance_sq < best[k]) { distance_sq } else { best[k] };
             }
         }
-        best.iter().fold(f32::INFINITY, |a, &b| a.min(b))
+        // Halving in a tree with plain comparisons: folded lane after lane through `f32::min`
+        // (which carries NaN handling; the distances are never NaN) it was a chain of dependent
+        // steps, four times per site.
+        let mut width = AROUND_LANES;
+        while width > 1 {
+            width /= 2;
+            for k in 0..width {
+                best[k] = if best[k + width] < best[k] { best[k + width] } else { best[k] };
+            }
+        }
+        best[0]
     }
 }
 

@@ -370,20 +370,25 @@ impl FootVoronoi {
             }
             band_starts.push(start);
         }
-        bands.enumerate().for_each_init(RowWalk::default, |walk, (band, mut item)| {
-            let y0 = band * ROW_BAND;
-            let mut first = band_starts[band];
-            walk.above.clear();
-            walk.size_for(width);
-            walk.nearest.no_feet = self.entry == NO_SITE;
-            for y in y0..(y0 + ROW_BAND).min(height) {
-                if first != NO_SITE {
-                    first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
-                    self.walk_row(y, first, walk);
+        // One task per band (not rayon's few large pieces): where the host takes a core away for
+        // a while, the other takes over all but the band in hand.
+        bands.with_max_len(1).enumerate().for_each_init(
+            || RowWalk::for_width(width),
+            |walk, (band, mut item)| {
+                let y0 = band * ROW_BAND;
+                let mut first = band_starts[band];
+                walk.above.clear();
+                walk.size_for(width);
+                walk.nearest.no_feet = self.entry == NO_SITE;
+                for y in y0..(y0 + ROW_BAND).min(height) {
+                    if first != NO_SITE {
+                        first = self.nearest_from(first, [0.5, y as f64 + 0.5]);
+                        self.walk_row(y, first, walk);
+                    }
+                    visit(&mut item, y, y - y0, &walk.nearest);
                 }
-                visit(&mut item, y, y - y0, &walk.nearest);
-            }
-        });
+            },
+        );
     }
 
     /// Row `y`'s cells and each texel's foot, into `walk` (from the row above's cells
@@ -673,6 +678,21 @@ struct RowWalk {
 }
 
 impl RowWalk {
+    /// A walk's memory for rows of `width` texels, allocated at once (a row crosses fewer cells
+    /// than it has texels, mostly).
+    fn for_width(width: usize) -> Self {
+        let cells = || RowCells {
+            cell: Vec::with_capacity(width),
+            a: Vec::with_capacity(width),
+            b: Vec::with_capacity(width),
+            end: Vec::with_capacity(width),
+        };
+        let mut walk =
+            Self { above: cells(), cells: cells(), ends: Vec::with_capacity(width + 1), ..Self::default() };
+        walk.size_for(width);
+        walk
+    }
+
     /// Room for rows of `width` texels: runs are written [`FILL`] texels at a time past the
     /// row's end, and the texel pass reads whole chunks.
     fn size_for(&mut self, width: usize) {

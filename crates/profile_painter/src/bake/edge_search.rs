@@ -6,9 +6,10 @@
 //! [`BAND`] of its bounding box with its distance to them, and each texel keeps the nearest
 //! segment that stamped it: every texel near the edge holds the nearest of *all* segments,
 //! exactly, for about 18 rows of a tile (8 texels each, one vector with AVX2) per segment,
-//! whatever the edge's shape (corners with long arms, edges a texel apart, noise). The stamped texels are kept in tiles of
-//! [`TILE`] × [`TILE`] allocated where the edge passes, so the memory follows the edge's length.
-//! The stamps run on the thread beside the triangulation; the texel pass only looks a texel up.
+//! whatever the edge's shape (corners with long arms, edges a texel apart, noise). The stamped
+//! texels are kept in tiles of [`TILE`] × [`TILE`] allocated where the edge passes, so the memory
+//! follows the edge's length. The stamps run on one thread while the other extracts the
+//! triangulation and builds the walk's tables; the texel pass only looks a texel up.
 
 use super::build::Build;
 use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH};

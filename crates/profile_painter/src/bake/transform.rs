@@ -126,7 +126,7 @@ impl FootVoronoi {
                 // The walk visits sites in increasing x: numbered that way (`by_x`), their data
                 // lie in the order a row reads them.
                 // Sorted as keys (x's bits in an order-preserving form, then the id), not through
-                // the ids: a third of the time.
+                // the ids (each comparison loading two points: 0.15 ms at 1024²).
                 by_x_keys.clear();
                 by_x_keys.extend(
                     feet.iter()

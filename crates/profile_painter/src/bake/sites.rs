@@ -4,6 +4,7 @@
 
 use rayon::prelude::*;
 
+use super::build::Build;
 use crate::profile::{COVERAGE_ONE, Profile, SOLID_THRESHOLD};
 
 /// Half the length of a site's edge segment, in texels.
@@ -520,17 +521,14 @@ impl DomainCoverage<'_> {
         width: usize,
         height: usize,
     ) -> Vec<EdgeSite> {
-        #[cfg(target_arch = "x86_64")]
-        let avx2 = std::arch::is_x86_feature_detected!("avx2");
+        let build = Build::for_this_cpu();
         sites
             .par_iter()
-            .map_init(AroundSegments::default, |around, site| {
+            .map_init(AroundSegments::default, |around, site| match build {
+                Build::Portable => self.refined_site(around, site, sites, rows, [width, height]),
                 #[cfg(target_arch = "x86_64")]
-                if avx2 {
-                    // SAFETY: the CPU has AVX2, checked above.
-                    return unsafe { self.refined_site_avx2(around, site, sites, rows, [width, height]) };
-                }
-                self.refined_site(around, site, sites, rows, [width, height])
+                // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
+                Build::Avx2 => unsafe { self.refined_site_avx2(around, site, sites, rows, [width, height]) },
             })
             .collect()
     }

@@ -3,6 +3,7 @@
 //! the float layout ([`TexelSolver::solve_row`]) or straight into RGBA8 words
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
+use super::build::Build;
 use super::edge_search::{BAND, EdgeSearch};
 use super::pack::{byte_in_range, rg_a_word};
 use super::transform::{NearestRow, ROW_CHUNK};
@@ -141,12 +142,12 @@ impl TexelSolver<'_> {
         out: &mut [[u8; 4]],
         range: [&mut [f32; RANGE_LANES]; 2],
     ) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2, checked just above.
-            return unsafe { self.pack_row_avx2(y, nearest, scratch, blue, out, range) };
+        match Build::for_this_cpu() {
+            Build::Portable => self.pack_row_portable(y, nearest, scratch, blue, out, range),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
+            Build::Avx2 => unsafe { self.pack_row_avx2(y, nearest, scratch, blue, out, range) },
         }
-        self.pack_row_portable(y, nearest, scratch, blue, out, range)
     }
 
     /// [`Self::pack_row`] compiled for AVX2.

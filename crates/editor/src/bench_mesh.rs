@@ -95,7 +95,7 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
             renderer::Camera::framing(shape_box.max.x.max(shape_box.max.z), shape_box.min.y, shape_box.max.y);
         let settings =
             FrameSettings { params, camera, light: project.light, quality, size: SIZE, write_misses: false };
-        let frame = FrameUniforms::new(&maps, &shape_box, &settings).in_viewport([0.0, 0.0], false);
+        let frame = FrameUniforms::new(&maps, &shape_box, &settings);
         let resources = FrameResources::new(&context, &pipeline.layout, &maps, &frame, &shape_box)?;
         let (march_times, march_pixels) = time_ray_march(&context, &pipeline, &resources, frames)?;
         let march_ms = median(march_times);
@@ -113,8 +113,8 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
             &mesh.normals,
             &mesh.indices,
             &offsets,
-            frame.clip_from_object,
-            frame.light,
+            frame.view.clip_from_object().to_cols_array_2d(),
+            frame.solid.light,
         )?;
         let mesh_ms = median(baseline.time_frames(&context, SIZE, frames)?);
         let mesh_pixels = baseline.covered_pixels(&context, SIZE)?;

@@ -159,7 +159,14 @@ fn shaders_validate_and_the_manifest_lists_every_file() {
         ("revolution.vert.glsl", &["#version 330 core", "void main()"][..]),
         ("revolution.frag.glsl", &["#version 330 core", "gl_FragDepth"]),
         ("revolution_es300.frag.glsl", &["#version 300 es", "gl_FragDepth"]),
-        ("revolution.hlsl", &["vs_main", "fs_main", "register(t1)"]),
+        ("revolution_es300.geometry.frag.glsl", &["#version 300 es", "gl_FragDepth"]),
+        ("revolution_es300.depth.frag.glsl", &["#version 300 es", "gl_FragDepth"]),
+        (
+            "revolution.hlsl",
+            &["vs_main", "fs_main", "fs_geometry", "fs_depth", "register(t2)", "register(b1)"],
+        ),
+        ("three/shaders.js", &["export const vertexShader", "export const geometryChunk"]),
+        ("three/revbump.js", &["export class RevbumpObject"]),
     ] {
         let text = std::fs::read_to_string(dir.path().join(file)).unwrap();
         for needle in needles {
@@ -179,13 +186,20 @@ fn shaders_validate_and_the_manifest_lists_every_file() {
     let mut on_disk: Vec<String> = std::fs::read_dir(dir.path())
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|name| name != "three")
+        .chain(
+            std::fs::read_dir(dir.path().join("three"))
+                .unwrap()
+                .map(|e| format!("three/{}", e.unwrap().file_name().to_string_lossy())),
+        )
         .collect();
     on_disk.sort();
     assert_eq!(listed, on_disk);
     for file in &files {
         assert_eq!(std::fs::metadata(dir.path().join(&file.name)).unwrap().len() as usize, file.bytes);
     }
-    assert_eq!(manifest["uniforms"]["size_bytes"], 320);
+    assert_eq!(manifest["uniforms"]["view"]["size_bytes"], 208);
+    assert_eq!(manifest["uniforms"]["solid"]["size_bytes"], 176);
 }
 
 #[test]

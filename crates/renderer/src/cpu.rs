@@ -4,10 +4,10 @@
 
 use std::f32::consts::TAU;
 
-use glam::{BVec3, Vec2, Vec3, Vec4, Vec4Swizzles};
+use glam::{BVec3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
-use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
+use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, ViewUniforms};
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps};
 
@@ -47,9 +47,14 @@ pub struct CpuShader<'a> {
     decode: Vec4,
     relief: Vec4,
     light: Vec4,
-    image: Vec4,
+    steps: Vec4,
+    counts: Vec4,
+    flags: Vec4,
     box_min: Vec4,
     box_max: Vec4,
+    eye: Vec4,
+    footprint: Vec2,
+    object_from_view: Mat4,
 }
 
 fn lerp2(a: Vec2, b: Vec2, t: f32) -> Vec2 {
@@ -76,15 +81,22 @@ impl<'a> CpuShader<'a> {
         Self {
             frame,
             maps,
-            variant: Vec4::from(frame.variant),
-            profile: Vec4::from(frame.profile),
-            domain: Vec4::from(frame.shape_domain),
-            decode: Vec4::from(frame.decode),
-            relief: Vec4::from(frame.relief),
-            light: Vec4::from(frame.light),
-            image: Vec4::from(frame.image),
-            box_min: Vec4::from(frame.box_min),
-            box_max: Vec4::from(frame.box_max),
+            variant: Vec4::from(frame.solid.variant),
+            profile: Vec4::from(frame.solid.profile),
+            domain: Vec4::from(frame.solid.shape_domain),
+            decode: Vec4::from(frame.solid.decode),
+            relief: Vec4::from(frame.solid.relief),
+            light: Vec4::from(frame.solid.light),
+            steps: Vec4::from(frame.solid.steps),
+            counts: Vec4::from(frame.solid.counts),
+            flags: Vec4::from(frame.solid.flags),
+            box_min: Vec4::from(frame.solid.box_min),
+            box_max: Vec4::from(frame.solid.box_max),
+            eye: eye_in_object_space(&frame.view),
+            footprint: pixel_footprint(&frame.view, frame.solid.steps[1]),
+            object_from_view: (Mat4::from_cols_array_2d(&frame.view.view_from_world)
+                * Mat4::from_cols_array_2d(&frame.view.world_from_object))
+            .inverse(),
         }
     }
 
@@ -147,7 +159,7 @@ impl<'a> CpuShader<'a> {
 
     fn cell_centre(&self, p: Vec3) -> Vec2 {
         let pitch = self.box_min.w;
-        let n = Vec2::new(self.frame.counts[0] as f32, self.frame.counts[1] as f32);
+        let n = self.counts.xy();
         let index = ((Vec2::new(p.x, p.z) / pitch + 0.5 * n).floor()).clamp(Vec2::ZERO, n - 1.0);
         (index + 0.5 - 0.5 * n) * pitch
     }
@@ -155,16 +167,15 @@ impl<'a> CpuShader<'a> {
     fn cell_exit(&self, p: Vec3, centre: Vec2, dir: Vec3) -> f32 {
         let pitch = self.box_min.w;
         let half_pitch = 0.5 * pitch;
-        let inner =
-            0.5 * pitch * Vec2::new(self.frame.counts[0] as f32, self.frame.counts[1] as f32) - 0.25 * pitch;
+        let inner = 0.5 * pitch * self.counts.xy() - 0.25 * pitch;
         let mut exit = 3.0e38f32;
-        if self.frame.counts[0] > 1 && dir.x != 0.0 {
+        if self.counts.x > 1.0 && dir.x != 0.0 {
             let wall = centre.x + if dir.x > 0.0 { half_pitch } else { -half_pitch };
             if wall.abs() < inner.x {
                 exit = exit.min((wall - p.x) / dir.x);
             }
         }
-        if self.frame.counts[1] > 1 && dir.z != 0.0 {
+        if self.counts.y > 1.0 && dir.z != 0.0 {
             let wall = centre.y + if dir.z > 0.0 { half_pitch } else { -half_pitch };
             if wall.abs() < inner.y {
                 exit = exit.min((wall - p.z) / dir.z);
@@ -191,7 +202,7 @@ impl<'a> CpuShader<'a> {
     }
 
     fn step_bound(&self, v: Vec3, dir: Vec3) -> f32 {
-        if self.frame.flags[0] == 1 {
+        if self.flags.x == 1.0 {
             return v.z.max(v.y);
         }
         self.safe_bound(v, dir)
@@ -222,19 +233,20 @@ impl<'a> CpuShader<'a> {
         p - Vec3::new(centre.x, 0.0, centre.y)
     }
 
-    /// The ray march of one ray; see the shader's `march`.
-    pub fn march(&self, origin: Vec3, dir: Vec3) -> March {
+    /// The ray march of one ray, smallest step's pixel term `footprint`; see the shader's
+    /// `march`.
+    pub fn march(&self, origin: Vec3, dir: Vec3, footprint: Vec2) -> March {
         let mut result = March { hit: false, t: 0.0, steps: 0 };
         let span = self.box_interval(origin, dir);
         if span.y < span.x {
             return result;
         }
         let epsilon = self.decode.w;
-        let min_step = self.image.z;
+        let min_step = self.steps.x;
         let mut t = span.x;
         let mut t_outside = t;
         let mut inside = false;
-        for _ in 0..self.frame.counts[2] {
+        for _ in 0..self.counts.z as u32 {
             let p = origin + t * dir;
             let centre = self.cell_centre(p);
             let v = self.field(Self::local(p, centre));
@@ -248,7 +260,7 @@ impl<'a> CpuShader<'a> {
                 break;
             }
             t_outside = t;
-            let least = min_step.max(t * self.image.w);
+            let least = min_step.max(footprint.x + t * footprint.y);
             t += bound.max(least).min(self.cell_exit(p, centre, dir) + 0.01 * min_step);
             if t > span.y {
                 break;
@@ -257,7 +269,7 @@ impl<'a> CpuShader<'a> {
         if result.hit && inside {
             let mut lo = t_outside;
             let mut hi = t;
-            for _ in 0..self.frame.counts[3] {
+            for _ in 0..self.counts.w as u32 {
                 let mid = 0.5 * (lo + hi);
                 let p = origin + mid * dir;
                 let centre = self.cell_centre(p);
@@ -331,12 +343,12 @@ impl<'a> CpuShader<'a> {
     }
 
     fn shadow(&self, p: Vec3, n: Vec3) -> f32 {
-        if self.frame.flags[1] == 0 {
+        if self.flags.y == 0.0 {
             return 1.0;
         }
         let dir = self.light.xyz();
         let epsilon = self.decode.w;
-        let min_step = self.image.z;
+        let min_step = self.steps.x;
         let origin = p + n * (4.0 * epsilon + min_step);
         let span = self.box_interval(origin, dir);
         let mut lit = 1.0f32;
@@ -364,22 +376,65 @@ impl<'a> CpuShader<'a> {
         let h = (l - dir).normalize();
         let specular = if diffuse > 0.0 { SPECULAR * n.dot(h).max(0.0).powf(SHININESS) * lit } else { 0.0 };
         let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + Vec3::splat(specular);
-        if self.frame.viewport[2] != 0.0 {
+        if self.frame.view.viewport[3] != 0.0 {
             return linear.clamp(Vec3::ZERO, Vec3::ONE).extend(1.0);
         }
         Vec4::new(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0)
     }
 
+    /// The box point that pixel centre `pixel` (framebuffer coordinates, y down) covers, as
+    /// the rasterized back faces hand it to the fragment shader: where the pixel's ray leaves
+    /// the box. `None` where the ray misses the box (no fragment there on the GPU).
+    pub fn box_point(&self, pixel: Vec2) -> Option<Vec3> {
+        let view = &self.frame.view;
+        let size = Vec2::new(view.viewport[0], view.viewport[1]);
+        let ndc = Vec2::new(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
+        let p = Mat4::from_cols_array_2d(&view.clip_from_view);
+        // A view-space point the pixel's ray passes: at view depth 1 (perspective, w_clip = −z)
+        // or on the camera's plane z = 0 (orthographic). Solved from the projection directly, not
+        // through its inverse, whose near plane may be tiny.
+        let on_ray = if self.eye.w != 0.0 {
+            Vec4::new((ndc.x + p.z_axis.x) / p.x_axis.x, (ndc.y + p.z_axis.y) / p.y_axis.y, -1.0, 1.0)
+        } else {
+            Vec4::new((ndc.x - p.w_axis.x) / p.x_axis.x, (ndc.y - p.w_axis.y) / p.y_axis.y, 0.0, 1.0)
+        };
+        let a = (self.object_from_view * on_ray).xyz();
+        let (origin, dir) = if self.eye.w != 0.0 {
+            let eye = self.eye.xyz() / self.eye.w;
+            (eye, (a - eye).normalize())
+        } else {
+            let dir = (-self.eye.xyz()).normalize();
+            let centre = 0.5 * (self.box_min.xyz() + self.box_max.xyz());
+            let back = (a - centre).length() + (self.box_max.xyz() - self.box_min.xyz()).length();
+            (a - back * dir, dir)
+        };
+        let span = self.box_interval(origin, dir);
+        (span.y >= span.x).then(|| origin + span.y * dir)
+    }
+
+    /// The ray through an object-space point; see the shader's `ray_through`.
+    fn ray_through(&self, point: Vec3) -> (Vec3, Vec3) {
+        if self.eye.w != 0.0 {
+            let origin = self.eye.xyz() / self.eye.w;
+            return (origin, (point - origin).normalize());
+        }
+        let dir = (-self.eye.xyz()).normalize();
+        (point - (self.box_max.xyz() - self.box_min.xyz()).length() * dir, dir)
+    }
+
     /// Shades the pixel whose centre is at `pixel` (framebuffer coordinates, y down).
     pub fn pixel(&self, pixel: Vec2) -> PixelResult {
-        let dir = self.frame.ray_direction(pixel.x, pixel.y);
-        let eye = self.frame.eye();
-        let origin = eye + self.box_interval(eye, dir).x * dir;
-        let m = self.march(origin, dir);
-        if !m.hit {
+        let miss = |steps: u32| {
             let mut aov = [0.0; 8];
-            aov[7] = m.steps as f32;
-            return PixelResult { colour: BACKGROUND_SRGB8, aov };
+            aov[7] = steps as f32;
+            PixelResult { colour: BACKGROUND_SRGB8, aov }
+        };
+        let Some(point) = self.box_point(pixel) else { return miss(0) };
+        let (through, dir) = self.ray_through(point);
+        let origin = through + self.box_interval(through, dir).x * dir;
+        let m = self.march(origin, dir, self.footprint);
+        if !m.hit {
+            return miss(m.steps);
         }
         let p = origin + m.t * dir;
         let centre = self.cell_centre(p);
@@ -394,11 +449,37 @@ impl<'a> CpuShader<'a> {
     }
 }
 
+/// The inverse of an affine matrix's 3 × 3 part applied to `v`; see the shader's
+/// `inverse_linear_times`.
+fn inverse_linear_times(m: &Mat4, v: Vec3) -> Vec3 {
+    let (a0, a1, a2) = (m.x_axis.xyz(), m.y_axis.xyz(), m.z_axis.xyz());
+    let (r0, r1, r2) = (a1.cross(a2), a2.cross(a0), a0.cross(a1));
+    Vec3::new(r0.dot(v), r1.dot(v), r2.dot(v)) / a0.dot(r0)
+}
+
+/// The eye in object space, homogeneous; see the shader's `eye_in_object_space`.
+pub fn eye_in_object_space(view: &ViewUniforms) -> Vec4 {
+    let view_from_object =
+        Mat4::from_cols_array_2d(&view.view_from_world) * Mat4::from_cols_array_2d(&view.world_from_object);
+    let w = 1.0 - view.clip_from_view[3][3];
+    let eye_in_view = Vec3::new(0.0, 0.0, 1.0 - w);
+    inverse_linear_times(&view_from_object, eye_in_view - w * view_from_object.w_axis.xyz()).extend(w)
+}
+
+/// The smallest step's pixel term; see the shader's `pixel_footprint`.
+fn pixel_footprint(view: &ViewUniforms, min_step_pixels: f32) -> Vec2 {
+    let pixel = 2.0 / (view.clip_from_view[1][1] * view.viewport[1]) * min_step_pixels;
+    let orthographic = view.clip_from_view[3][3];
+    let view_from_object =
+        Mat4::from_cols_array_2d(&view.view_from_world) * Mat4::from_cols_array_2d(&view.world_from_object);
+    let units_per_object_unit = view_from_object.y_axis.xyz().length();
+    Vec2::new(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel)
+}
+
 /// Renders a whole image on the CPU (all cores). Pixels whose ray misses the shape box are the
 /// background with zero AOVs, as on the GPU where the box is not rasterized there.
 pub fn render_cpu(maps: &RenderMaps, frame: &FrameUniforms) -> RenderImage {
-    let width = frame.image[0] as usize;
-    let height = frame.image[1] as usize;
+    let [width, height] = frame.size().map(|side| side as usize);
     let shader = CpuShader::new(frame, maps);
     let mut image = RenderImage::new(width as u32, height as u32);
     image.colour.par_chunks_mut(width).zip(image.aov.par_chunks_mut(width)).enumerate().for_each(

@@ -1,6 +1,7 @@
-//! The per-frame uniforms: a `#[repr(C)]` Pod mirror of the WGSL `Frame` struct, built once
-//! from the scene and read both by the GPU shader and by the CPU twin, so the two start from
-//! the very same numbers.
+//! The shader's two uniform blocks as `#[repr(C)]` Pod mirrors of the WGSL structs: `View`,
+//! what an engine sets every frame (model, view and projection matrices, viewport size, depth
+//! convention), and `Solid`, the project's constants. Built once per frame and read both by the
+//! GPU shader and by the CPU twin, so the two start from the very same numbers.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
@@ -30,20 +31,42 @@ pub const MIN_STEP_PIXELS: f32 = 0.1;
 /// The background colour of rendered images (sRGB, 8-bit), where no solid is hit.
 pub const BACKGROUND_SRGB8: [u8; 4] = [38, 40, 46, 255];
 
-/// Mirror of the WGSL `Frame` uniform struct (same field order; every field 16-byte sized).
+/// How an engine's depth buffer reads normalized device z: the one switch an engine sets
+/// besides its matrices. A reversed depth buffer needs no switch of its own: its projection
+/// matrix already maps near to 1 and far to 0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DepthRange {
+    /// NDC z ∈ [0, 1] is the depth: WebGPU, Vulkan, Direct3D, Metal, OpenGL with
+    /// `glClipControl(…, GL_ZERO_TO_ONE)` (three.js with `reversedDepthBuffer`).
+    #[default]
+    ZeroToOne,
+    /// NDC z ∈ [−1, 1], depth = (z + 1) / 2: OpenGL's and WebGL's default (three.js).
+    MinusOneToOne,
+}
+
+/// Mirror of the WGSL `View` uniform struct: what an engine sets every frame, all of which it
+/// already has. Column-major matrices.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct FrameUniforms {
-    /// Object space to clip space, reversed Z with an infinite far plane (depth = near / distance).
-    pub clip_from_object: [[f32; 4]; 4],
-    /// xyz: the eye, object space; w: the near-plane distance.
-    pub eye: [f32; 4],
-    /// xyz: camera right × tan(fovy/2) × aspect.
-    pub camera_right: [f32; 4],
-    /// xyz: camera up × tan(fovy/2).
-    pub camera_up: [f32; 4],
-    /// xyz: unit view direction.
-    pub camera_forward: [f32; 4],
+pub struct ViewUniforms {
+    /// The model matrix: world space from object space (any affine transform).
+    pub world_from_object: [[f32; 4]; 4],
+    /// The view matrix: view space (camera looking down −Z, +Y up) from world space.
+    pub view_from_world: [[f32; 4]; 4],
+    /// The projection matrix, perspective or orthographic (`[3][3]` = 0 or 1).
+    pub clip_from_view: [[f32; 4]; 4],
+    /// Viewport width and height (pixels); depth range (0: [`DepthRange::ZeroToOne`], 1:
+    /// [`DepthRange::MinusOneToOne`]); colour output (0: sRGB-encoded, 1: linear for sRGB
+    /// targets).
+    pub viewport: [f32; 4],
+}
+
+/// Mirror of the WGSL `Solid` uniform struct: constants of the project (variant, maps, box,
+/// light, quality); changes only when those do. Counts and flags are whole numbers stored as
+/// f32, so that engines whose uniform blocks hold only floats (three.js) can carry them.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct SolidUniforms {
     /// xyz: shape box minimum; w: repetition pitch 2 R_max.
     pub box_min: [f32; 4],
     /// xyz: shape box maximum; w: R_max.
@@ -59,19 +82,25 @@ pub struct FrameUniforms {
     pub decode: [f32; 4],
     /// Relief tiles tu, tv; depth-map width and height (texels).
     pub relief: [f32; 4],
-    /// xyz: unit direction towards the light; w: ambient.
+    /// xyz: unit direction towards the light, object space; w: ambient.
     pub light: [f32; 4],
-    /// Image width and height (pixels); minimum step (object units); minimum step per unit of
-    /// ray distance (the pixel footprint × MIN_STEP_PIXELS).
-    pub image: [f32; 4],
+    /// Minimum step (object units); minimum step as a fraction of a pixel's width
+    /// ([`MIN_STEP_PIXELS`]); unused; unused.
+    pub steps: [f32; 4],
     /// Copies nx, nz; march iterations; bisection steps.
-    pub counts: [u32; 4],
+    pub counts: [f32; 4],
     /// Stepping (0 safe, 1 paper), shadows (0/1), RGBA8 layouts (bit 0 shape map, bit 1 depth
     /// map), write misses (0/1).
-    pub flags: [u32; 4],
-    /// The image's origin in the framebuffer (pixels; 0, 0 offscreen), linear colour output for
-    /// sRGB targets (0/1), unused.
-    pub viewport: [f32; 4],
+    pub flags: [f32; 4],
+}
+
+/// Both uniform blocks of a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameUniforms {
+    /// Per frame: matrices and viewport.
+    pub view: ViewUniforms,
+    /// The project's constants.
+    pub solid: SolidUniforms,
 }
 
 /// Everything a frame needs besides the maps.
@@ -117,47 +146,86 @@ impl CameraBasis {
     }
 }
 
-impl FrameUniforms {
-    /// Builds the uniforms of a frame.
+/// The view matrix of a camera: view space from object space (revbump's camera lives in
+/// object space; the model matrix of its renders is the identity).
+pub fn view_from_camera(camera: &Camera) -> Mat4 {
+    let basis = CameraBasis::of(camera);
+    let eye = Vec3::from(camera.eye);
+    Mat4::from_cols(
+        Vec4::new(basis.right.x, basis.up.x, -basis.forward.x, 0.0),
+        Vec4::new(basis.right.y, basis.up.y, -basis.forward.y, 0.0),
+        Vec4::new(basis.right.z, basis.up.z, -basis.forward.z, 0.0),
+        Vec4::new(-basis.right.dot(eye), -basis.up.dot(eye), basis.forward.dot(eye), 1.0),
+    )
+}
+
+/// The perspective projection of `revbump render`: reversed Z with an infinite far plane
+/// (depth = near / distance, [`DepthRange::ZeroToOne`]), the near plane just in front of the
+/// box, or a tiny fraction of its size from inside it.
+pub fn reversed_z_projection(camera: &Camera, shape_box: &ShapeBox, size: [u32; 2]) -> Mat4 {
+    let aspect = size[0].max(1) as f32 / size[1].max(1) as f32;
+    let tan_half = (0.5 * camera.fovy_degrees.to_radians()).tan();
+    let eye = Vec3::from(camera.eye);
+    let diagonal = (shape_box.max - shape_box.min).length().max(1e-6);
+    let outside_gap = (shape_box.min - eye).max(eye - shape_box.max).max(Vec3::ZERO).length();
+    // Clipping works on view depth: a corner ray at angle θ reaches the box at depth gap·cos θ.
+    let corner_cos = 1.0 / (1.0 + (tan_half * aspect).powi(2) + tan_half * tan_half).sqrt();
+    let near = (0.5 * outside_gap * corner_cos).max(1e-5 * diagonal);
+    Mat4::from_cols(
+        Vec4::new(1.0 / (tan_half * aspect), 0.0, 0.0, 0.0),
+        Vec4::new(0.0, 1.0 / tan_half, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 0.0, -1.0),
+        Vec4::new(0.0, 0.0, near, 0.0),
+    )
+}
+
+impl ViewUniforms {
+    /// An engine's view: its model, view and projection matrices, viewport size (pixels) and
+    /// depth convention; colours sRGB-encoded.
+    pub fn new(
+        world_from_object: Mat4,
+        view_from_world: Mat4,
+        clip_from_view: Mat4,
+        size: [u32; 2],
+        depth_range: DepthRange,
+    ) -> Self {
+        Self {
+            world_from_object: world_from_object.to_cols_array_2d(),
+            view_from_world: view_from_world.to_cols_array_2d(),
+            clip_from_view: clip_from_view.to_cols_array_2d(),
+            viewport: [
+                size[0].max(1) as f32,
+                size[1].max(1) as f32,
+                match depth_range {
+                    DepthRange::ZeroToOne => 0.0,
+                    DepthRange::MinusOneToOne => 1.0,
+                },
+                0.0,
+            ],
+        }
+    }
+
+    /// Clip space from object space: projection × view × model.
+    pub fn clip_from_object(&self) -> Mat4 {
+        Mat4::from_cols_array_2d(&self.clip_from_view)
+            * Mat4::from_cols_array_2d(&self.view_from_world)
+            * Mat4::from_cols_array_2d(&self.world_from_object)
+    }
+
+    /// The image size in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        [self.viewport[0] as u32, self.viewport[1] as u32]
+    }
+}
+
+impl SolidUniforms {
+    /// The project's constants for these maps, box and settings (camera and size unused).
     pub fn new(maps: &RenderMaps, shape_box: &ShapeBox, settings: &FrameSettings) -> Self {
-        let FrameSettings { params, camera, light, quality, size, write_misses } = *settings;
-        let width = size[0].max(1) as f32;
-        let height = size[1].max(1) as f32;
-        let basis = CameraBasis::of(&camera);
-        let tan_half = (0.5 * camera.fovy_degrees.to_radians()).tan();
-        let aspect = width / height;
-        let eye = Vec3::from(camera.eye);
-
-        // Near plane: just in front of the box, or a tiny fraction of its size from inside it.
-        let diagonal = (shape_box.max - shape_box.min).length().max(1e-6);
-        let outside_gap = (shape_box.min - eye).max(eye - shape_box.max).max(Vec3::ZERO).length();
-        // Clipping works on view depth: a corner ray at angle θ reaches the box at depth gap·cos θ.
-        let corner_cos = 1.0 / (1.0 + (tan_half * aspect).powi(2) + tan_half * tan_half).sqrt();
-        let near = (0.5 * outside_gap * corner_cos).max(1e-5 * diagonal);
-        let view_from_object = Mat4::from_cols(
-            Vec4::new(basis.right.x, basis.up.x, -basis.forward.x, 0.0),
-            Vec4::new(basis.right.y, basis.up.y, -basis.forward.y, 0.0),
-            Vec4::new(basis.right.z, basis.up.z, -basis.forward.z, 0.0),
-            Vec4::new(-basis.right.dot(eye), -basis.up.dot(eye), basis.forward.dot(eye), 1.0),
-        );
-        // Reversed Z, infinite far: z_clip = near, w_clip = −z_view, so depth = near / distance.
-        let clip_from_view = Mat4::from_cols(
-            Vec4::new(1.0 / (tan_half * aspect), 0.0, 0.0, 0.0),
-            Vec4::new(0.0, 1.0 / tan_half, 0.0, 0.0),
-            Vec4::new(0.0, 0.0, 0.0, -1.0),
-            Vec4::new(0.0, 0.0, near, 0.0),
-        );
-        let clip_from_object = clip_from_view * view_from_object;
-
+        let FrameSettings { params, light, quality, write_misses, .. } = *settings;
         let texels_per_unit = maps.shape_domain.texels_per_unit;
         let texel = 1.0 / texels_per_unit;
         let light_direction = Vec3::from(light.direction).normalize();
         Self {
-            clip_from_object: clip_from_object.to_cols_array_2d(),
-            eye: [eye.x, eye.y, eye.z, near],
-            camera_right: (basis.right * tan_half * aspect).extend(0.0).to_array(),
-            camera_up: (basis.up * tan_half).extend(0.0).to_array(),
-            camera_forward: basis.forward.extend(0.0).to_array(),
             box_min: shape_box.min.extend(2.0 * shape_box.cell_radius).to_array(),
             box_max: shape_box.max.extend(shape_box.cell_radius).to_array(),
             variant: [
@@ -186,41 +254,48 @@ impl FrameUniforms {
                 maps.relief_size[1] as f32,
             ],
             light: light_direction.extend(light.ambient).to_array(),
-            image: [width, height, MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS * 2.0 * tan_half / height],
-            counts: [params.repeat[0], params.repeat[1], quality.iterations, quality.refinement],
+            steps: [MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS, 0.0, 0.0],
+            counts: [
+                params.repeat[0] as f32,
+                params.repeat[1] as f32,
+                quality.iterations as f32,
+                quality.refinement as f32,
+            ],
             flags: [
                 match quality.stepping {
-                    Stepping::Safe => 0,
-                    Stepping::Paper => 1,
+                    Stepping::Safe => 0.0,
+                    Stepping::Paper => 1.0,
                 },
-                light.shadows as u32,
-                maps.is_rgba8() as u32 | (maps.relief_is_rgba8() as u32) << 1,
-                write_misses as u32,
+                if light.shadows { 1.0 } else { 0.0 },
+                (maps.is_rgba8() as u32 | (maps.relief_is_rgba8() as u32) << 1) as f32,
+                if write_misses { 1.0 } else { 0.0 },
             ],
-            viewport: [0.0; 4],
         }
     }
+}
 
-    /// Places the image at `origin` (pixels) of a larger framebuffer, e.g. an egui panel, and
-    /// selects linear colour output for sRGB targets.
-    pub fn in_viewport(mut self, origin: [f32; 2], linear_output: bool) -> Self {
-        self.viewport = [origin[0], origin[1], if linear_output { 1.0 } else { 0.0 }, 0.0];
+impl FrameUniforms {
+    /// The uniforms of a `revbump render` frame: the settings' camera looking at the object
+    /// (model = identity) through [`reversed_z_projection`].
+    pub fn new(maps: &RenderMaps, shape_box: &ShapeBox, settings: &FrameSettings) -> Self {
+        let view = ViewUniforms::new(
+            Mat4::IDENTITY,
+            view_from_camera(&settings.camera),
+            reversed_z_projection(&settings.camera, shape_box, settings.size),
+            settings.size,
+            DepthRange::ZeroToOne,
+        );
+        Self { view, solid: SolidUniforms::new(maps, shape_box, settings) }
+    }
+
+    /// Selects linear colour output, for sRGB targets (which encode themselves).
+    pub fn with_linear_output(mut self, linear_output: bool) -> Self {
+        self.view.viewport[3] = if linear_output { 1.0 } else { 0.0 };
         self
     }
 
-    /// The eye, object space.
-    pub fn eye(&self) -> Vec3 {
-        Vec4::from(self.eye).truncate()
-    }
-
-    /// The unit ray direction through the centre of pixel (col, row), row 0 at the top
-    /// (CONTRACT §3), as the shader computes it from the fragment position.
-    pub fn ray_direction(&self, pixel_centre_x: f32, pixel_centre_y: f32) -> Vec3 {
-        let ndc_x = 2.0 * pixel_centre_x / self.image[0] - 1.0;
-        let ndc_y = 1.0 - 2.0 * pixel_centre_y / self.image[1];
-        let forward = Vec4::from(self.camera_forward).truncate();
-        let right = Vec4::from(self.camera_right).truncate();
-        let up = Vec4::from(self.camera_up).truncate();
-        (forward + ndc_x * right + ndc_y * up).normalize()
+    /// The image size in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.view.size()
     }
 }

@@ -6,7 +6,7 @@ use std::sync::mpsc;
 use profile_painter::DirtyRect;
 use wgpu::util::{BufferInitDescriptor, DeviceExt as _, TextureDataOrder};
 
-use crate::frame::{BACKGROUND_SRGB8, FrameUniforms};
+use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, SolidUniforms, ViewUniforms};
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
 use crate::shader::REVOLUTION_WGSL;
@@ -132,23 +132,29 @@ fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// The bind group layout of the ray-march shader: uniforms, shape map, depth map.
+fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages, size: usize) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(size as u64),
+        },
+        count: None,
+    }
+}
+
+/// The bind group layout of the ray-march shader: the view and solid uniforms, the shape map,
+/// the depth map.
 pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("revbump frame"),
         entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<FrameUniforms>() as u64),
-                },
-                count: None,
-            },
-            texture_entry(1),
+            uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT, size_of::<ViewUniforms>()),
+            uniform_entry(1, wgpu::ShaderStages::FRAGMENT, size_of::<SolidUniforms>()),
             texture_entry(2),
+            texture_entry(3),
         ],
     })
 }
@@ -197,7 +203,8 @@ pub fn depth_state() -> wgpu::DepthStencilState {
 pub struct FrameResources {
     shape: wgpu::Texture,
     bind_group: wgpu::BindGroup,
-    uniforms: wgpu::Buffer,
+    view_uniforms: wgpu::Buffer,
+    solid_uniforms: wgpu::Buffer,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
 }
@@ -266,11 +273,15 @@ impl FrameResources {
         };
         let relief = upload_texture(context, "depth map", maps.relief_size, relief_format, relief_bytes)?;
         let device = &context.device;
-        let uniforms = device.create_buffer_init(&BufferInitDescriptor {
-            label: Some("frame uniforms"),
-            contents: bytemuck::bytes_of(frame),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
+        let uniform_buffer = |label, contents| {
+            device.create_buffer_init(&BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            })
+        };
+        let view_uniforms = uniform_buffer("view uniforms", bytemuck::bytes_of(&frame.view));
+        let solid_uniforms = uniform_buffer("solid uniforms", bytemuck::bytes_of(&frame.solid));
         let corners = shape_box.corners().map(|c| c.to_array());
         let vertices = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("shape box vertices"),
@@ -286,24 +297,26 @@ impl FrameResources {
             label: Some("revbump frame"),
             layout,
             entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 0, resource: view_uniforms.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: solid_uniforms.as_entire_binding() },
                 wgpu::BindGroupEntry {
-                    binding: 1,
+                    binding: 2,
                     resource: wgpu::BindingResource::TextureView(&shape.create_view(&Default::default())),
                 },
                 wgpu::BindGroupEntry {
-                    binding: 2,
+                    binding: 3,
                     resource: wgpu::BindingResource::TextureView(&relief.create_view(&Default::default())),
                 },
             ],
         });
-        Ok(Self { shape, bind_group, uniforms, vertices, indices })
+        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices })
     }
 
     /// Updates the uniforms and the box for a new frame of the same maps (the viewport does
     /// this every frame; the maps are uploaded only when they change).
     pub fn update(&self, queue: &wgpu::Queue, frame: &FrameUniforms, shape_box: &ShapeBox) {
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(frame));
+        queue.write_buffer(&self.view_uniforms, 0, bytemuck::bytes_of(&frame.view));
+        queue.write_buffer(&self.solid_uniforms, 0, bytemuck::bytes_of(&frame.solid));
         let corners = shape_box.corners().map(|c| c.to_array());
         queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&corners));
     }
@@ -546,7 +559,7 @@ impl OffscreenRenderer {
         shape_box: &ShapeBox,
         frames: u32,
     ) -> Result<Vec<f64>, GpuError> {
-        let size = [frame.image[0] as u32, frame.image[1] as u32];
+        let size = frame.size();
         Self::check_size(context, size)?;
         let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
         let targets = Targets::new(&context.device, size);
@@ -572,7 +585,7 @@ impl OffscreenRenderer {
         frame: &FrameUniforms,
         shape_box: &ShapeBox,
     ) -> Result<RenderImage, GpuError> {
-        let size = [frame.image[0] as u32, frame.image[1] as u32];
+        let size = frame.size();
         Self::check_size(context, size)?;
         let resources = FrameResources::new(context, &self.layout, maps, frame, shape_box)?;
         let targets = Targets::new(&context.device, size);

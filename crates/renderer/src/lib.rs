@@ -21,7 +21,7 @@ pub mod scene;
 pub mod shader;
 pub mod solid;
 
-pub use frame::{CameraBasis, FrameSettings, FrameUniforms};
+pub use frame::{CameraBasis, DepthRange, FrameSettings, FrameUniforms, SolidUniforms, ViewUniforms};
 pub use image::RenderImage;
 pub use maps::RenderMaps;
 pub use render::{Backend, RenderOutcome, Renderer};

@@ -1,8 +1,8 @@
 //! Every WGSL module of the renderer parses and validates with naga, on the CPU, and its
-//! uniform struct has exactly the layout of the Rust mirror.
+//! uniform structs have exactly the layout of their Rust mirrors.
 
-use renderer::FrameUniforms;
 use renderer::shader::REVOLUTION_WGSL;
+use renderer::{SolidUniforms, ViewUniforms};
 
 #[test]
 fn revolution_shader_validates_and_matches_the_uniform_mirror() {
@@ -16,20 +16,29 @@ fn revolution_shader_validates_and_matches_the_uniform_mirror() {
     if let Err(error) = validator.validate(&module) {
         panic!("revolution.wgsl does not validate:\n{}", error.emit_to_string(REVOLUTION_WGSL));
     }
-    let frame = module
-        .types
-        .iter()
-        .find(|(_, ty)| ty.name.as_deref() == Some("Frame"))
-        .map(|(_, ty)| ty)
-        .expect("a Frame struct");
-    let naga::TypeInner::Struct { members, span } = &frame.inner else { panic!("Frame is not a struct") };
-    assert_eq!(*span as usize, size_of::<FrameUniforms>(), "WGSL Frame size vs FrameUniforms");
-    // Every member is 16 bytes (vec4) except the leading mat4x4 (64): offsets follow.
-    let mut offset = 0u32;
-    for member in members {
-        assert_eq!(member.offset, offset, "offset of Frame.{:?}", member.name);
-        offset += if offset == 0 { 64 } else { 16 };
+    for (name, size) in [("View", size_of::<ViewUniforms>()), ("Solid", size_of::<SolidUniforms>())] {
+        let block = module
+            .types
+            .iter()
+            .find(|(_, ty)| ty.name.as_deref() == Some(name))
+            .map(|(_, ty)| ty)
+            .unwrap_or_else(|| panic!("a {name} struct"));
+        let naga::TypeInner::Struct { members, span } = &block.inner else {
+            panic!("{name} is not a struct")
+        };
+        assert_eq!(*span as usize, size, "WGSL {name} size vs its Rust mirror");
+        // Members are mat4x4 (64 bytes) or vec4 (16 bytes), packed without gaps.
+        let mut offset = 0u32;
+        for member in members {
+            assert_eq!(member.offset, offset, "offset of {name}.{:?}", member.name);
+            let naga::TypeInner::Matrix { .. } = module.types[member.ty].inner else {
+                offset += 16;
+                continue;
+            };
+            offset += 64;
+        }
+        assert_eq!(offset as usize, size, "{name} has no padding at its end");
     }
     let entry_points: Vec<_> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
-    assert_eq!(entry_points, ["vs_main", "fs_main", "fs_floor", "fs_viewport"]);
+    assert_eq!(entry_points, ["vs_main", "fs_main", "fs_geometry", "fs_depth", "fs_floor", "fs_viewport"]);
 }

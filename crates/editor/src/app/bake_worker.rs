@@ -125,7 +125,7 @@ pub struct Uploader {
 impl Uploader {
     fn upload(&self, maps: &RenderMaps) -> Option<FrameResources> {
         // Uniforms and box are placeholders: the viewport writes both every frame.
-        let frame: FrameUniforms = bytemuck::Zeroable::zeroed();
+        let frame = FrameUniforms { view: bytemuck::Zeroable::zeroed(), solid: bytemuck::Zeroable::zeroed() };
         let shape_box = maps.extent.shape_box(&Params::default());
         FrameResources::new(&self.context, &self.layout, maps, &frame, &shape_box).ok()
     }

@@ -689,9 +689,8 @@ impl EditorApp {
         if !self.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, shape_box, &settings) {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
-        let placement = viewport::Placement { rect, pixels_per_point: ppp, srgb_target: self.srgb_target };
         let gpu_state = (self.ready.clone(), self.upload.clone());
-        let callback = ViewportCallback::new(gpu_state, maps, shape_box, &settings, placement);
+        let callback = ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.srgb_target);
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 

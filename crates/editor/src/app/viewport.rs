@@ -134,30 +134,18 @@ pub struct ViewportCallback {
     pub shape_box: ShapeBox,
 }
 
-/// Where in the window the viewport is drawn.
-#[derive(Clone, Copy, Debug)]
-pub struct Placement {
-    /// The viewport's rectangle, points.
-    pub rect: egui::Rect,
-    /// Physical pixels per point.
-    pub pixels_per_point: f32,
-    /// Whether the window's target format is sRGB (the shader then leaves colours linear).
-    pub srgb_target: bool,
-}
-
 impl ViewportCallback {
-    /// The callback for `maps` drawn at `placement`; `shape_box` is the maps' box for
-    /// `settings.params`.
+    /// The callback for `maps`; `shape_box` is the maps' box for `settings.params`;
+    /// `srgb_target`: whether the window's target format is sRGB (the shader then leaves colours
+    /// linear). The paint callback's viewport is the panel, so the shader needs no placement.
     pub fn new(
         (ready, upload): (ReadyResources, Upload),
         maps: Arc<RenderMaps>,
         shape_box: ShapeBox,
         settings: &FrameSettings,
-        placement: Placement,
+        srgb_target: bool,
     ) -> Self {
-        let Placement { rect, pixels_per_point, srgb_target } = placement;
-        let origin = [(rect.min.x * pixels_per_point).round(), (rect.min.y * pixels_per_point).round()];
-        let frame = FrameUniforms::new(&maps, &shape_box, settings).in_viewport(origin, srgb_target);
+        let frame = FrameUniforms::new(&maps, &shape_box, settings).with_linear_output(srgb_target);
         Self { ready, upload, maps, frame, shape_box }
     }
 }

@@ -1,72 +1,32 @@
-//! `manifest.json` (every file, units, parameters, bindings, the uniform block) and `USAGE.md`.
+//! `manifest.json`: every file, units, parameters, the shader's interface (from
+//! [`super::interface`]) with the project's uniform values, and what the three.js package reads.
 
-use renderer::{FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
+use renderer::{FrameSettings, FrameUniforms, RenderMaps, ShapeBox, SolidExtent};
 use serde_json::{Value, json};
 
 use super::ExportedFile;
+use super::interface::{self, BINDINGS, Block, LAYOUT_BITS};
 use super::maps::DistanceRange;
+use super::shaders::{ENTRY_POINTS, GlslNames};
 use crate::Project;
 
 /// The manifest's format name and version.
 pub const MANIFEST_FORMAT: &str = "revbump-export";
-/// See [`MANIFEST_FORMAT`].
-pub const MANIFEST_VERSION: u32 = 1;
+/// See [`MANIFEST_FORMAT`]. Version 2: the `View` / `Solid` uniform blocks.
+pub const MANIFEST_VERSION: u32 = 2;
 
-/// Size of the example frame whose uniform values the manifest lists.
-const EXAMPLE_SIZE: [u32; 2] = [1280, 720];
-
-/// The fields of the `Frame` uniform block in order: name, meaning, whether the engine sets it
-/// per frame (camera and image) or it is a constant of the project. Every field is 16 bytes but
-/// the first (a column-major 4 × 4 matrix, 64 bytes).
-pub const FRAME_FIELDS: [(&str, &str, bool); 17] = [
-    (
-        "clip_from_object",
-        "object space to clip space, column-major; reversed Z with an infinite far plane (depth = near / distance)",
-        true,
-    ),
-    ("eye", "xyz: the eye in object space; w: near-plane distance", true),
-    ("camera_right", "xyz: camera right × tan(fovy/2) × aspect", true),
-    ("camera_up", "xyz: camera up × tan(fovy/2)", true),
-    ("camera_forward", "xyz: unit view direction", true),
-    ("box_min", "xyz: shape box minimum; w: repetition pitch 2·R_max", false),
-    ("box_max", "xyz: shape box maximum; w: R_max", false),
-    ("variant", "e, b, c (1e30 for no chamfer limit), a — object units but b (a slope)", false),
-    ("profile", "y_top, y_bot, profile height H/W, unused", false),
-    ("shape_domain", "shape map: texels per unit, y of the top edge of row 0, width, height (texels)", false),
-    (
-        "decode",
-        "distance offset, distance scale (RGBA8 shape map: d = offset + scale × B), derivative scale (RGBA8 depth map), hit epsilon (object units)",
-        false,
-    ),
-    ("relief", "relief tiles tu, tv; depth-map width, height (texels)", false),
-    ("light", "xyz: unit direction towards the light; w: ambient", false),
-    (
-        "image",
-        "image width, height (pixels); minimum step (object units); minimum step per unit of ray distance",
-        true,
-    ),
-    ("counts", "u32: copies nx, nz; march iterations; bisection steps", false),
-    (
-        "flags",
-        "u32: stepping (0 safe, 1 paper), shadows (0/1), RGBA8 layouts (bit 0 shape map, bit 1 depth map), write misses (0/1)",
-        false,
-    ),
-    (
-        "viewport",
-        "image origin in the framebuffer (pixels), linear colour output for sRGB targets (0/1), unused, unused",
-        true,
-    ),
-];
+/// Size of the example frame whose `View` values the manifest lists.
+pub const EXAMPLE_SIZE: [u32; 2] = [1280, 720];
 
 /// The glTF `extras`: the variant parameters and where the maps are.
 pub fn gltf_extras(project: &Project) -> Value {
     json!({
         "revbump": {
             "params": project.params,
-            "shape_map": "shape_rgba8.png (or shape_rgba16.png / shape.exr), see manifest.json",
-            "depth_map": project.height_map.as_ref().map(|_| "depth_rgba8.png (or depth_rgba16.png / depth.exr)"),
+            "shape_map": "shape_rgba8.png (or shape_rgba16.png / shape.exr / shape_f32.bin), see manifest.json",
+            "depth_map": project.height_map.as_ref().map(|_| "depth_rgba8.png (or depth_rgba16.png / depth.exr / depth_f32.bin)"),
             "object_space": "the _REVBUMP_OBJECT attribute: revbump object space, profile width = 1, +Y up, axis = Y",
-            "shader": "revolution.wgsl / .glsl / .hlsl; draw back faces"
+            "shader": "revolution.wgsl / .glsl / .hlsl, see USAGE.md"
         }
     })
 }
@@ -85,11 +45,14 @@ pub struct ManifestInput<'a> {
     pub range: DistanceRange,
     /// Depth-map size and derivative scale, when there is a height map.
     pub depth: Option<([u32; 2], f32)>,
+    /// The GLSL interface names.
+    pub glsl_names: &'a GlslNames,
     /// Every other file of the export.
     pub files: &'a [ExportedFile],
 }
 
-fn uniform_block(input: &ManifestInput<'_>) -> Value {
+/// The uniform values of a frame of the project's camera at [`EXAMPLE_SIZE`].
+pub fn example_frame(input: &ManifestInput<'_>) -> FrameUniforms {
     let settings = FrameSettings {
         params: input.project.params,
         camera: input.project.camera,
@@ -98,37 +61,66 @@ fn uniform_block(input: &ManifestInput<'_>) -> Value {
         size: EXAMPLE_SIZE,
         write_misses: false,
     };
-    let frame = FrameUniforms::new(input.maps, input.shape_box, &settings);
-    let words: &[u32] = bytemuck::cast_slice(std::slice::from_ref(&frame));
-    let mut offset = 0usize;
-    let fields: Vec<Value> = FRAME_FIELDS
-        .iter()
-        .map(|&(name, meaning, per_frame)| {
-            let (size, kind) = match name {
-                "clip_from_object" => (64, "mat4x4<f32>"),
-                "counts" | "flags" => (16, "vec4<u32>"),
-                _ => (16, "vec4<f32>"),
-            };
-            let slice = &words[offset / 4..(offset + size) / 4];
-            let example: Vec<Value> = if kind == "vec4<u32>" {
-                slice.iter().map(|&w| json!(w)).collect()
-            } else {
-                slice.iter().map(|&w| json!(f32::from_bits(w))).collect()
-            };
-            let entry = json!({
-                "name": name, "offset": offset, "size": size, "type": kind, "meaning": meaning,
-                "set_per_frame": per_frame, "example_value": example
+    FrameUniforms::new(input.maps, input.shape_box, &settings)
+}
+
+fn block_json(block: Block, words: &[f32], glsl: Value) -> Value {
+    let fields: Vec<Value> = interface::offsets(block)
+        .into_iter()
+        .map(|(field, offset)| {
+            let value = &words[offset / 4..(offset + field.size()) / 4];
+            let mut entry = json!({
+                "name": field.name, "offset": offset, "size": field.size(), "type": field.kind,
+                "meaning": field.meaning,
             });
-            offset += size;
+            match block {
+                Block::View => {
+                    entry["source"] = json!(field.source);
+                    entry["example_value"] = json!(value);
+                }
+                Block::Solid => entry["value"] = json!(value),
+            }
             entry
         })
         .collect();
+    let (name, binding) = match block {
+        Block::View => ("View", 0),
+        Block::Solid => ("Solid", 1),
+    };
     json!({
-        "struct": "Frame",
-        "binding": { "group": 0, "binding": 0 },
-        "size_bytes": size_of::<FrameUniforms>(),
-        "example_frame": { "size": EXAMPLE_SIZE, "camera": input.project.camera },
-        "fields": fields
+        "struct": name, "group": 0, "binding": binding, "size_bytes": interface::block_size(block),
+        "glsl_block": glsl, "fields": fields
+    })
+}
+
+fn uniforms(input: &ManifestInput<'_>) -> Value {
+    let frame = example_frame(input);
+    let names = input.glsl_names;
+    json!({
+        "view": block_json(
+            Block::View,
+            bytemuck::cast_slice(std::slice::from_ref(&frame.view)),
+            json!({ "vertex": names.view_block_vertex, "fragment": names.view_block_fragment }),
+        ),
+        "view_example": { "size": EXAMPLE_SIZE, "camera": input.project.camera, "depth": "reversed Z, infinite far plane: depth = near / distance, viewport.z = 0" },
+        "solid": block_json(
+            Block::Solid,
+            bytemuck::cast_slice(std::slice::from_ref(&frame.solid)),
+            json!({ "fragment": names.solid_block }),
+        ),
+        "layout_bits": LAYOUT_BITS.iter().map(|bit| json!({ "field": "solid.flags.z", "value": bit.value, "meaning": bit.meaning })).collect::<Vec<_>>(),
+    })
+}
+
+/// The profile's inked rows, for engines that recompute the tight box when the variant
+/// parameters change (the three.js package's `setParameters`): `[y_lo, r_outer]` per row.
+fn extent_json(extent: &SolidExtent) -> Value {
+    json!({
+        "y_top": extent.y_top,
+        "y_bot": extent.y_bot,
+        "texel_size": extent.texel_size,
+        "inked_rows": extent.inked_rows.iter().map(|&(y_lo, _, r_outer)| [y_lo, r_outer]).collect::<Vec<_>>(),
+        "cell_radius": "R_max = texel_size + max over rows of r_outer + max over g ∈ [0, y_row − (y_bot − e)] of √(ρ(g)² − g²), ρ(g) = e + b·clamp(y_top − y_row + g, 0, c), y_row = max(y_lo, y_bot − e); rows with y_lo + texel_size < y_bot − e are skipped"
     })
 }
 
@@ -138,6 +130,7 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
     let shape_box = input.shape_box;
     let files: Vec<Value> =
         input.files.iter().map(|f| json!({ "file": f.name, "what": f.what, "bytes": f.bytes })).collect();
+    let names = input.glsl_names;
     let document = json!({
         "format": MANIFEST_FORMAT,
         "version": MANIFEST_VERSION,
@@ -162,22 +155,24 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
             "distance_offset": input.range.offset,
             "distance_scale": input.range.scale,
             "files": {
+                "shape_f32.bin": "the values themselves, float32 little-endian RGBA, row 0 first, no header",
+                "shape.exr": "the values themselves, float32 RGBA",
                 "shape_rgba8.png": "R, G = (gradient + 1) / 2; B = (d - distance_offset) / distance_scale; A = shape; unorm8",
-                "shape_rgba16.png": "the same, unorm16",
-                "shape.exr": "the values themselves, float32 RGBA"
+                "shape_rgba16.png": "the same, unorm16"
             },
-            "gpu_format": "rgba32float from the EXR (flags bit 0 = 0), or rgba8unorm from the 8-bit PNG (flags bit 0 = 1, decode.xy = distance_offset, distance_scale); read with textureLoad / texelFetch, no sampler, no mipmaps, no sRGB"
+            "gpu_format": "rgba32float from shape_f32.bin or the EXR (solid.flags.z & 1 = 0), or rgba8unorm from the 8-bit PNG (solid.flags.z & 1 = 1, solid.decode.xy = distance_offset, distance_scale); read with textureLoad / texelFetch, no sampler, no mipmaps, no sRGB, row 0 at texel row 0"
         },
-        "depth_map": input.depth.map(|(size, scale)| json!({
-            "size": size,
-            "derivative_scale": scale,
+        "depth_map": {
+            "size": input.maps.relief_size,
+            "derivative_scale": input.depth.map(|(_, scale)| scale),
             "files": {
-                "depth_rgba8.png": "R, G = 128 + 127 × derivative / derivative_scale; B = H; A = 255",
-                "depth_rgba16.png": "R, G = 32768 + 32767 × derivative / derivative_scale; B = H; A = 65535",
-                "depth.exr": "(dH/du, dH/dv, H, 1) float32"
+                "depth_f32.bin": "(dH/du, dH/dv) float32 little-endian RG, row 0 first, no header (a 1 × 1 map of zeros without a height map)",
+                "depth.exr": "(dH/du, dH/dv, H, 1) float32 (only with a height map)",
+                "depth_rgba8.png": "R, G = 128 + 127 × derivative / derivative_scale; B = H; A = 255 (only with a height map)",
+                "depth_rgba16.png": "R, G = 32768 + 32767 × derivative / derivative_scale; B = H; A = 65535 (only with a height map)"
             },
-            "gpu_format": "rg32float from the EXR's R and G (flags bit 1 = 0), or rgba8unorm from the 8-bit PNG (flags bit 1 = 1, decode.z = derivative_scale)"
-        })),
+            "gpu_format": "rg32float from depth_f32.bin or the EXR's R and G (solid.flags.z & 2 = 0), or rgba8unorm from the 8-bit PNG (solid.flags.z & 2 = 2, solid.decode.z = derivative_scale)"
+        },
         "shape_box": {
             "min": [shape_box.min.x, shape_box.min.y, shape_box.min.z],
             "max": [shape_box.max.x, shape_box.max.y, shape_box.max.z],
@@ -185,38 +180,35 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
             "repetition_pitch": 2.0 * shape_box.cell_radius,
             "triangles": ShapeBox::TRIANGLES.len(),
             "files": ["shape_box.obj", "shape_box.mtl", "shape_box.gltf", "shape_box.bin"],
-            "draw": "back faces (cull front faces), depth test greater (reversed Z), the vertex position in object space"
+            "draw": "back faces (cull front faces) so that the camera may be inside the box; the engine's usual depth test; vertex positions in object space"
         },
-        "bindings": [
-            { "group": 0, "binding": 0, "name": "frame", "kind": "uniform buffer, struct Frame (see uniforms)" },
-            { "group": 0, "binding": 1, "name": "shape_map", "kind": "texture_2d<f32>, the shape map" },
-            { "group": 0, "binding": 2, "name": "depth_map", "kind": "texture_2d<f32>, the depth map (1 × 1 of zeros without a height map)" }
-        ],
-        "outputs": [
-            { "location": 0, "what": "colour, rgba (linear if viewport.y = 1, else sRGB-encoded)" },
-            { "location": 1, "what": "hit flag, hit position xyz (object space)" },
-            { "location": 2, "what": "normal xyz (object space), ray-march steps" },
-            { "builtin": "frag_depth", "what": "reversed-Z depth of the hit" }
-        ],
-        "uniforms": uniform_block(input),
+        "solid_extent": extent_json(&input.maps.extent),
+        "bindings": BINDINGS.iter().map(|b| json!({ "group": 0, "binding": b.binding, "name": b.name, "what": b.what, "hlsl_register": b.hlsl_register })).collect::<Vec<_>>(),
+        "entry_points": ENTRY_POINTS.iter().map(|e| json!({ "name": e.name, "purpose": e.purpose })).collect::<Vec<_>>(),
+        "glsl_names": names,
+        "outputs": {
+            "fs_main": [
+                { "location": 0, "what": "colour, rgba: sRGB-encoded if view.viewport.w = 0, linear if 1" },
+                { "location": 1, "what": "hit flag, hit position xyz (object space)" },
+                { "location": 2, "what": "geometric normal xyz (object space), ray-march steps" },
+                { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" }
+            ],
+            "fs_geometry": [
+                { "location": 0, "what": "hit position in view space, 1" },
+                { "location": 1, "what": "bumped unit normal in view space, 0" },
+                { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" }
+            ],
+            "fs_depth": [ { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" } ]
+        },
+        "uniforms": uniforms(input),
+        "three": {
+            "module": "three/revbump.js",
+            "shaders": "three/shaders.js",
+            "example": "three/example.html",
+            "shape_map": "shape_f32.bin",
+            "depth_map": "depth_f32.bin"
+        },
         "files": files
     });
     serde_json::to_string_pretty(&document).expect("a JSON value always serializes")
-}
-
-/// The short usage guide written next to the shaders.
-pub fn usage_guide() -> String {
-    include_str!("usage.md").to_owned()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_listed_fields_cover_the_uniform_block_exactly() {
-        let listed: usize =
-            FRAME_FIELDS.iter().map(|(name, _, _)| if *name == "clip_from_object" { 64 } else { 16 }).sum();
-        assert_eq!(listed, size_of::<FrameUniforms>());
-    }
 }

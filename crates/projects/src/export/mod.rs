@@ -1,18 +1,24 @@
 //! Export for engines (`revbump export`): the baked maps (paper-layout RGBA8 PNG, 16-bit PNG,
 //! float EXR), the shape box (OBJ + MTL, glTF 2.0), the shaders (WGSL, GLSL 330 core and ES 300,
-//! HLSL, all from the one WGSL source through naga), a usage guide and a `manifest.json` that
-//! lists every file with its units and how to bind it. All files of one export are written
+//! HLSL, all from the one WGSL source through naga), raw float maps and a three.js package for
+//! the web, a usage guide and a `manifest.json` that lists every file with its units and how to
+//! bind it. All files of one export are written
 //! together atomically: a failed export leaves nothing half-written.
 
+pub mod interface;
 mod manifest;
 pub mod maps;
 pub mod mesh;
 pub mod shaders;
+pub mod three;
+mod usage;
+
+pub use manifest::{EXAMPLE_SIZE, MANIFEST_FORMAT, MANIFEST_VERSION};
 
 use std::path::{Path, PathBuf};
 
 use profile_painter::bake::ShapeMap;
-use renderer::maps::ShapeTexels;
+use renderer::maps::{ReliefTexels, ShapeTexels};
 use renderer::{MapPrecision, RenderMaps};
 
 use crate::Project;
@@ -79,6 +85,7 @@ pub fn export_project(
             .ok_or(ExportError::EmptyProfile)?;
     let shape_box = maps.shape_box(&project.params);
     let ShapeTexels::Float(texels) = &maps.shape else { unreachable!("baked in the float layout") };
+    let ReliefTexels::Float(relief) = &maps.relief else { unreachable!("baked in the float layout") };
     let shape = ShapeMap { domain: maps.shape_domain, texels: texels.clone() };
 
     progress(STAGES[1]);
@@ -88,6 +95,18 @@ pub fn export_project(
     add(&mut files, "shape_rgba8.png", "shape map, paper layout, 8 bits per channel".into(), png8);
     add(&mut files, "shape_rgba16.png", "shape map, paper layout, 16 bits per channel".into(), png16);
     add(&mut files, "shape.exr", "shape map, 32-bit float (∂d/∂r, ∂d/∂y, d, shape)".into(), exr);
+    add(
+        &mut files,
+        "shape_f32.bin",
+        "shape map, raw float32 little-endian RGBA, row 0 first (for the web)".into(),
+        texels.iter().flatten().flat_map(|v| v.to_le_bytes()).collect(),
+    );
+    add(
+        &mut files,
+        "depth_f32.bin",
+        "depth map, raw float32 little-endian RG (∂H/∂u, ∂H/∂v), row 0 first (for the web)".into(),
+        relief.iter().flatten().flat_map(|v| v.to_le_bytes()).collect(),
+    );
     let depth = match &project.height_map {
         Some(height_map) => {
             let depth = maps::bake_depth(height_map);
@@ -115,16 +134,19 @@ pub fn export_project(
     add(&mut files, "shape_box.bin", "shape box, glTF buffer".into(), bin);
 
     progress(STAGES[3]);
-    let shader_files = shaders::shader_files()?;
-    for shader in &shader_files {
+    let shaders = shaders::shader_files()?;
+    for shader in &shaders.files {
         add(&mut files, &shader.name, shader.kind.clone(), shader.text.clone().into_bytes());
     }
     add(
         &mut files,
         "USAGE.md",
         "how to bind the maps, uniforms and mesh in each language".into(),
-        manifest::usage_guide().into_bytes(),
+        usage::usage_guide(&shaders.glsl_names).into_bytes(),
     );
+    for (name, what, text) in three::package_files(&shaders) {
+        add(&mut files, &name, what.into(), text.into_bytes());
+    }
 
     progress(STAGES[4]);
     let listed: Vec<ExportedFile> = files.iter().map(|(file, _)| file.clone()).collect();
@@ -135,6 +157,7 @@ pub fn export_project(
         shape_box: &shape_box,
         range,
         depth,
+        glsl_names: &shaders.glsl_names,
         files: &listed,
     });
     add(
@@ -144,7 +167,7 @@ pub fn export_project(
         manifest_json.into_bytes(),
     );
 
-    std::fs::create_dir_all(directory)
+    std::fs::create_dir_all(directory.join(three::FOLDER))
         .map_err(|error| ExportError::Io { directory: directory.to_path_buf(), error })?;
     let paths: Vec<(PathBuf, &[u8])> =
         files.iter().map(|(file, bytes)| (directory.join(&file.name), bytes.as_slice())).collect();

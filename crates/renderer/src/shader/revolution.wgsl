@@ -4,16 +4,25 @@
 // f(p) = d(p) − e − b·clamp(y_top − p.y, 0, c), d the distance to the solid of revolution,
 // read from the shape map in p's meridian half-plane (r = √(x² + z²), y).
 //
-// The 12-triangle shape box is drawn with its back faces (so the camera may be inside it); each
-// fragment casts the ray through its pixel centre, clips it to the box and marches.
-// Every function here has a twin of the same name in `cpu.rs`; a test holds them equal.
+// The 12-triangle shape box is drawn (back faces, so the camera may be inside it; front faces
+// work too); the vertex stage hands each fragment the box point it covers and the eye, both in
+// object space, so the ray needs no window coordinates: no viewport origin, no y direction.
+// The fragment clips the ray to the box and marches. `cpu.rs` is the CPU twin of these
+// functions (same names, same f32 arithmetic); tests hold the two renders equal.
+//
+// Inputs: `view` is what an engine already has each frame (model, view and projection
+// matrices, the viewport size, its depth convention); `solid` holds constants of the project.
 
-struct Frame {
-    clip_from_object: mat4x4<f32>,
-    eye: vec4<f32>,            // xyz eye, w near-plane distance
-    camera_right: vec4<f32>,   // xyz right · tan(fovy/2) · aspect
-    camera_up: vec4<f32>,      // xyz up · tan(fovy/2)
-    camera_forward: vec4<f32>, // xyz unit view direction
+// Set per frame by the engine.
+struct View {
+    world_from_object: mat4x4<f32>, // the model matrix
+    view_from_world: mat4x4<f32>,   // the view matrix (inverse of the camera's world matrix)
+    clip_from_view: mat4x4<f32>,    // the projection matrix: perspective or orthographic
+    viewport: vec4<f32>,            // viewport width, height (pixels); depth range (0: NDC z ∈ [0, 1], 1: [−1, 1]); colour (0: sRGB-encoded, 1: linear)
+}
+
+// Constants of the project (manifest.json lists them).
+struct Solid {
     box_min: vec4<f32>,        // xyz box minimum, w repetition pitch
     box_max: vec4<f32>,        // xyz box maximum, w R_max
     variant: vec4<f32>,        // e, b, c, a
@@ -22,15 +31,15 @@ struct Frame {
     decode: vec4<f32>,         // distance offset, distance scale, derivative scale, hit epsilon
     relief: vec4<f32>,         // tu, tv, depth-map width, height
     light: vec4<f32>,          // xyz unit direction to the light, w ambient
-    image: vec4<f32>,          // width, height, minimum step, minimum step per unit of t
-    counts: vec4<u32>,         // nx, nz, iterations, refinement
-    flags: vec4<u32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses
-    viewport: vec4<f32>,       // image origin in the framebuffer (pixels), linear output (0/1)
+    steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), unused, unused
+    counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
+    flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
 }
 
-@group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var shape_map: texture_2d<f32>;
-@group(0) @binding(2) var depth_map: texture_2d<f32>;
+@group(0) @binding(0) var<uniform> view: View;
+@group(0) @binding(1) var<uniform> solid: Solid;
+@group(0) @binding(2) var shape_map: texture_2d<f32>;
+@group(0) @binding(3) var depth_map: texture_2d<f32>;
 
 const TAU: f32 = 6.28318530717958647692;
 const SHADOW_ITERATIONS: u32 = 48u;
@@ -38,7 +47,7 @@ const SHADOW_SOFTNESS: f32 = 8.0;
 const ALBEDO: vec3<f32> = vec3<f32>(0.78, 0.74, 0.69);
 const SPECULAR: f32 = 0.25;
 const SHININESS: f32 = 48.0;
-// BACKGROUND_SRGB8 of frame.rs, as unorm values.
+// BACKGROUND_SRGB8 of solid.rs, as unorm values.
 const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0, 1.0);
 
 // ---------------------------------------------------------------- sampling
@@ -46,9 +55,9 @@ const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0
 // One shape-map texel decoded to (∂d/∂r, ∂d/∂y, d, shape).
 fn shape_texel(i: i32, j: i32) -> vec4<f32> {
     let raw = textureLoad(shape_map, vec2<i32>(i, j), 0);
-    if (frame.flags.z & 1u) != 0u {
+    if (u32(solid.flags.z) & 1u) != 0u {
         return vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
-                         frame.decode.x + frame.decode.y * raw.z, raw.w);
+                         solid.decode.x + solid.decode.y * raw.z, raw.w);
     }
     return raw;
 }
@@ -65,8 +74,8 @@ fn lerp2(a: vec2<f32>, b: vec2<f32>, t: f32) -> vec2<f32> {
 // edge (column 0 mirrored across the axis reads as clamped): bilinear weights over the four
 // nearest texels' tangent planes (see `planar`) for d, plain bilinear for the gradient.
 fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
-    let w = frame.shape_domain.z;
-    let h = frame.shape_domain.w;
+    let w = solid.shape_domain.z;
+    let h = solid.shape_domain.w;
     let sc = clamp(s - 0.5, 0.0, w - 1.0);
     let tc = clamp(t - 0.5, 0.0, h - 1.0);
     let i0 = floor(sc);
@@ -89,17 +98,17 @@ fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
 // reproduces straight edges exactly and keeps corners sharp, where plain bilinear
 // interpolation of a distance field rounds them.
 fn planar(texel: vec4<f32>, ds: f32, dt: f32) -> vec4<f32> {
-    return vec4<f32>(texel.x, texel.y, texel.z + (texel.x * ds - texel.y * dt) / frame.shape_domain.x, texel.w);
+    return vec4<f32>(texel.x, texel.y, texel.z + (texel.x * ds - texel.y * dt) / solid.shape_domain.x, texel.w);
 }
 
 // The distance d at (r, y) of the meridian half-plane and its direction of increase
 // (unnormalized), as (d, ∂/∂r, ∂/∂y). Beyond the map's domain q = the nearest domain point:
 // d ≥ √(|p − q|² + d(q)²), a lower bound (the solid lies inside the domain).
 fn distance_at(r: f32, y: f32) -> vec3<f32> {
-    let tpu = frame.shape_domain.x;
-    let y_top_map = frame.shape_domain.y;
-    let r_end = frame.shape_domain.z / tpu;
-    let y_end = y_top_map - frame.shape_domain.w / tpu;
+    let tpu = solid.shape_domain.x;
+    let y_top_map = solid.shape_domain.y;
+    let r_end = solid.shape_domain.z / tpu;
+    let y_end = y_top_map - solid.shape_domain.w / tpu;
     let q = vec2<f32>(min(r, r_end), clamp(y, y_end, y_top_map));
     let texel = shape_bilinear(q.x * tpu, (y_top_map - q.y) * tpu);
     let offset = vec2<f32>(r, y) - q;
@@ -114,16 +123,16 @@ fn distance_at(r: f32, y: f32) -> vec3<f32> {
 // The depth map's (∂H/∂u, ∂H/∂v) at texel (i, j).
 fn relief_texel(i: i32, j: i32) -> vec2<f32> {
     let raw = textureLoad(depth_map, vec2<i32>(i, j), 0);
-    if (frame.flags.z & 2u) != 0u {
-        return (raw.xy * 255.0 - 128.0) / 127.0 * frame.decode.z;
+    if (u32(solid.flags.z) & 2u) != 0u {
+        return (raw.xy * 255.0 - 128.0) / 127.0 * solid.decode.z;
     }
     return raw.xy;
 }
 
 // Bilinear depth map at (u, v) ∈ [0, 1)², wrapping in u, clamped in v.
 fn relief_bilinear(u: f32, v: f32) -> vec2<f32> {
-    let w = frame.relief.z;
-    let h = frame.relief.w;
+    let w = solid.relief.z;
+    let h = solid.relief.w;
     let s = u * w - 0.5;
     let tc = clamp(v * h - 0.5, 0.0, h - 1.0);
     let i0 = floor(s);
@@ -144,8 +153,8 @@ fn relief_bilinear(u: f32, v: f32) -> vec2<f32> {
 
 // The xz centre of the repetition cell holding p.
 fn cell_centre(p: vec3<f32>) -> vec2<f32> {
-    let pitch = frame.box_min.w;
-    let n = vec2<f32>(f32(frame.counts.x), f32(frame.counts.y));
+    let pitch = solid.box_min.w;
+    let n = solid.counts.xy;
     let index = clamp(floor(p.xz / pitch + 0.5 * n), vec2<f32>(0.0), n - 1.0);
     return (index + 0.5 - 0.5 * n) * pitch;
 }
@@ -153,17 +162,17 @@ fn cell_centre(p: vec3<f32>) -> vec2<f32> {
 // How far the ray may go from p before leaving its cell (in x or z), object units. The grid's
 // outer walls do not count: beyond them lies no other copy (only the box's margin).
 fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
-    let pitch = frame.box_min.w;
+    let pitch = solid.box_min.w;
     let half_pitch = 0.5 * pitch;
-    let inner = 0.5 * pitch * vec2<f32>(f32(frame.counts.x), f32(frame.counts.y)) - 0.25 * pitch;
+    let inner = 0.5 * pitch * solid.counts.xy - 0.25 * pitch;
     var exit = 3.0e38;
-    if frame.counts.x > 1u && dir.x != 0.0 {
+    if solid.counts.x > 1.0 && dir.x != 0.0 {
         let wall = centre.x + select(-half_pitch, half_pitch, dir.x > 0.0);
         if abs(wall) < inner.x {
             exit = min(exit, (wall - p.x) / dir.x);
         }
     }
-    if frame.counts.y > 1u && dir.z != 0.0 {
+    if solid.counts.y > 1.0 && dir.z != 0.0 {
         let wall = centre.y + select(-half_pitch, half_pitch, dir.z > 0.0);
         if abs(wall) < inner.y {
             exit = min(exit, (wall - p.z) / dir.z);
@@ -175,13 +184,13 @@ fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
 // (f, slab, d − e) at a point of one copy (cell-local coordinates). The solid is f ≤ 0 and
 // slab ≤ 0.
 fn field(p: vec3<f32>) -> vec3<f32> {
-    let e = frame.variant.x;
-    let b = frame.variant.y;
-    let c = frame.variant.z;
+    let e = solid.variant.x;
+    let b = solid.variant.y;
+    let c = solid.variant.z;
     let d = distance_at(length(p.xz), p.y).x;
-    let depth = frame.profile.x - p.y;
+    let depth = solid.profile.x - p.y;
     let f = d - e - b * clamp(depth, 0.0, c);
-    let slab = max(frame.profile.y - e - p.y, p.y - frame.profile.x - e);
+    let slab = max(solid.profile.y - e - p.y, p.y - solid.profile.x - e);
     return vec3<f32>(f, slab, d - e);
 }
 
@@ -195,14 +204,14 @@ fn inside_value(p: vec3<f32>) -> f32 {
 // d is 1-Lipschitz and the bevel term changes by at most b·|Δy| = b·|dir.y|·step, so f/(1 +
 // b|dir.y|) never passes the surface. The paper's stepping takes d − e instead, which can.
 fn step_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
-    if frame.flags.x == 1u {
+    if solid.flags.x == 1.0 {
         return max(v.z, v.y);
     }
     return safe_bound(v, dir);
 }
 
 fn safe_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
-    let lipschitz = 1.0 + frame.variant.y * abs(dir.y);
+    let lipschitz = 1.0 + solid.variant.y * abs(dir.y);
     return max(v.x / lipschitz, v.y);
 }
 
@@ -212,8 +221,8 @@ fn box_interval(origin: vec3<f32>, dir: vec3<f32>) -> vec2<f32> {
     let tiny = vec3<f32>(1.0e-30);
     let safe_dir = select(dir, select(-tiny, tiny, dir >= vec3<f32>(0.0)), abs(dir) < tiny);
     let inverse = 1.0 / safe_dir;
-    let t0 = (frame.box_min.xyz - origin) * inverse;
-    let t1 = (frame.box_max.xyz - origin) * inverse;
+    let t0 = (solid.box_min.xyz - origin) * inverse;
+    let t1 = (solid.box_max.xyz - origin) * inverse;
     let near = min(t0, t1);
     let far = max(t0, t1);
     let t_enter = max(max(max(near.x, near.y), near.z), 0.0);
@@ -228,20 +237,22 @@ struct March {
 }
 
 // Ray march through the box: bounded steps on the distance field (never shorter than the
-// minimum step, never past a cell wall), a hit when the bound drops below ε; a step that went
+// minimum step nor than `footprint` = (a, b) → a + b·t, a fraction of the pixel's width at t;
+// never past a cell wall), a hit when the bound drops below ε; a step that went
 // inside is refined by bisection between the last outside and the inside point.
-fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
+fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     var result = March(false, 0.0, 0u);
     let span = box_interval(origin, dir);
     if span.y < span.x {
         return result;
     }
-    let epsilon = frame.decode.w;
-    let min_step = frame.image.z;
+    let epsilon = solid.decode.w;
+    let min_step = solid.steps.x;
     var t = span.x;
     var t_outside = t;
     var inside = false;
-    for (var i = 0u; i < frame.counts.z; i += 1u) {
+    let iterations = u32(solid.counts.z);
+    for (var i = 0u; i < iterations; i += 1u) {
         let p = origin + t * dir;
         let centre = cell_centre(p);
         let local = p - vec3<f32>(centre.x, 0.0, centre.y);
@@ -256,7 +267,7 @@ fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
             break;
         }
         t_outside = t;
-        let least = max(min_step, t * frame.image.w);
+        let least = max(min_step, footprint.x + t * footprint.y);
         t += min(max(bound, least), cell_exit(p, centre, dir) + 0.01 * min_step);
         if t > span.y {
             break;
@@ -265,7 +276,8 @@ fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
     if result.hit && inside {
         var lo = t_outside;
         var hi = t;
-        for (var k = 0u; k < frame.counts.w; k += 1u) {
+        let refinement = u32(solid.counts.w);
+        for (var k = 0u; k < refinement; k += 1u) {
             let mid = 0.5 * (lo + hi);
             let p = origin + mid * dir;
             let centre = cell_centre(p);
@@ -286,15 +298,15 @@ fn march(origin: vec3<f32>, dir: vec3<f32>) -> March {
 // f or a slab face. At the axis (r → 0) the radial part is dropped; a vanishing gradient
 // falls back to facing the ray.
 fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
-    let e = frame.variant.x;
-    let b = frame.variant.y;
-    let c = frame.variant.z;
+    let e = solid.variant.x;
+    let b = solid.variant.y;
+    let c = solid.variant.z;
     let r = length(p.xz);
     let dist = distance_at(r, p.y);
-    let depth = frame.profile.x - p.y;
+    let depth = solid.profile.x - p.y;
     let f = dist.x - e - b * clamp(depth, 0.0, c);
-    let above = p.y - frame.profile.x - e;
-    let below = frame.profile.y - e - p.y;
+    let above = p.y - solid.profile.x - e;
+    let below = solid.profile.y - e - p.y;
     if above >= f && above >= below {
         return vec3<f32>(0.0, 1.0, 0.0);
     }
@@ -325,7 +337,7 @@ fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
 // The normal perturbed by the micro-relief: displacement a·H(u, v) along n, in the tangent
 // frame T (around the axis), B = n × T (down the profile).
 fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    let a = frame.variant.w;
+    let a = solid.variant.w;
     if a == 0.0 {
         return n;
     }
@@ -335,8 +347,8 @@ fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     if r > 1.0e-7 {
         u = fract(atan2(p.z, p.x) / TAU);
     }
-    let v = 1.0 - p.y / frame.profile.z;
-    let tiles = frame.relief.xy;
+    let v = 1.0 - p.y / solid.profile.z;
+    let tiles = solid.relief.xy;
     let slope = relief_bilinear(fract(u * tiles.x), fract(v * tiles.y)) * tiles;
     var around = vec3<f32>(0.0, 0.0, 1.0);
     if r > 1.0e-7 {
@@ -349,20 +361,20 @@ fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     }
     t = t / t_length;
     let bt = cross(n, t);
-    let r_safe = max(r, 0.5 / frame.shape_domain.x);
+    let r_safe = max(r, 0.5 / solid.shape_domain.x);
     let dh_dt = a * slope.x / (TAU * r_safe);
-    let dh_db = a * slope.y * (-bt.y) / frame.profile.z;
+    let dh_db = a * slope.y * (-bt.y) / solid.profile.z;
     return normalize(n - dh_dt * t - dh_db * bt);
 }
 
 // Soft self-shadow towards the light: 1 lit, 0 fully shadowed.
 fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
-    if frame.flags.y == 0u {
+    if solid.flags.y == 0.0 {
         return 1.0;
     }
-    let dir = frame.light.xyz;
-    let epsilon = frame.decode.w;
-    let min_step = frame.image.z;
+    let dir = solid.light.xyz;
+    let epsilon = solid.decode.w;
+    let min_step = solid.steps.x;
     let origin = p + n * (4.0 * epsilon + min_step);
     let span = box_interval(origin, dir);
     var lit = 1.0;
@@ -394,8 +406,8 @@ fn srgb_encode(linear: f32) -> f32 {
 
 // Blinn–Phong: a directional light plus ambient; sRGB-encoded colour.
 fn shade(n: vec3<f32>, dir: vec3<f32>, lit: f32) -> vec4<f32> {
-    let l = frame.light.xyz;
-    let ambient = frame.light.w;
+    let l = solid.light.xyz;
+    let ambient = solid.light.w;
     let diffuse = max(dot(n, l), 0.0) * lit;
     let h = normalize(l - dir);
     var specular = 0.0;
@@ -403,27 +415,114 @@ fn shade(n: vec3<f32>, dir: vec3<f32>, lit: f32) -> vec4<f32> {
         specular = SPECULAR * pow(max(dot(n, h), 0.0), SHININESS) * lit;
     }
     let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + vec3<f32>(specular);
-    if frame.viewport.z != 0.0 {
+    if view.viewport.w != 0.0 {
         // An sRGB target encodes itself.
         return vec4<f32>(clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
     }
     return vec4<f32>(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0);
 }
 
-// The unit ray direction through a pixel centre (framebuffer coordinates; the image starts at
-// frame.viewport.xy, row 0 at the top).
-fn ray_direction(fragment: vec2<f32>) -> vec3<f32> {
-    let pixel = fragment - frame.viewport.xy;
-    let ndc_x = 2.0 * pixel.x / frame.image.x - 1.0;
-    let ndc_y = 1.0 - 2.0 * pixel.y / frame.image.y;
-    return normalize(frame.camera_forward.xyz + ndc_x * frame.camera_right.xyz + ndc_y * frame.camera_up.xyz);
+// ---------------------------------------------------------------- camera
+
+// The inverse of an affine matrix's 3 × 3 part applied to v: rows of the adjugate over the
+// determinant.
+fn inverse_linear_times(m: mat4x4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let a0 = m[0].xyz;
+    let a1 = m[1].xyz;
+    let a2 = m[2].xyz;
+    let r0 = cross(a1, a2);
+    let r1 = cross(a2, a0);
+    let r2 = cross(a0, a1);
+    return vec3<f32>(dot(r0, v), dot(r1, v), dot(r2, v)) / dot(a0, r0);
+}
+
+// The eye in object space as a homogeneous point: (x, y, z, 1) for a perspective projection,
+// (direction towards the viewer, 0) for an orthographic one (clip_from_view[3][3] = 1). The
+// view and model matrices are affine; the projection says where the eye is in view space.
+fn eye_in_object_space(view_from_object: mat4x4<f32>) -> vec4<f32> {
+    let w = 1.0 - view.clip_from_view[3][3];
+    let eye_in_view = vec3<f32>(0.0, 0.0, 1.0 - w);
+    let xyz = inverse_linear_times(view_from_object, eye_in_view - w * view_from_object[3].xyz);
+    return vec4<f32>(xyz, w);
+}
+
+struct Ray {
+    origin: vec3<f32>,
+    dir: vec3<f32>,
+}
+
+// The ray from the eye through an object-space point (one the pixel covers), unit direction;
+// an orthographic ray starts a box diagonal before that point, outside the box.
+fn ray_through(point: vec3<f32>, eye: vec4<f32>) -> Ray {
+    if eye.w != 0.0 {
+        let origin = eye.xyz / eye.w;
+        return Ray(origin, normalize(point - origin));
+    }
+    let dir = normalize(-eye.xyz);
+    return Ray(point - length(solid.box_max.xyz - solid.box_min.xyz) * dir, dir);
+}
+
+// The smallest step's pixel term (a, b): a + b·t object units at ray distance t, the
+// `steps.y` fraction of one pixel's width (perspective: grows with t; orthographic: constant).
+fn pixel_footprint() -> vec2<f32> {
+    let pixel = 2.0 / (view.clip_from_view[1][1] * view.viewport.y) * solid.steps.y;
+    let orthographic = view.clip_from_view[3][3];
+    let units_per_object_unit = length((view.view_from_world * view.world_from_object)[1].xyz);
+    return vec2<f32>(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel);
+}
+
+// The engine's depth of an object-space point: NDC z, or NDC z mapped from [−1, 1] to [0, 1].
+fn fragment_depth(p: vec3<f32>) -> f32 {
+    let clip = view.clip_from_view * (view.view_from_world * (view.world_from_object * vec4<f32>(p, 1.0)));
+    let z = clip.z / clip.w;
+    if view.viewport.z != 0.0 {
+        return 0.5 * z + 0.5;
+    }
+    return z;
 }
 
 // ---------------------------------------------------------------- entry points
 
+struct Varyings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) object_position: vec3<f32>, // the box point, object space
+    @location(1) @interpolate(flat) eye: vec4<f32>, // see eye_in_object_space
+}
+
 @vertex
-fn vs_main(@location(0) position: vec3<f32>) -> @builtin(position) vec4<f32> {
-    return frame.clip_from_object * vec4<f32>(position, 1.0);
+fn vs_main(@location(0) position: vec3<f32>) -> Varyings {
+    let view_from_object = view.view_from_world * view.world_from_object;
+    var out: Varyings;
+    out.clip = view.clip_from_view * (view_from_object * vec4<f32>(position, 1.0));
+    out.object_position = position;
+    out.eye = eye_in_object_space(view_from_object);
+    return out;
+}
+
+// What a pixel's ray found: the march, and on a hit the point, its cell-local point and the
+// geometric normal.
+struct Surface {
+    ray: Ray,
+    march: March,
+    p: vec3<f32>,
+    local: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+fn find_surface(object_position: vec3<f32>, eye: vec4<f32>) -> Surface {
+    let through = ray_through(object_position, eye);
+    // March from the box entry, not the eye: far eyes keep their precision near the solid.
+    let origin = through.origin + box_interval(through.origin, through.dir).x * through.dir;
+    let ray = Ray(origin, through.dir);
+    let m = march(origin, ray.dir, pixel_footprint());
+    var s = Surface(ray, m, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
+    if m.hit {
+        s.p = origin + m.t * ray.dir;
+        let centre = cell_centre(s.p);
+        s.local = s.p - vec3<f32>(centre.x, 0.0, centre.y);
+        s.normal = geometric_normal(s.local, ray.dir);
+    }
+    return s;
 }
 
 struct Shaded {
@@ -433,61 +532,86 @@ struct Shaded {
     @builtin(frag_depth) depth: f32,
 }
 
+// The engines' entry point and `revbump render`'s: the project's shading, the AOVs, the depth.
 @fragment
-fn fs_main(@builtin(position) fragment: vec4<f32>) -> Shaded {
-    let dir = ray_direction(fragment.xy);
-    // March from the box entry, not the eye: far eyes keep their precision near the solid.
-    let origin = frame.eye.xyz + box_interval(frame.eye.xyz, dir).x * dir;
-    let m = march(origin, dir);
+fn fs_main(in: Varyings) -> Shaded {
+    let s = find_surface(in.object_position, in.eye);
     var out: Shaded;
-    if !m.hit {
-        if frame.flags.w == 0u {
+    if !s.march.hit {
+        if solid.flags.w == 0.0 {
             discard;
         }
         out.colour = BACKGROUND;
         out.hit_position = vec4<f32>(0.0);
-        out.normal_steps = vec4<f32>(0.0, 0.0, 0.0, f32(m.steps));
+        out.normal_steps = vec4<f32>(0.0, 0.0, 0.0, f32(s.march.steps));
         out.depth = 0.0;
         return out;
     }
-    let p = origin + m.t * dir;
-    let centre = cell_centre(p);
-    let local = p - vec3<f32>(centre.x, 0.0, centre.y);
-    let n = geometric_normal(local, dir);
-    let shading_normal = bumped_normal(local, n);
-    out.colour = shade(shading_normal, dir, shadow(p, shading_normal));
-    out.hit_position = vec4<f32>(1.0, p);
-    out.normal_steps = vec4<f32>(n, f32(m.steps));
-    let clip = frame.clip_from_object * vec4<f32>(p, 1.0);
-    out.depth = clip.z / clip.w;
+    let shading_normal = bumped_normal(s.local, s.normal);
+    out.colour = shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
+    out.hit_position = vec4<f32>(1.0, s.p);
+    out.normal_steps = vec4<f32>(s.normal, f32(s.march.steps));
+    out.depth = fragment_depth(s.p);
     return out;
+}
+
+struct Geometry {
+    @location(0) view_position: vec4<f32>, // xyz: the hit in view space; w: 1
+    @location(1) view_normal: vec4<f32>,   // xyz: the bumped unit normal in view space; w: 0
+    @builtin(frag_depth) depth: f32,
+}
+
+// For an engine's own lighting (three.js 'standard' shading, deferred G-buffers): the hit and
+// its bumped normal in view space, and the depth. Misses are discarded.
+@fragment
+fn fs_geometry(in: Varyings) -> Geometry {
+    let s = find_surface(in.object_position, in.eye);
+    if !s.march.hit {
+        discard;
+    }
+    let view_from_object = view.view_from_world * view.world_from_object;
+    let n = bumped_normal(s.local, s.normal);
+    // Normals transform by the inverse transpose: Σ n_i · (row i of the inverse).
+    let a0 = view_from_object[0].xyz;
+    let a1 = view_from_object[1].xyz;
+    let a2 = view_from_object[2].xyz;
+    let n_view = cross(a1, a2) * n.x + cross(a2, a0) * n.y + cross(a0, a1) * n.z;
+    var out: Geometry;
+    out.view_position = vec4<f32>((view_from_object * vec4<f32>(s.p, 1.0)).xyz, 1.0);
+    out.view_normal = vec4<f32>(normalize(n_view * sign(dot(a0, cross(a1, a2)))), 0.0);
+    out.depth = fragment_depth(s.p);
+    return out;
+}
+
+// Depth only (shadow maps, depth pre-passes): misses discarded, hits write their depth.
+@fragment
+fn fs_depth(in: Varyings) -> @builtin(frag_depth) f32 {
+    let s = find_surface(in.object_position, in.eye);
+    if !s.march.hit {
+        discard;
+    }
+    return fragment_depth(s.p);
 }
 
 // The fill-rate floor for benchmarks: the same box, targets and depth write, no march.
 @fragment
-fn fs_floor(@builtin(position) fragment: vec4<f32>) -> Shaded {
+fn fs_floor(in: Varyings) -> Shaded {
     var out: Shaded;
     out.colour = BACKGROUND;
     out.hit_position = vec4<f32>(0.0);
     out.normal_steps = vec4<f32>(0.0);
-    out.depth = fragment.z;
+    out.depth = in.clip.z;
     return out;
 }
 
 // The editor's viewport: colour only (inside egui's render pass, no depth buffer), misses
 // discarded so the panel behind shows through.
 @fragment
-fn fs_viewport(@builtin(position) fragment: vec4<f32>) -> @location(0) vec4<f32> {
-    let dir = ray_direction(fragment.xy);
-    let origin = frame.eye.xyz + box_interval(frame.eye.xyz, dir).x * dir;
-    let m = march(origin, dir);
-    if !m.hit {
+fn fs_viewport(in: Varyings) -> @location(0) vec4<f32> {
+    let s = find_surface(in.object_position, in.eye);
+    if !s.march.hit {
         discard;
     }
-    let p = origin + m.t * dir;
-    let centre = cell_centre(p);
-    let local = p - vec3<f32>(centre.x, 0.0, centre.y);
-    let n = geometric_normal(local, dir);
-    let shading_normal = bumped_normal(local, n);
-    return shade(shading_normal, dir, shadow(p, shading_normal));
+    let shading_normal = bumped_normal(s.local, s.normal);
+    return shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
 }

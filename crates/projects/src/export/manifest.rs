@@ -198,7 +198,10 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
                 { "location": 1, "what": "bumped unit normal in view space, 0" },
                 { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" }
             ],
-            "fs_depth": [ { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" } ]
+            "fs_depth": [
+                { "location": 0, "what": "the depth in r, g, b; 1 (a colour target may be attached)" },
+                { "builtin": "frag_depth", "what": "the hit's depth in the engine's convention (view.viewport.z)" }
+            ]
         },
         "uniforms": uniforms(input),
         "three": {

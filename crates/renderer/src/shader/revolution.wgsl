@@ -583,14 +583,20 @@ fn fs_geometry(in: Varyings) -> Geometry {
     return out;
 }
 
+struct DepthOnly {
+    @location(0) depth_colour: vec4<f32>, // the depth in rgb, 1: targets need an output (WebGL)
+    @builtin(frag_depth) depth: f32,
+}
+
 // Depth only (shadow maps, depth pre-passes): misses discarded, hits write their depth.
 @fragment
-fn fs_depth(in: Varyings) -> @builtin(frag_depth) f32 {
+fn fs_depth(in: Varyings) -> DepthOnly {
     let s = find_surface(in.object_position, in.eye);
     if !s.march.hit {
         discard;
     }
-    return fragment_depth(s.p);
+    let depth = fragment_depth(s.p);
+    return DepthOnly(vec4<f32>(vec3<f32>(depth), 1.0), depth);
 }
 
 // The fill-rate floor for benchmarks: the same box, targets and depth write, no march.

@@ -47,14 +47,27 @@ impl Renderer {
     pub fn render(&mut self, maps: &RenderMaps, settings: &FrameSettings, backend: Backend) -> RenderOutcome {
         let shape_box = maps.shape_box(&settings.params);
         let frame = FrameUniforms::new(maps, &shape_box, settings);
+        self.render_frame(maps, &frame, &shape_box, backend)
+    }
+
+    /// Renders one frame of `maps` with uniforms made by the caller (an engine's model, view
+    /// and projection matrices, any depth range); `shape_box` must be the one `frame.solid`
+    /// was made with. The image has the size of `frame.view.viewport`.
+    pub fn render_frame(
+        &mut self,
+        maps: &RenderMaps,
+        frame: &FrameUniforms,
+        shape_box: &crate::solid::ShapeBox,
+        backend: Backend,
+    ) -> RenderOutcome {
         match backend {
             Backend::Cpu => RenderOutcome {
-                image: render_cpu(maps, &frame),
+                image: render_cpu(maps, frame),
                 backend,
                 fallback_reason: None,
                 adapter: None,
             },
-            Backend::Gpu => self.render_gpu(maps, &frame, &shape_box),
+            Backend::Gpu => self.render_gpu(maps, frame, shape_box),
         }
     }
 

@@ -135,6 +135,19 @@ for (const reversed of [false, true]) {
   await frame(`unshadowed_${suffix}`, renderer, litScene, camera);
   lit.castShadow = true;
   await frame(`shadowed_${suffix}`, renderer, litScene, camera);
+  // A point light's cube shadow map.
+  litScene.remove(sun);
+  const bulb = new THREE.PointLight(0xffffff, 40, 0, 2);
+  bulb.position.fromArray(spec.bulb);
+  bulb.castShadow = true;
+  bulb.shadow.mapSize.set(512, 512);
+  litScene.add(bulb);
+  lit.castShadow = false;
+  await frame(`point_unshadowed_${suffix}`, renderer, litScene, camera);
+  lit.castShadow = true;
+  await frame(`point_shadowed_${suffix}`, renderer, litScene, camera);
+  litScene.remove(bulb);
+  litScene.add(sun);
   litScene.remove(ground);
   await frame(`standard_${suffix}`, renderer, litScene, camera);
   lit.dispose();

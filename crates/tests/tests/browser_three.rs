@@ -28,6 +28,7 @@ const SIZE: [u32; 2] = [320, 240];
 const PLANE_Y: f32 = 0.6;
 const PLANE_SIZE: f32 = 3.0;
 const SUN: [f32; 3] = [2.0, 4.0, 1.5];
+const BULB: [f32; 3] = [1.2, 2.2, 0.9];
 const TIMEOUT: Duration = Duration::from_secs(240);
 
 fn export_example(dir: &Path) -> projects::Project {
@@ -143,6 +144,7 @@ fn the_three_js_package_renders_like_revbump_render() {
         },
         "ground_y": maps.extent.y_bot,
         "sun": SUN,
+        "bulb": BULB,
     });
     let mut site = Site::default();
     site.folders.push(("/three/".into(), three));
@@ -260,9 +262,7 @@ fn the_three_js_package_renders_like_revbump_render() {
             format!("mask {:.3} %", 100.0 * c.mask_agreement),
         );
 
-        // The shadow on the ground: darker exactly where the solid blocks the sun.
-        let lit = frame(&format!("unshadowed_{suffix}"));
-        let shadowed = frame(&format!("shadowed_{suffix}"));
+        // The shadow on the ground: darker exactly where the solid blocks the light.
         let frame_uniforms = FrameUniforms::new(
             &maps,
             &maps.shape_box(&project.params),
@@ -276,34 +276,43 @@ fn the_three_js_package_renders_like_revbump_render() {
             },
         );
         let shader = CpuShader::new(&frame_uniforms, &maps);
-        let sun = Vec3::from(SUN).normalize();
-        let (mut expected, mut observed, mut both) = (0usize, 0usize, 0usize);
-        for row in 0..SIZE[1] as usize {
-            for col in 0..SIZE[0] as usize {
-                let index = row * SIZE[0] as usize + col;
-                let dir = pixel_ray(&camera, SIZE, col, row);
-                let t = (maps.extent.y_bot - eye.y) / dir.y;
-                if plain_hits[index] || t <= 0.0 {
-                    continue;
+        // Directional light: toward SUN from anywhere; point light: toward BULB's position.
+        for (light, prefix) in [("sun", ""), ("point light", "point_")] {
+            let lit = frame(&format!("{prefix}unshadowed_{suffix}"));
+            let shadowed = frame(&format!("{prefix}shadowed_{suffix}"));
+            let (mut expected, mut observed, mut both) = (0usize, 0usize, 0usize);
+            for row in 0..SIZE[1] as usize {
+                for col in 0..SIZE[0] as usize {
+                    let index = row * SIZE[0] as usize + col;
+                    let dir = pixel_ray(&camera, SIZE, col, row);
+                    let t = (maps.extent.y_bot - eye.y) / dir.y;
+                    if plain_hits[index] || t <= 0.0 {
+                        continue;
+                    }
+                    let ground = eye + t * dir;
+                    let start = ground + 1e-3 * Vec3::Y;
+                    let (towards, reach) = match prefix {
+                        "" => (Vec3::from(SUN).normalize(), f32::INFINITY),
+                        _ => ((Vec3::from(BULB) - start).normalize(), (Vec3::from(BULB) - start).length()),
+                    };
+                    let span = shader.box_interval(start, towards);
+                    let origin = start + span.x * towards;
+                    let m = shader.march(origin, towards, Vec2::ZERO);
+                    let blocked = span.y >= span.x && m.hit && span.x + m.t < reach;
+                    let darker = luminance(lit[index]) - luminance(shadowed[index]) > 12.0;
+                    expected += blocked as usize;
+                    observed += darker as usize;
+                    both += (blocked && darker) as usize;
                 }
-                let ground = eye + t * dir;
-                let start = ground + 1e-3 * Vec3::Y;
-                let origin = start + shader.box_interval(start, sun).x * sun;
-                let blocked = shader.box_interval(start, sun).y >= shader.box_interval(start, sun).x
-                    && shader.march(origin, sun, Vec2::ZERO).hit;
-                let darker = luminance(lit[index]) - luminance(shadowed[index]) > 12.0;
-                expected += blocked as usize;
-                observed += darker as usize;
-                both += (blocked && darker) as usize;
             }
+            let union = expected + observed - both;
+            let overlap = both as f64 / union.max(1) as f64;
+            check(
+                format!("ground shadow, {light} ({suffix} depth)"),
+                overlap >= 0.8 && expected > 500,
+                format!("{observed} px darker, {expected} px expected, overlap {:.1} %", 100.0 * overlap),
+            );
         }
-        let union = expected + observed - both;
-        let overlap = both as f64 / union.max(1) as f64;
-        check(
-            format!("ground shadow ({suffix} depth)"),
-            overlap >= 0.8 && expected > 500,
-            format!("{observed} px darker, {expected} px expected, overlap {:.1} %", 100.0 * overlap),
-        );
     }
     assert!(failures.is_empty(), "the three.js package differs:\n{}", failures.join("\n"));
 }

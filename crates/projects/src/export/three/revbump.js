@@ -152,6 +152,9 @@ export class RevbumpObject extends THREE.Mesh {
       uniforms: this.revbumpUniforms,
       side: THREE.BackSide,
     });
+    // Point lights' cube shadow maps are read as depth too (three r18x), so one material
+    // serves both.
+    this.customDistanceMaterial = this.customDepthMaterial;
 
     const params = manifest.params;
     this.parameters = {

@@ -1,0 +1,173 @@
+//! The shader fed as an engine feeds it (CONTRACT §5): its own model, view and projection
+//! matrices. On lavapipe and on the CPU twin:
+//! - an orthographic camera: GPU = CPU, and every hit lies on its pixel's ray (parallel rays
+//!   through the pixel centres);
+//! - a model transform (translation, rotation, non-uniform scale) gives the same picture as
+//!   moving the camera the other way, in the same object-space hit points.
+//!
+//! Needs an adapter (lavapipe in CI): without one it fails, as `gpu_vs_cpu` does.
+
+use glam::{Mat4, Quat, Vec3, Vec4, Vec4Swizzles};
+use renderer::{
+    Backend, DepthRange, FrameSettings, FrameUniforms, RenderImage, RenderMaps, Renderer, SolidUniforms,
+    ViewUniforms,
+};
+
+const SIZE: [u32; 2] = [200, 160];
+
+struct Scene {
+    project: projects::Project,
+    maps: RenderMaps,
+}
+
+fn scene() -> Scene {
+    let project = projects::Project::example();
+    let maps = RenderMaps::bake(
+        &project.profile,
+        project.height_map.as_ref(),
+        &project.params,
+        project.quality.precision,
+    )
+    .unwrap();
+    Scene { project, maps }
+}
+
+fn frame(
+    scene: &Scene,
+    world_from_object: Mat4,
+    view_from_world: Mat4,
+    clip_from_view: Mat4,
+) -> FrameUniforms {
+    let shape_box = scene.maps.shape_box(&scene.project.params);
+    let settings = FrameSettings {
+        params: scene.project.params,
+        camera: scene.project.camera,
+        light: scene.project.light,
+        quality: scene.project.quality,
+        size: SIZE,
+        write_misses: true,
+    };
+    FrameUniforms {
+        view: ViewUniforms::new(
+            world_from_object,
+            view_from_world,
+            clip_from_view,
+            SIZE,
+            DepthRange::ZeroToOne,
+        ),
+        solid: SolidUniforms::new(&scene.maps, &shape_box, &settings),
+    }
+}
+
+fn render(renderer: &mut Renderer, scene: &Scene, frame: &FrameUniforms, backend: Backend) -> RenderImage {
+    let shape_box = scene.maps.shape_box(&scene.project.params);
+    let outcome = renderer.render_frame(&scene.maps, frame, &shape_box, backend);
+    if backend == Backend::Gpu && outcome.backend != Backend::Gpu {
+        panic!("no GPU adapter ({:?}): install mesa-vulkan-drivers", outcome.fallback_reason);
+    }
+    outcome.image
+}
+
+/// Mask agreement and the mean distance between hit points (object units) where both hit.
+fn agreement(a: &RenderImage, b: &RenderImage) -> (f64, f64, usize) {
+    let (mut agree, mut both, mut distance) = (0usize, 0usize, 0.0f64);
+    for (x, y) in a.aov.iter().zip(&b.aov) {
+        let (hx, hy) = (x[0] != 0.0, y[0] != 0.0);
+        agree += (hx == hy) as usize;
+        if hx && hy {
+            both += 1;
+            distance += (1..4).map(|k| (x[k] as f64 - y[k] as f64).powi(2)).sum::<f64>().sqrt();
+        }
+    }
+    (agree as f64 / a.aov.len() as f64, distance / both.max(1) as f64, both)
+}
+
+fn look_at(eye: Vec3, target: Vec3) -> Mat4 {
+    renderer::frame::view_from_camera(&renderer::Camera {
+        eye: eye.to_array(),
+        target: target.to_array(),
+        fovy_degrees: 40.0,
+    })
+}
+
+/// An orthographic projection, reversed depth (near → 1, far → 0), NDC z ∈ [0, 1].
+fn orthographic_reversed(half_width: f32, half_height: f32, near: f32, far: f32) -> Mat4 {
+    Mat4::from_cols(
+        Vec4::new(1.0 / half_width, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, 1.0 / half_height, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 1.0 / (far - near), 0.0),
+        Vec4::new(0.0, 0.0, far / (far - near), 1.0),
+    )
+}
+
+/// A perspective projection with an infinite far plane, reversed depth (depth = near / distance).
+fn perspective_reversed(fovy_radians: f32, aspect: f32, near: f32) -> Mat4 {
+    let f = 1.0 / (0.5 * fovy_radians).tan();
+    Mat4::from_cols(
+        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 0.0, -1.0),
+        Vec4::new(0.0, 0.0, near, 0.0),
+    )
+}
+
+#[test]
+fn orthographic_cameras_cast_parallel_rays_through_the_pixel_centres() {
+    let scene = scene();
+    let texel = scene.project.profile.texel_size() as f64;
+    let view_from_world = look_at(Vec3::new(3.0, 2.0, 4.0), Vec3::new(0.0, 0.7, 0.0));
+    let (half_height, aspect) = (0.9f32, SIZE[0] as f32 / SIZE[1] as f32);
+    // Reversed depth (near → 1), as the offscreen renderer's depth test expects.
+    let clip_from_view = orthographic_reversed(half_height * aspect, half_height, 0.1, 20.0);
+    let frame = frame(&scene, Mat4::IDENTITY, view_from_world, clip_from_view);
+    let mut renderer = Renderer::new();
+    let cpu = render(&mut renderer, &scene, &frame, Backend::Cpu);
+    let gpu = render(&mut renderer, &scene, &frame, Backend::Gpu);
+    let (mask, mean, both) = agreement(&gpu, &cpu);
+    println!(
+        "orthographic: GPU vs CPU mask {:.3} %, mean |Δp| {:.5} texel, {both} hits",
+        100.0 * mask,
+        mean / texel
+    );
+    assert!(both > 5000 && mask >= 0.995 && mean / texel < 0.1);
+    // Each hit, seen from the camera, sits at its pixel centre.
+    let mut worst = 0.0f32;
+    for (index, aov) in cpu.aov.iter().enumerate().filter(|(_, aov)| aov[0] != 0.0) {
+        let (col, row) = ((index as u32 % SIZE[0]) as f32 + 0.5, (index as u32 / SIZE[0]) as f32 + 0.5);
+        let clip = clip_from_view * view_from_world * Vec4::new(aov[1], aov[2], aov[3], 1.0);
+        let pixel = (clip.xy() / clip.w) * glam::Vec2::new(0.5, -0.5) + 0.5;
+        let offset = pixel * glam::Vec2::new(SIZE[0] as f32, SIZE[1] as f32) - glam::Vec2::new(col, row);
+        worst = worst.max(offset.length());
+    }
+    println!("orthographic: largest distance of a hit from its pixel centre {worst:.2e} px");
+    assert!(worst < 1e-2, "an orthographic ray missed its pixel centre by {worst} px");
+}
+
+#[test]
+fn a_model_transform_equals_moving_the_camera_the_other_way() {
+    let scene = scene();
+    let texel = scene.project.profile.texel_size() as f64;
+    let world_from_object = Mat4::from_scale_rotation_translation(
+        Vec3::new(1.3, 0.8, 1.1),
+        Quat::from_euler(glam::EulerRot::XYZ, 0.3, -0.5, 0.2),
+        Vec3::new(0.4, -0.1, -0.3),
+    );
+    let view_from_world = look_at(Vec3::new(2.5, 2.2, 3.4), Vec3::new(0.3, 0.4, -0.2));
+    let aspect = SIZE[0] as f32 / SIZE[1] as f32;
+    // An engine's usual reversed-Z perspective with an infinite far plane.
+    let clip_from_view = perspective_reversed(40.0f32.to_radians(), aspect, 0.05);
+    let moved = frame(&scene, world_from_object, view_from_world, clip_from_view);
+    let counter = frame(&scene, Mat4::IDENTITY, view_from_world * world_from_object, clip_from_view);
+    let mut renderer = Renderer::new();
+    for backend in [Backend::Cpu, Backend::Gpu] {
+        let a = render(&mut renderer, &scene, &moved, backend);
+        let b = render(&mut renderer, &scene, &counter, backend);
+        let (mask, mean, both) = agreement(&a, &b);
+        println!(
+            "{backend:?}: moved object vs counter-moved camera: mask {:.3} %, mean |Δp| {:.2e} texel, {both} hits",
+            100.0 * mask,
+            mean / texel
+        );
+        assert!(both > 2000 && mask >= 0.999 && mean / texel < 0.01, "{backend:?}");
+    }
+}

@@ -157,12 +157,11 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 let stroked = Instant::now();
                 let dirty = match path {
                     PreviewPath::LivePatch => match live.patch(snapshot, changed, &params) {
-                        Some(patch) if !patch.whole_map_clamped => {
+                        Some(patch) => {
                             ui_maps.apply_patch(&patch);
                             Some(patch.rect)
                         }
-                        // The first step clamps the whole map: the UI takes all of it.
-                        _ => {
+                        None => {
                             ui_maps = live.maps().clone();
                             None
                         }

@@ -85,7 +85,8 @@ pub struct SolidUniforms {
     /// xyz: unit direction towards the light, object space; w: ambient.
     pub light: [f32; 4],
     /// Minimum step (object units); minimum step as a fraction of a pixel's width
-    /// ([`MIN_STEP_PIXELS`]); unused; unused.
+    /// ([`MIN_STEP_PIXELS`]); the distance clamp while painting (object units,
+    /// [`UNLIMITED_CHAMFER`] for none: [`RenderMaps::live_band_texels`]); unused.
     pub steps: [f32; 4],
     /// Copies nx, nz; march iterations; bisection steps.
     pub counts: [f32; 4],
@@ -254,7 +255,7 @@ impl SolidUniforms {
                 maps.relief_size[1] as f32,
             ],
             light: light_direction.extend(light.ambient).to_array(),
-            steps: [MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS, 0.0, 0.0],
+            steps: [MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS, maps.distance_clamp(), 0.0],
             counts: [
                 params.repeat[0] as f32,
                 params.repeat[1] as f32,

@@ -1,8 +1,9 @@
 //! Live maps while painting: after each stroke step only the part of the shape map the step can
 //! affect is re-baked, so the preview follows the brush at any map size.
 //!
-//! The trick is a *band*: while a stroke is open the shape map holds the exact distance clamped
-//! to ±`band` (texels beyond the band hold ±band with a zero gradient). Clamping makes every edit
+//! The trick is a *band*: while a stroke is open the renderer reads the shape map's distance
+//! clamped to ±`band` (texels beyond the band read ±band with a zero gradient:
+//! [`RenderMaps::live_band_texels`], the shader's `solid.steps.z`). Clamping makes every edit
 //! local: a step that changes the profile inside rectangle D changes edge sites only within
 //! D ⊕ m (m = [`SITE_REACH_TEXELS`]), and a texel farther than `band` from D ⊕ m keeps its
 //! clamped value, because its nearest site closer than `band`, if any, is unchanged, and no new
@@ -11,7 +12,9 @@
 //! profile everywhere. The band is wider than the variant's reach (e + b·min(c, slab height)),
 //! so every surface the renderer finds lies where the field is exact; beyond it the clamped
 //! value is a lower bound of the distance, which keeps the march safe (it only takes shorter
-//! steps there). When the stroke ends, the caller bakes the exact unclamped map again.
+//! steps there). The clamp is applied where the map is read, not written, so the first step of
+//! a stroke re-bakes its window like any other instead of rewriting the whole map. When the
+//! stroke ends, the caller bakes the exact unclamped map again.
 //!
 //! Patches are made in the 32-bit float layout only; RGBA8 and half-float maps are re-baked
 //! whole ([`LiveMaps::patch`] says so by returning `None`), as is a step that changes the
@@ -45,9 +48,8 @@ pub struct ShapePatch {
     pub texels: Vec<[f32; 4]>,
     /// The profile's ink extent after the step.
     pub extent: SolidExtent,
-    /// Whether this step first clamped the whole map to the band (the first step after an exact
-    /// bake): other copies of the maps must then take the whole map, not just the patch.
-    pub whole_map_clamped: bool,
+    /// The band the maps are read clamped to from this step on, texels.
+    pub band_texels: f32,
 }
 
 /// Float maps that follow edits by patches (see the module notes).
@@ -55,15 +57,17 @@ pub struct LiveMaps {
     maps: RenderMaps,
     /// Whether the shape map holds the exact unclamped field (no patch since the last full bake).
     exact: bool,
-    /// The band the map is clamped to while not exact, texels.
+    /// The band the map is read clamped to while not exact, texels.
     band: f32,
     baker: ShapeBaker,
     crop: ShapeMap,
 }
 
 impl RenderMaps {
-    /// Writes a patch into the shape map (float layout; see [`LiveMaps::patch`]).
+    /// Writes a patch into the shape map (float layout; see [`LiveMaps::patch`]); from then on
+    /// the map is read clamped to the patch's band.
     pub fn apply_patch(&mut self, patch: &ShapePatch) {
+        self.live_band_texels = Some(patch.band_texels);
         let ShapeTexels::Float(texels) = &mut self.shape else { return };
         let width = self.shape_domain.width as usize;
         let row_len = patch.rect.width() as usize;
@@ -125,17 +129,16 @@ impl LiveMaps {
             return None;
         }
         let domain = self.maps.shape_domain;
+        let needed = band_texels(params, &extent);
         if changed.is_empty() {
             self.maps.extent = extent.clone();
-            let whole_map_clamped = false;
-            return Some(ShapePatch {
-                rect: DirtyRect::EMPTY,
-                texels: Vec::new(),
-                extent,
-                whole_map_clamped,
-            });
+            let band_texels = if self.exact { needed } else { self.band };
+            let patch = ShapePatch { rect: DirtyRect::EMPTY, texels: Vec::new(), extent, band_texels };
+            if !self.exact {
+                self.maps.apply_patch(&patch);
+            }
+            return Some(patch);
         }
-        let needed = band_texels(params, &extent);
         if !self.exact && needed > self.band {
             return None; // the surface now reaches past the band the map is clamped to
         }
@@ -155,10 +158,8 @@ impl LiveMaps {
         if (crop.width() as f64 * crop.height() as f64) > MAX_PATCH_FRACTION * texels {
             return None;
         }
-        let whole_map_clamped = self.exact;
-        if whole_map_clamped {
-            self.clamp_to_band(band);
-        }
+        self.exact = false;
+        self.band = band;
 
         // The crop as a profile of its own (its column 0 mirrors onto itself, which adds no edge;
         // its other borders add edges at least `reach` from the window, beyond the band).
@@ -173,32 +174,21 @@ impl LiveMaps {
         .ok()?;
         self.baker.bake_into(&crop_profile, ShapeBakeOptions { pad_texels: 0 }, &mut self.crop);
 
-        let crop_texels_per_unit = crop.width() as f32;
-        let texels_per_unit = domain.texels_per_unit;
+        // The crop's unit is its own width: its distances scale to the map's. Within the band
+        // they are exact; beyond it they may exceed the new field, but are read as ±band.
+        let to_map_units = crop.width() as f32 / domain.texels_per_unit;
         let mut out = Vec::with_capacity((window.width() * window.height()) as usize);
         for row in window.y0..window.y1 {
-            for column in window.x0..window.x1 {
-                let [gr, gy, d, shape] = self.crop.texel(column - crop.x0, row - crop.y0);
-                let d_texels = d * crop_texels_per_unit;
-                out.push(clamped([gr, gy, d_texels, shape], band, texels_per_unit));
-            }
+            let start = (row - crop.y0) as usize * crop.width() as usize + (window.x0 - crop.x0) as usize;
+            out.extend(
+                self.crop.texels[start..start + window.width() as usize]
+                    .iter()
+                    .map(|&[gr, gy, d, shape]| [gr, gy, d * to_map_units, shape]),
+            );
         }
-        let patch = ShapePatch { rect: window, texels: out, extent, whole_map_clamped };
+        let patch = ShapePatch { rect: window, texels: out, extent, band_texels: band };
         self.maps.apply_patch(&patch);
         Some(patch)
-    }
-
-    /// Clamps the whole shape map to the band (entering live mode).
-    fn clamp_to_band(&mut self, band: f32) {
-        let texels_per_unit = self.maps.shape_domain.texels_per_unit;
-        if let ShapeTexels::Float(texels) = &mut self.maps.shape {
-            for texel in texels.iter_mut() {
-                let [gr, gy, d, shape] = *texel;
-                *texel = clamped([gr, gy, d * texels_per_unit, shape], band, texels_per_unit);
-            }
-        }
-        self.exact = false;
-        self.band = band;
     }
 }
 
@@ -211,7 +201,7 @@ fn clamped([gr, gy, d_texels, shape]: [f32; 4], band: f32, texels_per_unit: f32)
     }
 }
 
-/// The shape map of `maps` clamped to the band as [`LiveMaps`] holds it while live (for
+/// The shape map of `maps` clamped to the band as the renderer reads it while live (for
 /// comparing a patched map with a full bake).
 pub fn clamped_shape(maps: &RenderMaps, band: f32) -> Vec<[f32; 4]> {
     let texels_per_unit = maps.shape_domain.texels_per_unit;

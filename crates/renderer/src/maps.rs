@@ -70,6 +70,10 @@ pub struct RenderMaps {
     /// The padding the variant's solid needed; more than `pad_texels` when it was capped (the
     /// solid then reaches beyond the map, where the renderer only has a lower bound of d).
     pub pad_wanted: u32,
+    /// While a stroke is open ([`crate::live`]): the distance is read clamped to ±this many
+    /// texels (texels beyond read ±band with a zero gradient), so that the texels a stroke step
+    /// did not re-bake stay lower bounds of the new field. `None` for an exact map.
+    pub live_band_texels: Option<f32>,
 }
 
 impl RenderMaps {
@@ -142,12 +146,29 @@ impl RenderMaps {
             extent,
             pad_texels,
             pad_wanted: wanted,
+            live_band_texels: None,
         })
     }
 
+    /// The clamp of the distance while painting, object units ([`Self::live_band_texels`];
+    /// [`crate::frame::UNLIMITED_CHAMFER`] for none), as the shader's `solid.steps.z`.
+    pub fn distance_clamp(&self) -> f32 {
+        self.live_band_texels
+            .map_or(crate::frame::UNLIMITED_CHAMFER, |band| band / self.shape_domain.texels_per_unit)
+    }
+
     /// Shape-map texel (column, row) decoded as the shader's `shape_texel` decodes it:
-    /// (∂d/∂r, ∂d/∂y, d, shape).
+    /// (∂d/∂r, ∂d/∂y, d, shape), the distance clamped to ±[`Self::distance_clamp`].
     pub fn shape_texel(&self, column: i32, row: i32) -> Vec4 {
+        let texel = self.decoded_shape_texel(column, row);
+        let band = self.distance_clamp();
+        if texel.z.abs() >= band {
+            return Vec4::new(0.0, 0.0, if texel.z >= 0.0 { band } else { -band }, texel.w);
+        }
+        texel
+    }
+
+    fn decoded_shape_texel(&self, column: i32, row: i32) -> Vec4 {
         let index = row as usize * self.shape_domain.width as usize + column as usize;
         match &self.shape {
             ShapeTexels::Float(texels) => Vec4::from(texels[index]),

@@ -12,7 +12,9 @@ fn compare(live: &LiveMaps, profile: &profile_painter::Profile, params: &Params)
     assert_eq!(full.extent, live.maps().extent);
     let band = band_texels(params, &full.extent);
     let expected = clamped_shape(&full, band);
-    let ShapeTexels::Float(actual) = &live.maps().shape else { panic!("float maps") };
+    assert_eq!(live.maps().live_band_texels, Some(band), "the live maps are read clamped to the band");
+    let ShapeTexels::Float(_) = &live.maps().shape else { panic!("float maps") };
+    let actual = clamped_shape(live.maps(), band);
     let tpu = full.shape_domain.texels_per_unit;
     let mut worst = 0.0f32;
     let mut gradient_mismatches = 0;

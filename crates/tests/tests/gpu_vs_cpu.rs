@@ -18,12 +18,15 @@ struct Case {
     quality: Quality,
     camera: Option<Camera>,
     shadows: bool,
+    /// The maps read clamped to ±band texels, as while painting.
+    band: Option<f32>,
 }
 
 fn cases() -> Vec<Case> {
     let base = Params { bump: 0.01, ..Params::default() };
     let quality = Quality::default();
-    let case = |name, params, quality| Case { name, params, quality, camera: None, shadows: false };
+    let case =
+        |name, params, quality| Case { name, params, quality, camera: None, shadows: false, band: None };
     vec![
         case("basic + bump", base, quality),
         case("extended", Params { extension: 0.05, ..base }, quality),
@@ -54,6 +57,10 @@ fn cases() -> Vec<Case> {
             camera: Some(Camera { eye: [0.0, 4.0, 0.0], target: [0.0, 0.5, 0.0], fovy_degrees: 40.0 }),
             ..case("down the axis", base, quality)
         },
+        Case {
+            band: Some(16.0),
+            ..case("read clamped (painting)", Params { extension: 0.02, ..base }, quality)
+        },
     ]
 }
 
@@ -65,13 +72,14 @@ fn gpu_matches_cpu_twin() {
     let mut report = Vec::new();
     let mut failures = Vec::new();
     for case in cases() {
-        let maps = RenderMaps::bake(
+        let mut maps = RenderMaps::bake(
             &project.profile,
             project.height_map.as_ref(),
             &case.params,
             case.quality.precision,
         )
         .unwrap();
+        maps.live_band_texels = case.band;
         let settings = FrameSettings {
             params: case.params,
             camera: case.camera.unwrap_or(project.camera),

@@ -170,9 +170,6 @@ fn bake(
         && *key == key_of(job, profile)
         && let Some(patch) = maps.patch(profile, job.changed, &job.params)
     {
-        if patch.whole_map_clamped {
-            return full(maps.maps());
-        }
         return Baked::Patch(patch);
     }
     *live = LiveMaps::bake(profile, job.height_map.as_deref(), &job.params, job.precision)

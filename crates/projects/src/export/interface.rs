@@ -114,7 +114,7 @@ pub const SOLID_FIELDS: [Field; 11] = [
     Field {
         name: "steps",
         kind: "vec4<f32>",
-        meaning: "x: minimum march step (object units); y: minimum step as a fraction of one pixel's width; z, w unused",
+        meaning: "x: minimum march step (object units); y: minimum step as a fraction of one pixel's width; z: the distance is read clamped to ±z (object units; 1e30 in exports: not clamped); w unused",
         source: "",
     },
     Field {

@@ -31,7 +31,7 @@ struct Solid {
     decode: vec4<f32>,         // distance offset, distance scale, derivative scale, hit epsilon
     relief: vec4<f32>,         // tu, tv, depth-map width, height
     light: vec4<f32>,          // xyz unit direction to the light, w ambient
-    steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), unused, unused
+    steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), unused
     counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
     flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
 }
@@ -52,14 +52,21 @@ const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0
 
 // ---------------------------------------------------------------- sampling
 
-// One shape-map texel decoded to (∂d/∂r, ∂d/∂y, d, shape).
+// One shape-map texel decoded to (∂d/∂r, ∂d/∂y, d, shape). While a stroke is open the
+// distance is read clamped to ±steps.z with a zero gradient beyond (the texels a stroke step
+// did not re-bake stay lower bounds of the new field); 1e30 for an exact map.
 fn shape_texel(i: i32, j: i32) -> vec4<f32> {
     let raw = textureLoad(shape_map, vec2<i32>(i, j), 0);
+    var texel = raw;
     if (u32(solid.flags.z) & 1u) != 0u {
-        return vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
-                         solid.decode.x + solid.decode.y * raw.z, raw.w);
+        texel = vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
+                          solid.decode.x + solid.decode.y * raw.z, raw.w);
     }
-    return raw;
+    let band = solid.steps.z;
+    if abs(texel.z) >= band {
+        return vec4<f32>(0.0, 0.0, select(-band, band, texel.z >= 0.0), texel.w);
+    }
+    return texel;
 }
 
 fn lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {

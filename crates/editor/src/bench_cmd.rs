@@ -103,23 +103,51 @@ enum PreviewPath {
 /// full re-bake), the patch applied to the UI's copy of the maps, and the changed texels
 /// written into the GPU texture with the queue waited on. Both paths run on the same stroke,
 /// side by side, in one run.
+/// The editor's viewport panel at the default window size, pixels.
+const VIEWPORT: [u32; 2] = [553, 734];
+
 fn bench_edit(steps: u32) -> anyhow::Result<()> {
     use crate::app::bake_worker::ProfileUpdate;
     use profile_painter::{Brush, Canvas, PaintMode};
     use renderer::MapPrecision;
     use renderer::gpu::{FrameResources, ViewportPipeline};
+    use renderer::gpu_preview::ScaledViewport;
     use renderer::live::LiveMaps;
 
     let context = GpuContext::new().context("the edit benchmark needs a GPU adapter")?;
     let pipeline = ViewportPipeline::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
+    let mut target = ScaledViewport::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
     println!("adapter: {}", context.describe());
     println!(
-        "one step = stroke segment + changed pixels to the bake thread + bake + texture upload (queue waited on); {steps} steps per size; revolution variant, float maps\n"
+        "one step = stroke segment + changed pixels to the bake thread + bake + texture upload (queue waited on), then the viewport's frame ({} × {} panel, the example's camera, default quality) at the editor's preview size and at full size; {steps} steps per size; revolution variant, float maps\n",
+        VIEWPORT[0], VIEWPORT[1]
     );
     println!(
-        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | total p50 ms | total p95 ms | total max ms | goal p95 ≤ 16 ms |"
+        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | GPU-free + upload p50 ms | p95 ms | first step ms | + preview frame p95 ms (size) | + full frame p95 ms |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    // The viewport's frame at `size`: uniforms for that size, marched into a texture, waited on.
+    let render = |gpu: &FrameResources, maps: &RenderMaps, size: [u32; 2], target: &mut ScaledViewport| {
+        let shape_box = maps.shape_box(&Params::default());
+        let settings = FrameSettings {
+            params: Params::default(),
+            camera: projects::Project::example().camera,
+            light: Default::default(),
+            quality: Quality::default(),
+            size,
+            write_misses: false,
+        };
+        gpu.update(&context.queue, &FrameUniforms::new(maps, &shape_box, &settings), &shape_box);
+        let started = Instant::now();
+        let mut encoder = context.device.create_command_encoder(&Default::default());
+        target.render(&context.device, &mut encoder, &pipeline, gpu, size);
+        context.queue.submit([encoder.finish()]);
+        context
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| anyhow::anyhow!("waiting for the GPU failed: {e}"))?;
+        anyhow::Ok(started.elapsed().as_secs_f64() * 1e3)
+    };
     let params = Params::default();
     for side in [512u32, 1024, 2048, 4096] {
         for path in [PreviewPath::LivePatch, PreviewPath::FullBake] {
@@ -143,10 +171,17 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             };
             let frame = FrameUniforms::new(&ui_maps, &shape_box, &settings);
             let mut gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?;
+            // The editor's preview size, from a measured full frame as the frame meter gives it.
+            let mut full_frame: Vec<f64> =
+                (0..3).map(|_| render(&gpu, &ui_maps, VIEWPORT, &mut target)).collect::<Result<_, _>>()?;
+            let preview =
+                crate::app::preview::preview_size(VIEWPORT, Some((median(&mut full_frame), VIEWPORT)))
+                    .unwrap_or(VIEWPORT);
             let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
             let scale = side as f32;
             canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);
             let (mut stroke, mut bake, mut upload, mut total) = (vec![], vec![], vec![], vec![]);
+            let (mut with_preview, mut with_full) = (vec![], vec![]);
             for step in 0..steps {
                 let t = step as f32 / steps as f32;
                 let started = Instant::now();
@@ -188,13 +223,30 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 stroke.push((stroked - started).as_secs_f64() * 1e3);
                 bake.push((baked - stroked).as_secs_f64() * 1e3);
                 upload.push((done - baked).as_secs_f64() * 1e3);
-                total.push((done - started).as_secs_f64() * 1e3);
+                let step_ms = (done - started).as_secs_f64() * 1e3;
+                total.push(step_ms);
+                if path == PreviewPath::LivePatch {
+                    with_preview.push(step_ms + render(&gpu, &ui_maps, preview, &mut target)?);
+                    with_full.push(step_ms + render(&gpu, &ui_maps, VIEWPORT, &mut target)?);
+                }
             }
             canvas.end_stroke();
+            let first_step = total[0];
             total.sort_by(f64::total_cmp);
-            let p95 = percentile(&total, 0.95);
+            with_preview.sort_by(f64::total_cmp);
+            with_full.sort_by(f64::total_cmp);
+            let frames = match path {
+                PreviewPath::LivePatch => format!(
+                    "{:.1} ({} × {}) | {:.1}",
+                    percentile(&with_preview, 0.95),
+                    preview[0],
+                    preview[1],
+                    percentile(&with_full, 0.95)
+                ),
+                PreviewPath::FullBake => "— | —".to_owned(),
+            };
             println!(
-                "| {side}² | {} | {:.2} | {:.2} | {:.2} | {:.2} | {p95:.2} | {:.1} | {} |",
+                "| {side}² | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {first_step:.1} | {frames} |",
                 match path {
                     PreviewPath::LivePatch => "live patch (editor)",
                     PreviewPath::FullBake => "full re-bake (baseline)",
@@ -203,8 +255,7 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 median(&mut bake),
                 median(&mut upload),
                 percentile(&total, 0.5),
-                total[total.len() - 1],
-                if p95 <= 16.0 { "met" } else { "not met" }
+                percentile(&total, 0.95),
             );
         }
     }

@@ -12,6 +12,8 @@ pub mod frame;
 pub mod gpu;
 #[cfg(feature = "gpu")]
 pub mod gpu_mesh;
+#[cfg(feature = "gpu")]
+pub mod gpu_preview;
 pub mod image;
 pub mod live;
 pub mod maps;

@@ -8,6 +8,7 @@ mod files;
 pub mod measure;
 mod overlay;
 mod parameters;
+pub mod preview;
 mod recovery;
 mod viewport;
 
@@ -91,6 +92,8 @@ pub struct EditorApp {
     orbit: OrbitCamera,
     worker: BakeWorker,
     meter: FrameMeter,
+    /// When the viewport previews at a lower resolution.
+    preview: preview::PreviewPolicy,
     generation: u64,
     maps: Option<(u64, Arc<RenderMaps>)>,
     /// The whole maps' generation and the patches applied since (for the GPU copy).
@@ -340,6 +343,7 @@ impl EditorApp {
             panel,
             worker,
             meter,
+            preview: Default::default(),
             generation: 0,
             maps: None,
             upload: viewport::Upload::default(),
@@ -689,8 +693,25 @@ impl EditorApp {
         if !self.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, shape_box, &settings) {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
+        let key = preview::ViewKey {
+            generation,
+            camera,
+            params: self.project.params,
+            light: self.project.light,
+            quality: self.project.quality,
+            size,
+        };
+        let measured = match &self.meter.latest {
+            Some(Ok(cost)) => Some((cost.frame_ms, cost.size)),
+            _ => None,
+        };
+        let (preview_size, refine_in) = self.preview.size(key, ui.input(|i| i.time), measured);
+        if let Some(delay) = refine_in {
+            ui.ctx().request_repaint_after(delay);
+        }
         let gpu_state = (self.ready.clone(), self.upload.clone());
-        let callback = ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.srgb_target);
+        let callback =
+            ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.srgb_target, preview_size);
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 

@@ -7,6 +7,7 @@ use std::sync::Arc;
 use egui_wgpu::wgpu;
 use profile_painter::DirtyRect;
 use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
+use renderer::gpu_preview::ScaledViewport;
 use renderer::{Camera, FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
 
 /// An orbit camera around a target: drag to orbit, right-drag to pan, scroll to zoom.
@@ -78,6 +79,10 @@ impl OrbitCamera {
 pub struct ViewportResources {
     context: GpuContext,
     pipeline: ViewportPipeline,
+    /// The low-resolution image drawn while the view or the profile is changing.
+    preview: ScaledViewport,
+    /// Whether the last prepared frame went into `preview`.
+    previewing: bool,
     /// The uploaded maps: the epoch (generation of the whole maps they were made from), the
     /// generation of the newest patch written into them, and the GPU resources.
     uploaded: Option<(u64, u64, FrameResources)>,
@@ -104,6 +109,7 @@ impl ViewportResources {
             adapter_info: render_state.adapter.get_info(),
         };
         let pipeline = ViewportPipeline::new(&context.device, render_state.target_format);
+        let preview = ScaledViewport::new(&context.device, render_state.target_format);
         let shared = (
             GpuContext {
                 device: context.device.clone(),
@@ -112,7 +118,13 @@ impl ViewportResources {
             },
             pipeline.layout.clone(),
         );
-        render_state.renderer.write().callback_resources.insert(Self { context, pipeline, uploaded: None });
+        render_state.renderer.write().callback_resources.insert(Self {
+            context,
+            pipeline,
+            preview,
+            previewing: false,
+            uploaded: None,
+        });
         shared
     }
 }
@@ -132,31 +144,37 @@ pub struct ViewportCallback {
     pub frame: FrameUniforms,
     /// This frame's shape box.
     pub shape_box: ShapeBox,
+    /// Render at this size (pixels) and scale up, while the view or the profile is changing;
+    /// `None`: at the panel's full resolution.
+    pub preview_size: Option<[u32; 2]>,
 }
 
 impl ViewportCallback {
     /// The callback for `maps`; `shape_box` is the maps' box for `settings.params`;
     /// `srgb_target`: whether the window's target format is sRGB (the shader then leaves colours
     /// linear). The paint callback's viewport is the panel, so the shader needs no placement.
+    /// With `preview_size` the frame is marched at that size and scaled up to the panel.
     pub fn new(
         (ready, upload): (ReadyResources, Upload),
         maps: Arc<RenderMaps>,
         shape_box: ShapeBox,
         settings: &FrameSettings,
         srgb_target: bool,
+        preview_size: Option<[u32; 2]>,
     ) -> Self {
-        let frame = FrameUniforms::new(&maps, &shape_box, settings).with_linear_output(srgb_target);
-        Self { ready, upload, maps, frame, shape_box }
+        let settings = FrameSettings { size: preview_size.unwrap_or(settings.size), ..*settings };
+        let frame = FrameUniforms::new(&maps, &shape_box, &settings).with_linear_output(srgb_target);
+        Self { ready, upload, maps, frame, shape_box, preview_size }
     }
 }
 
 impl egui_wgpu::CallbackTrait for ViewportCallback {
     fn prepare(
         &self,
-        _device: &wgpu::Device,
+        device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen_descriptor: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
+        encoder: &mut wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(state) = resources.get_mut::<ViewportResources>() else { return Vec::new() };
@@ -189,6 +207,11 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
             frame.update(queue, &self.frame, &self.shape_box);
             *seen = newest;
         }
+        state.previewing = false;
+        if let (Some(size), Some((_, _, frame))) = (self.preview_size, &state.uploaded) {
+            state.preview.render(device, encoder, &state.pipeline, frame, size);
+            state.previewing = true;
+        }
         Vec::new()
     }
 
@@ -199,7 +222,9 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         resources: &egui_wgpu::CallbackResources,
     ) {
         let Some(state) = resources.get::<ViewportResources>() else { return };
-        if let Some((_, _, frame)) = &state.uploaded {
+        if state.previewing {
+            state.preview.draw(render_pass);
+        } else if let Some((_, _, frame)) = &state.uploaded {
             render_pass.set_pipeline(&state.pipeline.pipeline);
             frame.draw(render_pass);
         }

@@ -108,6 +108,7 @@ const VIEWPORT: [u32; 2] = [553, 734];
 
 fn bench_edit(steps: u32) -> anyhow::Result<()> {
     use crate::app::bake_worker::ProfileUpdate;
+    use crate::app::preview;
     use profile_painter::{Brush, Canvas, PaintMode};
     use renderer::MapPrecision;
     use renderer::gpu::{FrameResources, ViewportPipeline};
@@ -123,7 +124,7 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
         VIEWPORT[0], VIEWPORT[1]
     );
     println!(
-        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | GPU-free + upload p50 ms | p95 ms | first step ms | + preview frame p95 ms (size) | + full frame p95 ms |"
+        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | GPU-free + upload p50 ms | p95 ms | first step ms | + preview frame p95 ms (size at the end) | + full frame p95 ms |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     // The viewport's frame at `size`: uniforms for that size, marched into a texture, waited on.
@@ -171,12 +172,13 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             };
             let frame = FrameUniforms::new(&ui_maps, &shape_box, &settings);
             let mut gpu = FrameResources::new(&context, &pipeline.layout, &ui_maps, &frame, &shape_box)?;
-            // The editor's preview size, from a measured full frame as the frame meter gives it.
+            // The editor's preview scale: from a measured full frame as the frame meter gives
+            // it, then following each step's time as the viewport follows its frames' times.
             let mut full_frame: Vec<f64> =
                 (0..3).map(|_| render(&gpu, &ui_maps, VIEWPORT, &mut target)).collect::<Result<_, _>>()?;
-            let preview =
-                crate::app::preview::preview_size(VIEWPORT, Some((median(&mut full_frame), VIEWPORT)))
-                    .unwrap_or(VIEWPORT);
+            let mut preview_scale =
+                preview::initial_scale(VIEWPORT, Some((median(&mut full_frame), VIEWPORT)));
+            let mut preview_size = VIEWPORT;
             let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
             let scale = side as f32;
             canvas.begin_stroke(brush, PaintMode::Paint, [0.55 * scale, 0.2 * scale]);
@@ -226,7 +228,10 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 let step_ms = (done - started).as_secs_f64() * 1e3;
                 total.push(step_ms);
                 if path == PreviewPath::LivePatch {
-                    with_preview.push(step_ms + render(&gpu, &ui_maps, preview, &mut target)?);
+                    preview_size = preview::scaled(VIEWPORT, preview_scale).unwrap_or(VIEWPORT);
+                    let previewed = step_ms + render(&gpu, &ui_maps, preview_size, &mut target)?;
+                    preview_scale = preview::adapt(preview_scale, previewed);
+                    with_preview.push(previewed);
                     with_full.push(step_ms + render(&gpu, &ui_maps, VIEWPORT, &mut target)?);
                 }
             }
@@ -239,8 +244,8 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 PreviewPath::LivePatch => format!(
                     "{:.1} ({} × {}) | {:.1}",
                     percentile(&with_preview, 0.95),
-                    preview[0],
-                    preview[1],
+                    preview_size[0],
+                    preview_size[1],
                     percentile(&with_full, 0.95)
                 ),
                 PreviewPath::FullBake => "— | —".to_owned(),

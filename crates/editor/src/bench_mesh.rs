@@ -6,7 +6,8 @@
 //! silhouette error is at most about ½ texel, while the ray march (Balanced preset) measured
 //! 0.02 texel median (`docs/accuracy.md`), so the comparison favours the mesh. Copies are the
 //! renderer's repetition (one box, nx × nz cells) against hardware instancing of the mesh; both
-//! write one colour target (the mesh also a depth buffer), neither has micro-relief.
+//! write one colour target (the mesh also a depth buffer), neither has micro-relief. A second
+//! table places the copies anywhere ([`crate::bench_instances`]).
 
 use anyhow::Context as _;
 use renderer::gpu::{COLOUR_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
@@ -103,16 +104,20 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
         // The copies' centres: the repetition grid of pitch 2 R_max, centred on the axis.
         let radius = shape_box.cell_radius;
         let k = copies_per_side as i64;
-        let offsets: Vec<[f32; 3]> = (0..k)
+        let models: Vec<[[f32; 4]; 4]> = (0..k)
             .flat_map(|i| (0..k).map(move |j| (i, j)))
-            .map(|(i, j)| [radius * (2 * i + 1 - k) as f32, 0.0, radius * (2 * j + 1 - k) as f32])
+            .map(|(i, j)| {
+                let offset =
+                    glam::Vec3::new(radius * (2 * i + 1 - k) as f32, 0.0, radius * (2 * j + 1 - k) as f32);
+                glam::Mat4::from_translation(offset).to_cols_array_2d()
+            })
             .collect();
         let baseline = MeshBaseline::new(
             &context,
             &mesh.positions,
             &mesh.normals,
             &mesh.indices,
-            &offsets,
+            &models,
             frame.view.clip_from_object().to_cols_array_2d(),
             frame.solid.light,
         )?;
@@ -125,5 +130,5 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
             mesh_ms / march_ms
         );
     }
-    Ok(())
+    crate::bench_instances::bench_instances(&context, &maps, &mesh, quality, frames)
 }

@@ -4,6 +4,7 @@
 pub mod app;
 pub mod bench_accuracy;
 pub mod bench_cmd;
+pub mod bench_instances;
 pub mod bench_mesh;
 pub mod chart_png;
 pub mod cli;

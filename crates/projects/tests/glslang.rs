@@ -20,11 +20,13 @@ fn exported_glsl_and_hlsl_compile_with_glslang() {
     };
     for prefix in ["revolution", "revolution_es300"] {
         run(&["-S", "vert", &format!("{prefix}.vert.glsl")]);
+        run(&["-S", "vert", &format!("{prefix}.instanced.vert.glsl")]);
         for part in ["frag", "geometry.frag", "depth.frag"] {
             run(&["-S", "frag", &format!("{prefix}.{part}.glsl")]);
         }
     }
     run(&["-D", "-V", "-S", "vert", "-e", "vs_main", "-o", "vs.spv", "revolution.hlsl"]);
+    run(&["-D", "-V", "-S", "vert", "-e", "vs_instanced", "-o", "vs_instanced.spv", "revolution.hlsl"]);
     for entry in ["fs_main", "fs_geometry", "fs_depth"] {
         run(&["-D", "-V", "-S", "frag", "-e", entry, "-o", &format!("{entry}.spv"), "revolution.hlsl"]);
     }

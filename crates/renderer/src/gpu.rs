@@ -169,6 +169,18 @@ pub fn box_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
+/// The per-instance vertex layout of `vs_instanced`: one column-major model matrix per
+/// instance (locations 1–4), applied after `view.world_from_object`.
+pub fn instance_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+        wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4];
+    wgpu::VertexBufferLayout {
+        array_stride: 64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &ATTRIBUTES,
+    }
+}
+
 /// Back faces only: the box is seen from inside as well as from outside.
 pub fn box_primitive() -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
@@ -360,6 +372,16 @@ impl FrameResources {
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
         pass.draw_indexed(0..(ShapeBox::TRIANGLES.len() as u32 * 3), 0, 0..1);
     }
+
+    /// Draws `count` instances of the box with a pipeline of `vs_instanced`, their model
+    /// matrices in `instances` ([`instance_vertex_layout`]).
+    pub fn draw_instanced(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer, count: u32) {
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, instances.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed(0..(ShapeBox::TRIANGLES.len() as u32 * 3), 0, 0..count);
+    }
 }
 
 /// Render targets of one offscreen size.
@@ -486,6 +508,7 @@ impl OffscreenRenderer {
             fragment_entry,
             &targets,
             Some(depth_state()),
+            false,
         );
         Self { pipeline, layout }
     }
@@ -624,19 +647,30 @@ pub struct ViewportPipeline {
 impl ViewportPipeline {
     /// Compiles the pipeline for colour targets of `format`.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let (pipeline, layout) = build_pipeline(device, "revbump viewport", "fs_viewport", &[format], None);
+        let (pipeline, layout) =
+            build_pipeline(device, "revbump viewport", "fs_viewport", &[format], None, false);
+        Self { pipeline, layout }
+    }
+
+    /// The same for instances anywhere (`vs_instanced`, [`FrameResources::draw_instanced`]),
+    /// with the reversed-Z depth test so that instances hide each other.
+    pub fn instanced(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let (pipeline, layout) =
+            build_pipeline(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
         Self { pipeline, layout }
     }
 }
 
 /// The shape-box pipeline of `revolution.wgsl` with fragment entry `fragment_entry`, one colour
-/// target per format (no blending), and an optional depth state; with its bind group layout.
+/// target per format (no blending), an optional depth state, and `vs_instanced` with its
+/// instance buffer where `instanced`; with its bind group layout.
 fn build_pipeline(
     device: &wgpu::Device,
     label: &str,
     fragment_entry: &str,
     formats: &[wgpu::TextureFormat],
     depth_stencil: Option<wgpu::DepthStencilState>,
+    instanced: bool,
 ) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("revolution.wgsl"),
@@ -648,6 +682,7 @@ fn build_pipeline(
         bind_group_layouts: &[Some(&layout)],
         immediate_size: 0,
     });
+    let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
     let targets: Vec<_> = formats
         .iter()
         .map(|&format| {
@@ -659,9 +694,9 @@ fn build_pipeline(
         layout: Some(&pipeline_layout),
         vertex: wgpu::VertexState {
             module: &module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(if instanced { "vs_instanced" } else { "vs_main" }),
             compilation_options: Default::default(),
-            buffers: &[Some(box_vertex_layout())],
+            buffers: &vertex_buffers[..if instanced { 2 } else { 1 }],
         },
         primitive: box_primitive(),
         depth_stencil,

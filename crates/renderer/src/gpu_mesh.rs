@@ -14,10 +14,18 @@ struct View { clip_from_object: mat4x4<f32>, light: vec4<f32> }
 struct Varyings { @builtin(position) clip: vec4<f32>, @location(0) normal: vec3<f32> }
 
 @vertex
-fn vs_main(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>, @location(2) offset: vec3<f32>) -> Varyings {
+fn vs_main(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) model_x: vec4<f32>,
+    @location(3) model_y: vec4<f32>,
+    @location(4) model_z: vec4<f32>,
+    @location(5) model_w: vec4<f32>,
+) -> Varyings {
+    let model = mat4x4<f32>(model_x, model_y, model_z, model_w);
     var out: Varyings;
-    out.clip = view.clip_from_object * vec4<f32>(position + offset, 1.0);
-    out.normal = normal;
+    out.clip = view.clip_from_object * model * vec4<f32>(position, 1.0);
+    out.normal = (model * vec4<f32>(normal, 0.0)).xyz;
     return out;
 }
 
@@ -29,7 +37,7 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
 }
 "#;
 
-/// A lathe mesh on the GPU with its instance offsets.
+/// A lathe mesh on the GPU with its instances' model matrices.
 pub struct MeshBaseline {
     pipeline: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
@@ -41,15 +49,16 @@ pub struct MeshBaseline {
 }
 
 impl MeshBaseline {
-    /// Uploads the mesh (positions, normals, triangle indices, object space) and one offset
-    /// per instance, with the view's `clip_from_object` (reversed Z) and the light
-    /// (xyz direction, w ambient).
+    /// Uploads the mesh (positions, normals, triangle indices, object space) and one model
+    /// matrix per instance (column-major; rotation and uniform scale, as normals are carried
+    /// by it), with the view's `clip_from_object` (reversed Z) and the light (xyz direction,
+    /// w ambient).
     pub fn new(
         context: &GpuContext,
         positions: &[[f32; 3]],
         normals: &[[f32; 3]],
         indices: &[u32],
-        offsets: &[[f32; 3]],
+        models: &[[[f32; 4]; 4]],
         clip_from_object: [[f32; 4]; 4],
         light: [f32; 4],
     ) -> Result<Self, GpuError> {
@@ -72,7 +81,7 @@ impl MeshBaseline {
         });
         let instances = device.create_buffer_init(&BufferInitDescriptor {
             label: Some("lathe instances"),
-            contents: bytemuck::cast_slice(offsets),
+            contents: bytemuck::cast_slice(models),
             usage: wgpu::BufferUsages::VERTEX,
         });
         let mut view = [0.0f32; 20];
@@ -109,7 +118,8 @@ impl MeshBaseline {
             immediate_size: 0,
         });
         const VERTEX: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        const INSTANCE: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![2 => Float32x3];
+        const INSTANCE: [wgpu::VertexAttribute; 4] =
+            wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4];
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("lathe mesh"),
             layout: Some(&pipeline_layout),
@@ -124,7 +134,7 @@ impl MeshBaseline {
                         attributes: &VERTEX,
                     }),
                     Some(wgpu::VertexBufferLayout {
-                        array_stride: 12,
+                        array_stride: 64,
                         step_mode: wgpu::VertexStepMode::Instance,
                         attributes: &INSTANCE,
                     }),
@@ -160,7 +170,7 @@ impl MeshBaseline {
             indices: index_buffer,
             instances,
             index_count: indices.len() as u32,
-            instance_count: offsets.len() as u32,
+            instance_count: models.len() as u32,
         })
     }
 

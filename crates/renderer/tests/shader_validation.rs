@@ -40,5 +40,8 @@ fn revolution_shader_validates_and_matches_the_uniform_mirror() {
         assert_eq!(offset as usize, size, "{name} has no padding at its end");
     }
     let entry_points: Vec<_> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
-    assert_eq!(entry_points, ["vs_main", "fs_main", "fs_geometry", "fs_depth", "fs_floor", "fs_viewport"]);
+    assert_eq!(
+        entry_points,
+        ["vs_main", "vs_instanced", "fs_main", "fs_geometry", "fs_depth", "fs_floor", "fs_viewport"]
+    );
 }

@@ -171,3 +171,79 @@ fn a_model_transform_equals_moving_the_camera_the_other_way() {
         assert!(both > 2000 && mask >= 0.999 && mean / texel < 0.01, "{backend:?}");
     }
 }
+
+/// Renders the viewport pipeline's colour at [`SIZE`]: `instances` = `None` draws `vs_main`,
+/// `Some(models)` draws `vs_instanced` with those model matrices (and a depth buffer).
+fn render_colour(scene: &Scene, frame: &FrameUniforms, instances: Option<&[Mat4]>) -> Vec<u8> {
+    use renderer::gpu::{COLOUR_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
+    use wgpu::util::DeviceExt as _;
+    let context = GpuContext::new().expect("a GPU adapter (lavapipe): install mesa-vulkan-drivers");
+    let device = &context.device;
+    let pipeline = match instances {
+        Some(_) => ViewportPipeline::instanced(device, COLOUR_FORMAT),
+        None => ViewportPipeline::new(device, COLOUR_FORMAT),
+    };
+    let shape_box = scene.maps.shape_box(&scene.project.params);
+    let resources = FrameResources::new(&context, &pipeline.layout, &scene.maps, frame, &shape_box).unwrap();
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+    let colour = device.create_texture(&texture_2d("colour", SIZE, COLOUR_FORMAT, usage));
+    let depth = device.create_texture(&texture_2d("depth", SIZE, renderer::gpu::DEPTH_FORMAT, usage));
+    let (colour_view, depth_view) =
+        (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
+    let columns: Vec<[[f32; 4]; 4]> = instances.unwrap_or(&[]).iter().map(Mat4::to_cols_array_2d).collect();
+    let instance_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("instances"),
+        contents: bytemuck::cast_slice(if columns.is_empty() { &[[[0.0f32; 4]; 4]] } else { &columns[..] }),
+        usage: wgpu::BufferUsages::VERTEX,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("colour"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &colour_view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            depth_stencil_attachment: instances.map(|_| renderer::gpu::reversed_z_depth(&depth_view)),
+            ..Default::default()
+        });
+        pass.set_pipeline(&pipeline.pipeline);
+        match instances {
+            Some(models) => resources.draw_instanced(&mut pass, &instance_buffer, models.len() as u32),
+            None => resources.draw(&mut pass),
+        }
+    }
+    context.queue.submit([encoder.finish()]);
+    renderer::gpu::read_texture(&context, &colour, SIZE, 4).unwrap()
+}
+
+#[test]
+fn an_instance_draws_as_the_object_under_the_same_model_matrix() {
+    let scene = scene();
+    let model = Mat4::from_scale_rotation_translation(
+        Vec3::new(1.2, 0.9, 1.2),
+        Quat::from_euler(glam::EulerRot::XYZ, -0.2, 0.7, 0.1),
+        Vec3::new(-0.3, 0.2, 0.4),
+    );
+    let view_from_world = look_at(Vec3::new(2.6, 2.0, 3.6), Vec3::new(0.0, 0.6, 0.0));
+    let clip_from_view = perspective_reversed(40.0f32.to_radians(), SIZE[0] as f32 / SIZE[1] as f32, 0.05);
+    let single = render_colour(&scene, &frame(&scene, model, view_from_world, clip_from_view), None);
+    let instanced = render_colour(
+        &scene,
+        &frame(&scene, Mat4::IDENTITY, view_from_world, clip_from_view),
+        Some(&[model]),
+    );
+    let pixels = single.len() / 4;
+    let (mut drawn, mut equal) = (0usize, 0usize);
+    for (a, b) in single.chunks_exact(4).zip(instanced.chunks_exact(4)) {
+        drawn += (a[3] > 0) as usize;
+        equal += a.iter().zip(b).all(|(x, y)| x.abs_diff(*y) <= 1) as usize;
+    }
+    println!("instanced: {equal} of {pixels} pixels equal to the single object's ({drawn} drawn)");
+    assert!(drawn > 2000 && equal as f64 >= 0.999 * pixels as f64);
+}

@@ -705,7 +705,8 @@ impl EditorApp {
             Some(Ok(cost)) => Some((cost.frame_ms, cost.size)),
             _ => None,
         };
-        let (preview_size, refine_in) = self.preview.size(key, ui.input(|i| i.time), measured);
+        let (now, last_frame_ms) = ui.input(|i| (i.time, i.unstable_dt as f64 * 1e3));
+        let (preview_size, refine_in) = self.preview.size(key, now, measured, last_frame_ms);
         if let Some(delay) = refine_in {
             ui.ctx().request_repaint_after(delay);
         }

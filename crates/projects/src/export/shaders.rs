@@ -35,7 +35,7 @@ pub struct EntryPoint {
 }
 
 /// The entry points engines use (the editor-only and benchmark ones are left out).
-pub const ENTRY_POINTS: [EntryPoint; 4] = [
+pub const ENTRY_POINTS: [EntryPoint; 5] = [
     EntryPoint {
         stage: naga::ShaderStage::Vertex,
         name: "vs_main",
@@ -59,6 +59,12 @@ pub const ENTRY_POINTS: [EntryPoint; 4] = [
         name: "fs_depth",
         file_part: "depth.frag",
         purpose: "depth only, for shadow maps and depth pre-passes",
+    },
+    EntryPoint {
+        stage: naga::ShaderStage::Vertex,
+        name: "vs_instanced",
+        file_part: "instanced.vert",
+        purpose: "instances anywhere: the box with a per-instance model matrix (columns at locations 1–4, after view.world_from_object), for hardware instancing",
     },
 ];
 
@@ -195,7 +201,7 @@ pub fn shader_files() -> Result<Shaders, ExportError> {
     files.push(ShaderFile {
         name: "revolution.hlsl".into(),
         text,
-        kind: "hlsl shader model 5.1, entry points vs_main (vertex), fs_main, fs_geometry, fs_depth (pixel)"
+        kind: "hlsl shader model 5.1, entry points vs_main, vs_instanced (vertex), fs_main, fs_geometry, fs_depth (pixel)"
             .into(),
     });
     let glsl_names = glsl_names.expect("two GLSL versions were translated");

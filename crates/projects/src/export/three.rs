@@ -47,6 +47,7 @@ fn plain_struct_uniforms(text: &str) -> (String, Vec<String>) {
 /// `shaders.js`: the programs and the chunks three.js's own materials include, and the names.
 pub fn shaders_js(shaders: &Shaders) -> String {
     let names = &shaders.glsl_names;
+    // ENTRY_POINTS' order: vs_main, fs_main, fs_geometry, fs_depth (vs_instanced unused here).
     let [vertex, fragment, geometry, depth] = [0, 1, 2, 3].map(|i| plain_struct_uniforms(&shaders.es300[i]));
     let vertex_chunk = as_included_function(&vertex.0, "revbump_vertex", names, "position");
     let geometry_chunk = as_included_function(&geometry.0, "revbump_geometry", names, "position");

@@ -471,16 +471,16 @@ fn ray_through(point: vec3<f32>, eye: vec4<f32>) -> Ray {
 
 // The smallest step's pixel term (a, b): a + b·t object units at ray distance t, the
 // `steps.y` fraction of one pixel's width (perspective: grows with t; orthographic: constant).
-fn pixel_footprint() -> vec2<f32> {
+fn pixel_footprint(view_from_object: mat4x4<f32>) -> vec2<f32> {
     let pixel = 2.0 / (view.clip_from_view[1][1] * view.viewport.y) * solid.steps.y;
     let orthographic = view.clip_from_view[3][3];
-    let units_per_object_unit = length((view.view_from_world * view.world_from_object)[1].xyz);
+    let units_per_object_unit = length(view_from_object[1].xyz);
     return vec2<f32>(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel);
 }
 
 // The engine's depth of an object-space point: NDC z, or NDC z mapped from [−1, 1] to [0, 1].
-fn fragment_depth(p: vec3<f32>) -> f32 {
-    let clip = view.clip_from_view * (view.view_from_world * (view.world_from_object * vec4<f32>(p, 1.0)));
+fn fragment_depth(p: vec3<f32>, view_from_object: mat4x4<f32>) -> f32 {
+    let clip = view.clip_from_view * (view_from_object * vec4<f32>(p, 1.0));
     let z = clip.z / clip.w;
     if view.viewport.z != 0.0 {
         return 0.5 * z + 0.5;
@@ -494,16 +494,47 @@ struct Varyings {
     @builtin(position) clip: vec4<f32>,
     @location(0) object_position: vec3<f32>, // the box point, object space
     @location(1) @interpolate(flat) eye: vec4<f32>, // see eye_in_object_space
+    // The columns of view_from_object (per draw, or per instance).
+    @location(2) @interpolate(flat) view_from_object_x: vec4<f32>,
+    @location(3) @interpolate(flat) view_from_object_y: vec4<f32>,
+    @location(4) @interpolate(flat) view_from_object_z: vec4<f32>,
+    @location(5) @interpolate(flat) view_from_object_w: vec4<f32>,
 }
 
-@vertex
-fn vs_main(@location(0) position: vec3<f32>) -> Varyings {
-    let view_from_object = view.view_from_world * view.world_from_object;
+fn box_vertex(position: vec3<f32>, view_from_object: mat4x4<f32>) -> Varyings {
     var out: Varyings;
     out.clip = view.clip_from_view * (view_from_object * vec4<f32>(position, 1.0));
     out.object_position = position;
     out.eye = eye_in_object_space(view_from_object);
+    out.view_from_object_x = view_from_object[0];
+    out.view_from_object_y = view_from_object[1];
+    out.view_from_object_z = view_from_object[2];
+    out.view_from_object_w = view_from_object[3];
     return out;
+}
+
+fn view_from_object_of(in: Varyings) -> mat4x4<f32> {
+    return mat4x4<f32>(in.view_from_object_x, in.view_from_object_y, in.view_from_object_z, in.view_from_object_w);
+}
+
+// The shape box of one object: `view.world_from_object` places it.
+@vertex
+fn vs_main(@location(0) position: vec3<f32>) -> Varyings {
+    return box_vertex(position, view.view_from_world * view.world_from_object);
+}
+
+// Instances anywhere (hardware instancing): each instance's own model matrix, columns at
+// locations 1–4, after `view.world_from_object`.
+@vertex
+fn vs_instanced(
+    @location(0) position: vec3<f32>,
+    @location(1) instance_x: vec4<f32>,
+    @location(2) instance_y: vec4<f32>,
+    @location(3) instance_z: vec4<f32>,
+    @location(4) instance_w: vec4<f32>,
+) -> Varyings {
+    let instance = mat4x4<f32>(instance_x, instance_y, instance_z, instance_w);
+    return box_vertex(position, view.view_from_world * view.world_from_object * instance);
 }
 
 // What a pixel's ray found: the march, and on a hit the point, its cell-local point and the
@@ -516,12 +547,12 @@ struct Surface {
     normal: vec3<f32>,
 }
 
-fn find_surface(object_position: vec3<f32>, eye: vec4<f32>) -> Surface {
-    let through = ray_through(object_position, eye);
+fn find_surface(in: Varyings) -> Surface {
+    let through = ray_through(in.object_position, in.eye);
     // March from the box entry, not the eye: far eyes keep their precision near the solid.
     let origin = through.origin + box_interval(through.origin, through.dir).x * through.dir;
     let ray = Ray(origin, through.dir);
-    let m = march(origin, ray.dir, pixel_footprint());
+    let m = march(origin, ray.dir, pixel_footprint(view_from_object_of(in)));
     var s = Surface(ray, m, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));
     if m.hit {
         s.p = origin + m.t * ray.dir;
@@ -542,7 +573,7 @@ struct Shaded {
 // The engines' entry point and `revbump render`'s: the project's shading, the AOVs, the depth.
 @fragment
 fn fs_main(in: Varyings) -> Shaded {
-    let s = find_surface(in.object_position, in.eye);
+    let s = find_surface(in);
     var out: Shaded;
     if !s.march.hit {
         if solid.flags.w == 0.0 {
@@ -558,7 +589,7 @@ fn fs_main(in: Varyings) -> Shaded {
     out.colour = shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
     out.hit_position = vec4<f32>(1.0, s.p);
     out.normal_steps = vec4<f32>(s.normal, f32(s.march.steps));
-    out.depth = fragment_depth(s.p);
+    out.depth = fragment_depth(s.p, view_from_object_of(in));
     return out;
 }
 
@@ -572,11 +603,11 @@ struct Geometry {
 // its bumped normal in view space, and the depth. Misses are discarded.
 @fragment
 fn fs_geometry(in: Varyings) -> Geometry {
-    let s = find_surface(in.object_position, in.eye);
+    let s = find_surface(in);
     if !s.march.hit {
         discard;
     }
-    let view_from_object = view.view_from_world * view.world_from_object;
+    let view_from_object = view_from_object_of(in);
     let n = bumped_normal(s.local, s.normal);
     // Normals transform by the inverse transpose: Σ n_i · (row i of the inverse).
     let a0 = view_from_object[0].xyz;
@@ -586,7 +617,7 @@ fn fs_geometry(in: Varyings) -> Geometry {
     var out: Geometry;
     out.view_position = vec4<f32>((view_from_object * vec4<f32>(s.p, 1.0)).xyz, 1.0);
     out.view_normal = vec4<f32>(normalize(n_view * sign(dot(a0, cross(a1, a2)))), 0.0);
-    out.depth = fragment_depth(s.p);
+    out.depth = fragment_depth(s.p, view_from_object_of(in));
     return out;
 }
 
@@ -598,11 +629,11 @@ struct DepthOnly {
 // Depth only (shadow maps, depth pre-passes): misses discarded, hits write their depth.
 @fragment
 fn fs_depth(in: Varyings) -> DepthOnly {
-    let s = find_surface(in.object_position, in.eye);
+    let s = find_surface(in);
     if !s.march.hit {
         discard;
     }
-    let depth = fragment_depth(s.p);
+    let depth = fragment_depth(s.p, view_from_object_of(in));
     return DepthOnly(vec4<f32>(vec3<f32>(depth), 1.0), depth);
 }
 
@@ -621,7 +652,7 @@ fn fs_floor(in: Varyings) -> Shaded {
 // discarded so the panel behind shows through.
 @fragment
 fn fs_viewport(in: Varyings) -> @location(0) vec4<f32> {
-    let s = find_surface(in.object_position, in.eye);
+    let s = find_surface(in);
     if !s.march.hit {
         discard;
     }

@@ -1,0 +1,151 @@
+//! `revbump bench mesh`, second table: instances anywhere. N copies of the example at random
+//! transforms (position, rotation about a random axis, uniform scale), drawn by hardware
+//! instancing as N shape boxes (`vs_instanced`, one model matrix per instance, the ray march
+//! with its depth writes) and as N lathe meshes of ½-texel silhouette error (one model matrix
+//! per instance), both with a reversed-Z depth test, at 800 × 600 on the same adapter.
+
+use anyhow::Context as _;
+use glam::{Mat4, Quat, Vec3};
+use renderer::gpu::{COLOUR_FORMAT, DEPTH_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
+use renderer::gpu_mesh::MeshBaseline;
+use renderer::{Camera, FrameSettings, FrameUniforms, Params, Quality, RenderMaps};
+use wgpu::util::DeviceExt as _;
+
+const SIZE: [u32; 2] = [800, 600];
+
+/// A small deterministic generator (xorshift64*), so every run draws the same scene.
+struct Random(u64);
+
+impl Random {
+    fn unit(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// `count` model matrices spread through a cube whose side grows as ∛count (about one object
+/// per 2.5³ units), and the camera that frames the cube.
+pub fn random_instances(count: u32) -> (Vec<Mat4>, Camera) {
+    let mut random = Random(0x9e37_79b9_7f4a_7c15);
+    let side = 2.5 * (count as f32).cbrt();
+    let models = (0..count)
+        .map(|_| {
+            let position = Vec3::new(random.unit(), random.unit(), random.unit()) * side - 0.5 * side;
+            let axis = Vec3::new(random.unit() - 0.5, random.unit() - 0.5, random.unit() - 0.5)
+                .try_normalize()
+                .unwrap_or(Vec3::Y);
+            let rotation = Quat::from_axis_angle(axis, random.unit() * std::f32::consts::TAU);
+            let scale = 0.6 + 0.8 * random.unit();
+            Mat4::from_scale_rotation_translation(Vec3::splat(scale), rotation, position)
+        })
+        .collect();
+    let radius = 0.9 * side + 1.0;
+    (models, Camera::framing(radius, -radius, radius))
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Times `count` instanced shape boxes, colour and depth, at [`SIZE`].
+fn time_instanced_march(
+    context: &GpuContext,
+    pipeline: &ViewportPipeline,
+    resources: &FrameResources,
+    instances: &wgpu::Buffer,
+    count: u32,
+    frames: u32,
+) -> anyhow::Result<Vec<f64>> {
+    let device = &context.device;
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+    let colour = device.create_texture(&texture_2d("instances colour", SIZE, COLOUR_FORMAT, usage));
+    let depth = device.create_texture(&texture_2d("instances depth", SIZE, DEPTH_FORMAT, usage));
+    let (colour_view, depth_view) =
+        (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
+    Ok(renderer::gpu::time_submissions(context, frames, |encoder| {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("instances"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &colour_view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            depth_stencil_attachment: Some(renderer::gpu::reversed_z_depth(&depth_view)),
+            ..Default::default()
+        });
+        pass.set_pipeline(&pipeline.pipeline);
+        resources.draw_instanced(&mut pass, instances, count);
+    })?)
+}
+
+/// Prints the instances table.
+pub fn bench_instances(
+    context: &GpuContext,
+    maps: &RenderMaps,
+    mesh: &profile_painter::contour::LatheMesh,
+    quality: Quality,
+    frames: u32,
+) -> anyhow::Result<()> {
+    let pipeline = ViewportPipeline::instanced(&context.device, COLOUR_FORMAT);
+    let params = Params { bump: 0.0, ..Params::default() };
+    let shape_box = maps.shape_box(&params);
+    println!(
+        "\nInstances anywhere: N copies at random positions, rotations and scales, hardware instancing of the shape box (12 triangles each, per-instance matrix) against the lathe mesh ({} triangles each, per-instance matrix), reversed-Z depth test, {} × {}, median of {frames} frames\n",
+        mesh.indices.len() / 3,
+        SIZE[0],
+        SIZE[1]
+    );
+    println!("| instances | shape boxes ms | lathe meshes ms | mesh / march | goal ≥ 2 from 100 |");
+    println!("|---:|---:|---:|---:|---|");
+    for count in [1u32, 100, 10_000] {
+        let (models, camera) = random_instances(count);
+        let settings = FrameSettings {
+            params,
+            camera,
+            light: Default::default(),
+            quality,
+            size: SIZE,
+            write_misses: false,
+        };
+        let frame = FrameUniforms::new(maps, &shape_box, &settings);
+        let resources = FrameResources::new(context, &pipeline.layout, maps, &frame, &shape_box)?;
+        let columns: Vec<[[f32; 4]; 4]> = models.iter().map(Mat4::to_cols_array_2d).collect();
+        let instances = context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("instances"),
+            contents: bytemuck::cast_slice(&columns),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let march_ms =
+            median(time_instanced_march(context, &pipeline, &resources, &instances, count, frames)?);
+        let baseline = MeshBaseline::new(
+            context,
+            &mesh.positions,
+            &mesh.normals,
+            &mesh.indices,
+            &columns,
+            frame.view.clip_from_object().to_cols_array_2d(),
+            frame.solid.light,
+        )
+        .context("the lathe mesh baseline")?;
+        let mesh_ms = median(baseline.time_frames(context, SIZE, frames)?);
+        let ratio = mesh_ms / march_ms;
+        println!(
+            "| {count} | {march_ms:.2} | {mesh_ms:.2} | {ratio:.2} | {} |",
+            if count < 100 {
+                "—"
+            } else if ratio >= 2.0 {
+                "met"
+            } else {
+                "not met"
+            }
+        );
+    }
+    Ok(())
+}

@@ -1,6 +1,6 @@
 //! `revbump bench accuracy`: the speed–accuracy trade measured. Analytic profiles (whose exact
 //! intersections `renderer::analytic` computes in f64) are rendered over sweeps of every quality
-//! knob — march iterations, bisection steps, stepping, map precision, map size — and the four
+//! knob — march iterations, refinement steps, stepping, map precision, map size — and the four
 //! variants; each configuration's error (hit-mask mismatch, hit-position error in texels of its
 //! map, normal error in degrees) and cost (frame milliseconds on the active adapter at 800 × 600,
 //! mean steps per pixel) go to a CSV file and a markdown report, and the quality presets are
@@ -238,7 +238,7 @@ fn sweeps(quick: bool) -> Vec<(&'static str, Vec<Config>)> {
     }
     list.push(("iterations × stepping (chamfered b = 0.8, c = 0.12)", stepping));
     list.push((
-        "bisection steps",
+        "refinement steps",
         refinements.iter().map(|&m| with(Quality { refinement: m, ..base.quality })).collect(),
     ));
     list.push((
@@ -391,10 +391,10 @@ fn pick_presets(results: &[(&str, Config, Measured)]) -> Vec<(&'static str, Conf
             .min_by(|a, b| a.2.steps_per_pixel.total_cmp(&b.2.steps_per_pixel))
             .copied()
     };
-    // Exact: the lowest mismatch, then the lowest position median.
+    // Exact: the lowest mismatch, then the lowest position p99, then median.
     let exact = grid.iter().copied().min_by(|a, b| {
-        (a.2.mismatch_percent, a.2.position_median_texels)
-            .partial_cmp(&(b.2.mismatch_percent, b.2.position_median_texels))
+        (a.2.mismatch_percent, a.2.position_p99_texels, a.2.position_median_texels)
+            .partial_cmp(&(b.2.mismatch_percent, b.2.position_p99_texels, b.2.position_median_texels))
             .expect("finite")
     });
     [("Draft", cheapest(&meets_draft)), ("Balanced", cheapest(&meets_balanced)), ("Exact", exact)]
@@ -469,7 +469,7 @@ fn row(c: &Config, m: &Measured) -> String {
     )
 }
 
-const HEADER: &str = "| variant | map | precision | stepping | iterations | bisection | mismatch | pos median (texel) | pos p99 (texel) | normal median (°) | normal p99 (°) | steps/px | frame ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|";
+const HEADER: &str = "| variant | map | precision | stepping | iterations | refinement | mismatch | pos median (texel) | pos p99 (texel) | normal median (°) | normal p99 (°) | steps/px | frame ms |\n|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|";
 
 /// The charts: (file name, PNG bytes).
 fn charts(
@@ -491,7 +491,7 @@ fn charts(
     let grid = in_sweep("preset grid");
     let presets = pick_presets(results);
     let front = crate::chart_png::ui_to_png(context, size, |ui| {
-        ui.label("Preset grid (revolution, float, 512²): mismatch against steps per pixel, one line per bisection count, points = 8 … 128 iterations");
+        ui.label("Preset grid (revolution, float, 512²): mismatch against steps per pixel, one line per refinement count, points = 8 … 128 iterations");
         Plot::new("front")
             .legend(Legend::default())
             .x_axis_label("mean steps per pixel")
@@ -507,9 +507,9 @@ fn charts(
                         .filter(|(c, _)| c.quality.refinement == m)
                         .map(|(_, r)| [r.steps_per_pixel, r.mismatch_percent.max(1e-3).log10()])
                         .collect();
-                    plot.line(Line::new(format!("{m} bisection steps"), points.clone()).color(colour));
+                    plot.line(Line::new(format!("{m} refinement steps"), points.clone()).color(colour));
                     plot.points(
-                        Points::new(format!("{m} bisection steps"), points).radius(3.0).color(colour),
+                        Points::new(format!("{m} refinement steps"), points).radius(3.0).color(colour),
                     );
                 }
                 for (name, _, r) in &presets {
@@ -522,7 +522,7 @@ fn charts(
     })?;
     let stepping = in_sweep("iterations × stepping");
     let steps = crate::chart_png::ui_to_png(context, size, |ui| {
-        ui.label("Chamfered (b = 0.8, c = 0.12), 8 bisection steps: mismatch against march iterations, safe and paper stepping");
+        ui.label("Chamfered (b = 0.8, c = 0.12), 8 refinement steps: mismatch against march iterations, safe and paper stepping");
         Plot::new("stepping")
             .legend(Legend::default())
             .x_axis_label("log2 iterations")
@@ -624,7 +624,7 @@ fn report(
     let (columns, rule) = HEADER.split_once('\n').expect("two lines");
     let _ = writeln!(
         out,
-        "## Presets\n\nChosen from the preset grid, cost measured in steps per pixel (frame times on this shared machine vary by ±30 % between runs): *Draft* is the cheapest point with mismatch < 5 % and position median < 0.5 texel; *Balanced* the cheapest meeting mismatch < 0.5 %, position median < 0.1 and p99 < 1 texel, normal median < 1°; *Exact* the point with the lowest mismatch, then the lowest position median.\n\n| preset {columns}\n|---{rule}"
+        "## Presets\n\nChosen from the preset grid, cost measured in steps per pixel (frame times on this shared machine vary by ±30 % between runs): *Draft* is the cheapest point with mismatch < 5 % and position median < 0.5 texel; *Balanced* the cheapest meeting mismatch < 0.5 %, position median < 0.1 and p99 < 1 texel, normal median < 1°; *Exact* the point with the lowest mismatch, then the lowest position p99, then median.\n\n| preset {columns}\n|---{rule}"
     );
     let presets = pick_presets(results);
     for name in ["Draft", "Balanced", "Exact"] {
@@ -671,7 +671,7 @@ fn report(
                 let fixed = 30.0;
                 let _ = writeln!(
                     out,
-                    "The paper marches a fixed 20 steps and bisects 10 times: {fixed:.0} steps per pixel. Its stepping with that budget (here with an early exit once converged, which changes no result) errs by: mismatch {:.3} %, position median {:.4} texel, {:.1} steps/px spent. The cheapest safe-stepping point with equal or lower error: {} iterations + {} bisection steps, mismatch {:.3} %, position median {:.4} texel, **{:.1} steps/px = {:.2} × the paper's fixed {fixed:.0}** (goal ≤ 0.5: {}); against the early-exit count of the paper's stepping it is {:.2} ×.",
+                    "The paper marches a fixed 20 steps and bisects 10 times: {fixed:.0} steps per pixel. Its stepping with that budget (here with an early exit once converged, which changes no result) errs by: mismatch {:.3} %, position median {:.4} texel, {:.1} steps/px spent. The cheapest safe-stepping point with equal or lower error: {} iterations + {} refinement steps, mismatch {:.3} %, position median {:.4} texel, **{:.1} steps/px = {:.2} × the paper's fixed {fixed:.0}** (goal ≤ 0.5: {}); against the early-exit count of the paper's stepping it is {:.2} ×.",
                     paper.mismatch_percent,
                     paper.position_median_texels,
                     paper.steps_per_pixel,

@@ -280,7 +280,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     let floor = OffscreenRenderer::fill_rate_floor(&context)?;
     println!("adapter: {}", context.describe());
     println!(
-        "profile {} × {}, default quality ({} iterations, {} bisection steps, safe stepping), median of {frames} frames\n",
+        "profile {} × {}, default quality ({} iterations, {} refinement steps, safe stepping), median of {frames} frames\n",
         project.profile.width(),
         project.profile.height(),
         Quality::default().iterations,
@@ -325,7 +325,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
         }
     }
 
-    println!("\nPaper vs safe stepping at 800×600 (reference: safe, 4096 iterations, 32 bisection steps)\n");
+    println!("\nPaper vs safe stepping at 800×600 (reference: safe, 4096 iterations, 32 refinement steps)\n");
     println!(
         "| variant | stepping | mask mismatch | position median (texel) | position max (texel) | march ms | steps/px (box) |"
     );

@@ -245,6 +245,7 @@ impl<'a> CpuShader<'a> {
         let min_step = self.steps.x;
         let mut t = span.x;
         let mut t_outside = t;
+        let (mut value_outside, mut value_inside) = (0.0f32, 0.0f32);
         let mut inside = false;
         for _ in 0..self.counts.z as u32 {
             let p = origin + t * dir;
@@ -257,9 +258,11 @@ impl<'a> CpuShader<'a> {
             if bound < epsilon || value < 0.0 {
                 result.hit = true;
                 inside = value < 0.0;
+                value_inside = value;
                 break;
             }
             t_outside = t;
+            value_outside = value;
             let least = min_step.max(footprint.x + t * footprint.y);
             t += bound.max(least).min(self.cell_exit(p, centre, dir) + 0.01 * min_step);
             if t > span.y {
@@ -267,23 +270,38 @@ impl<'a> CpuShader<'a> {
             }
         }
         if result.hit && inside {
-            let mut lo = t_outside;
-            let mut hi = t;
-            for _ in 0..self.counts.w as u32 {
-                let mid = 0.5 * (lo + hi);
-                let p = origin + mid * dir;
-                let centre = self.cell_centre(p);
-                if self.inside_value(Self::local(p, centre)) < 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-                result.steps += 1;
-            }
-            t = 0.5 * (lo + hi);
+            t = self.refine(origin, dir, [t_outside, t], [value_outside, value_inside]);
+            result.steps += self.counts.w as u32;
         }
         result.t = t;
         result
+    }
+
+    /// The surface inside a bracket; see the shader's `refine`.
+    fn refine(&self, origin: Vec3, dir: Vec3, bracket: [f32; 2], values: [f32; 2]) -> f32 {
+        let ([mut lo, mut hi], [mut f_lo, mut f_hi]) = (bracket, values);
+        let mut side = 0;
+        let narrow = 4.0 * self.steps.x;
+        for _ in 0..self.counts.w as u32 {
+            let mid = if hi - lo <= narrow { secant_root(lo, hi, f_lo, f_hi) } else { 0.5 * (lo + hi) };
+            let p = origin + mid * dir;
+            let centre = self.cell_centre(p);
+            let f_mid = self.inside_value(Self::local(p, centre));
+            if f_mid < 0.0 {
+                (hi, f_hi) = (mid, f_mid);
+                if side == -1 {
+                    f_lo *= 0.5;
+                }
+                side = -1;
+            } else {
+                (lo, f_lo) = (mid, f_mid);
+                if side == 1 {
+                    f_hi *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        if hi - lo <= narrow { secant_root(lo, hi, f_lo, f_hi) } else { 0.5 * (lo + hi) }
     }
 
     /// Unit geometric normal at a cell-local point; see the shader.
@@ -447,6 +465,12 @@ impl<'a> CpuShader<'a> {
             aov: [1.0, p.x, p.y, p.z, n.x, n.y, n.z, m.steps as f32],
         }
     }
+}
+
+/// See the shader's `secant_root`.
+fn secant_root(lo: f32, hi: f32, f_lo: f32, f_hi: f32) -> f32 {
+    let root = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+    if f_lo > 0.0 && f_hi < 0.0 && root > lo && root < hi { root } else { 0.5 * (lo + hi) }
 }
 
 /// The inverse of an affine matrix's 3 × 3 part applied to `v`; see the shader's

@@ -18,7 +18,7 @@ pub const UNLIMITED_CHAMFER: f32 = 1.0e30;
 pub const HIT_EPSILON_TEXELS: f32 = 0.01;
 
 /// The smallest march step, texels: bounds the iterations spent on grazing rays; a step through
-/// the surface is caught by the sign of f and refined by bisection.
+/// the surface is caught by the sign of f and refined (the shader's `refine`).
 pub const MIN_STEP_TEXELS: f32 = 0.1;
 
 /// The smallest march step also grows with the distance t along the ray, to this fraction of
@@ -88,7 +88,7 @@ pub struct SolidUniforms {
     /// ([`MIN_STEP_PIXELS`]); the distance clamp while painting (object units,
     /// [`UNLIMITED_CHAMFER`] for none: [`RenderMaps::live_band_texels`]); unused.
     pub steps: [f32; 4],
-    /// Copies nx, nz; march iterations; bisection steps.
+    /// Copies nx, nz; march iterations; refinement steps.
     pub counts: [f32; 4],
     /// Stepping (0 safe, 1 paper), shadows (0/1), RGBA8 layouts (bit 0 shape map, bit 1 depth
     /// map), write misses (0/1).

@@ -14,7 +14,7 @@ pub struct RenderImage {
     /// sRGB colour with alpha, row-major.
     pub colour: Vec<[u8; 4]>,
     /// Per pixel: hit (1/0), hit point x, y, z (object space), unit geometric normal nx, ny, nz
-    /// (before bump), steps (march iterations plus bisection steps). Zeros but steps on a miss.
+    /// (before bump), steps (march iterations plus refinement steps). Zeros but steps on a miss.
     pub aov: Vec<[f32; 8]>,
 }
 

@@ -1,4 +1,4 @@
-//! The quality presets, as measured: `revbump bench accuracy` sweeps iterations and bisection
+//! The quality presets, as measured: `revbump bench accuracy` sweeps iterations and refinement
 //! steps against exact intersections of analytic shapes and picks Draft, Balanced and Exact from
 //! the measured front; full runs write them to `quality_presets.json`, embedded here, so the
 //! editor can show each preset's measured error and cost next to it.

@@ -16,7 +16,7 @@ pub const MAX_REPEAT: u32 = 256;
 pub const MAX_RELIEF_TILES: f32 = 1024.0;
 /// Largest ray-march iteration count.
 pub const MAX_ITERATIONS: u32 = 4096;
-/// Largest bisection refinement count.
+/// Largest refinement count.
 pub const MAX_REFINEMENT: u32 = 64;
 
 /// A scene value out of range; the message names the value and its valid range.
@@ -235,7 +235,9 @@ pub enum MapPrecision {
 pub struct Quality {
     /// Ray-march iterations per pixel, at most.
     pub iterations: u32,
-    /// Bisection refinement steps after the march.
+    /// Refinement steps after a march that ended inside the solid: bisection while the bracket
+    /// is wider than four minimum steps, regula falsi once narrow; the result is the secant root
+    /// of the last bracket.
     pub refinement: u32,
     /// Stepping rule.
     pub stepping: Stepping,

@@ -20,7 +20,7 @@ pub const SETTLE: Duration = Duration::from_millis(400);
 pub struct FrameCost {
     /// GPU frame time of the ray march at the viewport's size, milliseconds (median of 3).
     pub frame_ms: f64,
-    /// Mean ray-march steps (march iterations + bisection) per pixel the shape box covers.
+    /// Mean ray-march steps (march iterations + refinement) per pixel the shape box covers.
     pub steps_per_pixel: f64,
     /// The measured image size, pixels.
     pub size: [u32; 2],

@@ -76,7 +76,7 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
             .text("iterations"),
     )
     .on_hover_text("Ray-march steps per pixel, at most");
-    ui.add(egui::Slider::new(&mut quality.refinement, 0..=MAX_REFINEMENT.min(32)).text("bisection steps"));
+    ui.add(egui::Slider::new(&mut quality.refinement, 0..=MAX_REFINEMENT.min(32)).text("refinement steps"));
     egui::ComboBox::from_label("stepping").selected_text(format!("{:?}", quality.stepping)).show_ui(
         ui,
         |ui| {
@@ -140,7 +140,7 @@ fn presets_ui(ui: &mut egui::Ui, quality: &mut renderer::Quality) {
         for preset in &presets {
             let selected = *quality == preset.quality;
             let response = ui.selectable_label(selected, &preset.name).on_hover_text(format!(
-                "{} iterations, {} bisection steps, {:?} stepping\nmeasured on analytic shapes at {}²: mismatch {:.2} %, position median {:.3} texel (p99 {:.2}), normal median {:.2}°\n{:.1} steps/px, {:.0} ms per 800 × 600 frame on the measuring machine",
+                "{} iterations, {} refinement steps, {:?} stepping\nmeasured on analytic shapes at {}²: mismatch {:.2} %, position median {:.3} texel (p99 {:.2}), normal median {:.2}°\n{:.1} steps/px, {:.0} ms per 800 × 600 frame on the measuring machine",
                 preset.quality.iterations,
                 preset.quality.refinement,
                 preset.quality.stepping,

@@ -120,7 +120,7 @@ pub const SOLID_FIELDS: [Field; 11] = [
     Field {
         name: "counts",
         kind: "vec4<f32>",
-        meaning: "whole numbers: copies nx, nz; march iterations; bisection steps",
+        meaning: "whole numbers: copies nx, nz; march iterations; refinement steps (bisection while the bracket is wide, regula falsi once narrow)",
         source: "",
     },
     Field {

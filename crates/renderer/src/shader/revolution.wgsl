@@ -257,6 +257,8 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     let min_step = solid.steps.x;
     var t = span.x;
     var t_outside = t;
+    var value_outside = 0.0;
+    var value_inside = 0.0;
     var inside = false;
     let iterations = u32(solid.counts.z);
     for (var i = 0u; i < iterations; i += 1u) {
@@ -271,9 +273,11 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         if bound < epsilon || value < 0.0 {
             result.hit = true;
             inside = value < 0.0;
+            value_inside = value;
             break;
         }
         t_outside = t;
+        value_outside = value;
         let least = max(min_step, footprint.x + t * footprint.y);
         t += min(max(bound, least), cell_exit(p, centre, dir) + 0.01 * min_step);
         if t > span.y {
@@ -281,24 +285,64 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         }
     }
     if result.hit && inside {
-        var lo = t_outside;
-        var hi = t;
-        let refinement = u32(solid.counts.w);
-        for (var k = 0u; k < refinement; k += 1u) {
-            let mid = 0.5 * (lo + hi);
-            let p = origin + mid * dir;
-            let centre = cell_centre(p);
-            if inside_value(p - vec3<f32>(centre.x, 0.0, centre.y)) < 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-            result.steps += 1u;
-        }
-        t = 0.5 * (lo + hi);
+        t = refine(origin, dir, vec2<f32>(t_outside, t), vec2<f32>(value_outside, value_inside));
+        result.steps += u32(solid.counts.w);
     }
     result.t = t;
     return result;
+}
+
+// The surface between t_outside (implicit value f_out > 0) and t_inside (f_in < 0), with
+// `counts.w` evaluations: bisection while the bracket is wider than a few minimum steps (a
+// secant there may land far from the surface), regula falsi (Illinois rule) once it is narrow,
+// where the field is nearly linear; then the secant root of the last bracket, which alone is as
+// accurate as eight bisections on a bracket one minimum step wide.
+fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>) -> f32 {
+    var lo = bracket.x;
+    var hi = bracket.y;
+    var f_lo = values.x;
+    var f_hi = values.y;
+    var side = 0;
+    let narrow = 4.0 * solid.steps.x;
+    let refinement = u32(solid.counts.w);
+    for (var k = 0u; k < refinement; k += 1u) {
+        var mid = 0.5 * (lo + hi);
+        if hi - lo <= narrow {
+            mid = secant_root(lo, hi, f_lo, f_hi);
+        }
+        let p = origin + mid * dir;
+        let centre = cell_centre(p);
+        let f_mid = inside_value(p - vec3<f32>(centre.x, 0.0, centre.y));
+        if f_mid < 0.0 {
+            hi = mid;
+            f_hi = f_mid;
+            if side == -1 {
+                f_lo = 0.5 * f_lo;
+            }
+            side = -1;
+        } else {
+            lo = mid;
+            f_lo = f_mid;
+            if side == 1 {
+                f_hi = 0.5 * f_hi;
+            }
+            side = 1;
+        }
+    }
+    if hi - lo <= narrow {
+        return secant_root(lo, hi, f_lo, f_hi);
+    }
+    return 0.5 * (lo + hi);
+}
+
+// Where the line through (lo, f_lo) and (hi, f_hi) crosses 0, kept inside the bracket (its
+// midpoint where the values do not straddle 0 or the division degenerates).
+fn secant_root(lo: f32, hi: f32, f_lo: f32, f_hi: f32) -> f32 {
+    let root = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+    if f_lo > 0.0 && f_hi < 0.0 && root > lo && root < hi {
+        return root;
+    }
+    return 0.5 * (lo + hi);
 }
 
 // Unit geometric normal (before bump) at a cell-local point: the gradient of the active term,

@@ -6,7 +6,7 @@
 
 use anyhow::Context as _;
 use glam::{Mat4, Quat, Vec3};
-use renderer::gpu::{COLOUR_FORMAT, DEPTH_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
+use renderer::gpu::{COLOUR_FORMAT, ColourDepthTarget, FrameResources, GpuContext, ViewportPipeline};
 use renderer::gpu_mesh::MeshBaseline;
 use renderer::{Camera, FrameSettings, FrameUniforms, Params, Quality, RenderMaps};
 use wgpu::util::DeviceExt as _;
@@ -59,27 +59,9 @@ fn time_instanced_march(
     count: u32,
     frames: u32,
 ) -> anyhow::Result<Vec<f64>> {
-    let device = &context.device;
-    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
-    let colour = device.create_texture(&texture_2d("instances colour", SIZE, COLOUR_FORMAT, usage));
-    let depth = device.create_texture(&texture_2d("instances depth", SIZE, DEPTH_FORMAT, usage));
-    let (colour_view, depth_view) =
-        (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
+    let target = ColourDepthTarget::new(&context.device, "instances", SIZE, wgpu::TextureUsages::empty());
     Ok(renderer::gpu::time_submissions(context, frames, |encoder| {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("instances"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &colour_view,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-                depth_slice: None,
-            })],
-            depth_stencil_attachment: Some(renderer::gpu::reversed_z_depth(&depth_view)),
-            ..Default::default()
-        });
+        let mut pass = target.begin_pass(encoder);
         pass.set_pipeline(&pipeline.pipeline);
         resources.draw_instanced(&mut pass, instances, count);
     })?)

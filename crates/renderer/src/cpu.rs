@@ -94,9 +94,7 @@ impl<'a> CpuShader<'a> {
             box_max: Vec4::from(frame.solid.box_max),
             eye: eye_in_object_space(&frame.view),
             footprint: pixel_footprint(&frame.view, frame.solid.steps[1]),
-            object_from_view: (Mat4::from_cols_array_2d(&frame.view.view_from_world)
-                * Mat4::from_cols_array_2d(&frame.view.world_from_object))
-            .inverse(),
+            object_from_view: frame.view.view_from_object().inverse(),
         }
     }
 
@@ -483,8 +481,7 @@ fn inverse_linear_times(m: &Mat4, v: Vec3) -> Vec3 {
 
 /// The eye in object space, homogeneous; see the shader's `eye_in_object_space`.
 pub fn eye_in_object_space(view: &ViewUniforms) -> Vec4 {
-    let view_from_object =
-        Mat4::from_cols_array_2d(&view.view_from_world) * Mat4::from_cols_array_2d(&view.world_from_object);
+    let view_from_object = view.view_from_object();
     let w = 1.0 - view.clip_from_view[3][3];
     let eye_in_view = Vec3::new(0.0, 0.0, 1.0 - w);
     inverse_linear_times(&view_from_object, eye_in_view - w * view_from_object.w_axis.xyz()).extend(w)
@@ -494,9 +491,7 @@ pub fn eye_in_object_space(view: &ViewUniforms) -> Vec4 {
 fn pixel_footprint(view: &ViewUniforms, min_step_pixels: f32) -> Vec2 {
     let pixel = 2.0 / (view.clip_from_view[1][1] * view.viewport[1]) * min_step_pixels;
     let orthographic = view.clip_from_view[3][3];
-    let view_from_object =
-        Mat4::from_cols_array_2d(&view.view_from_world) * Mat4::from_cols_array_2d(&view.world_from_object);
-    let units_per_object_unit = view_from_object.y_axis.xyz().length();
+    let units_per_object_unit = view.view_from_object().y_axis.xyz().length();
     Vec2::new(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel)
 }
 

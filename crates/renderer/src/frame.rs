@@ -206,11 +206,14 @@ impl ViewUniforms {
         }
     }
 
+    /// View space from object space: view × model, as the vertex stage forms it.
+    pub fn view_from_object(&self) -> Mat4 {
+        Mat4::from_cols_array_2d(&self.view_from_world) * Mat4::from_cols_array_2d(&self.world_from_object)
+    }
+
     /// Clip space from object space: projection × view × model.
     pub fn clip_from_object(&self) -> Mat4 {
-        Mat4::from_cols_array_2d(&self.clip_from_view)
-            * Mat4::from_cols_array_2d(&self.view_from_world)
-            * Mat4::from_cols_array_2d(&self.world_from_object)
+        Mat4::from_cols_array_2d(&self.clip_from_view) * self.view_from_object()
     }
 
     /// The image size in pixels.

@@ -200,6 +200,48 @@ pub fn reversed_z_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStenci
     }
 }
 
+/// A [`COLOUR_FORMAT`] target with a reversed-Z depth buffer of the same size, for timed and
+/// test draws (the lathe-mesh baseline, instanced shape boxes).
+pub struct ColourDepthTarget {
+    /// The colour texture (`RENDER_ATTACHMENT` and the extra usages asked for).
+    pub colour: wgpu::Texture,
+    colour_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+}
+
+impl ColourDepthTarget {
+    /// Both textures at `size`, the colour one with `extra_usage` too (e.g. `COPY_SRC`).
+    pub fn new(device: &wgpu::Device, label: &str, size: [u32; 2], extra_usage: wgpu::TextureUsages) -> Self {
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let colour = device.create_texture(&texture_2d(label, size, COLOUR_FORMAT, attachment | extra_usage));
+        let depth = device.create_texture(&texture_2d(label, size, DEPTH_FORMAT, attachment));
+        let colour_view = colour.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+        Self { colour, colour_view, depth_view }
+    }
+
+    /// A pass into both, colour cleared to black and depth to the far plane of reversed Z.
+    pub fn begin_pass<'encoder>(
+        &self,
+        encoder: &'encoder mut wgpu::CommandEncoder,
+    ) -> wgpu::RenderPass<'encoder> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("colour and depth"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.colour_view,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+                depth_slice: None,
+            })],
+            depth_stencil_attachment: Some(reversed_z_depth(&self.depth_view)),
+            ..Default::default()
+        })
+    }
+}
+
 /// Depth state: reversed Z, the shader's `frag_depth` tested and written.
 pub fn depth_state() -> wgpu::DepthStencilState {
     wgpu::DepthStencilState {

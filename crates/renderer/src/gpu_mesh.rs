@@ -5,7 +5,7 @@
 
 use wgpu::util::{BufferInitDescriptor, DeviceExt as _};
 
-use crate::gpu::{COLOUR_FORMAT, DEPTH_FORMAT, GpuContext, GpuError, texture_2d};
+use crate::gpu::{COLOUR_FORMAT, ColourDepthTarget, DEPTH_FORMAT, GpuContext, GpuError};
 
 const MESH_WGSL: &str = r#"
 struct View { clip_from_object: mat4x4<f32>, light: vec4<f32> }
@@ -199,36 +199,9 @@ impl MeshBaseline {
         frames: u32,
         extra_usage: wgpu::TextureUsages,
     ) -> Result<(Vec<f64>, wgpu::Texture), GpuError> {
-        let device = &context.device;
-        let colour = device.create_texture(&texture_2d(
-            "lathe colour",
-            size,
-            COLOUR_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | extra_usage,
-        ));
-        let depth = device.create_texture(&texture_2d(
-            "lathe depth",
-            size,
-            DEPTH_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        ));
-        let (colour_view, depth_view) =
-            (colour.create_view(&Default::default()), depth.create_view(&Default::default()));
+        let target = ColourDepthTarget::new(&context.device, "lathe", size, extra_usage);
         let times = crate::gpu::time_submissions(context, frames, |encoder| {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("lathe"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &colour_view,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                    depth_slice: None,
-                })],
-                depth_stencil_attachment: Some(crate::gpu::reversed_z_depth(&depth_view)),
-                ..Default::default()
-            });
+            let mut pass = target.begin_pass(encoder);
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
@@ -236,7 +209,7 @@ impl MeshBaseline {
             pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..self.index_count, 0, 0..self.instance_count);
         })?;
-        Ok((times, colour))
+        Ok((times, target.colour))
     }
 }
 

@@ -82,6 +82,22 @@ fn compare(browser: &[[u8; 4]], hits: &[bool], reference_colour: &[[u8; 4]]) -> 
     }
 }
 
+/// The example's maps, baked with its own parameters as the export bakes them.
+fn project_maps(project: &projects::Project) -> RenderMaps {
+    RenderMaps::bake(
+        &project.profile,
+        project.height_map.as_ref(),
+        &project.params,
+        project.quality.precision,
+    )
+    .unwrap()
+}
+
+/// `revbump render`'s settings for the project with `params`, `camera` and `size`.
+fn settings(project: &projects::Project, params: Params, camera: Camera, size: [u32; 2]) -> FrameSettings {
+    FrameSettings { params, camera, light: project.light, quality: project.quality, size, write_misses: true }
+}
+
 fn reference(
     maps: &RenderMaps,
     project: &projects::Project,
@@ -89,14 +105,7 @@ fn reference(
     camera: Camera,
     size: [u32; 2],
 ) -> RenderImage {
-    let settings = FrameSettings {
-        params,
-        camera,
-        light: project.light,
-        quality: project.quality,
-        size,
-        write_misses: true,
-    };
+    let settings = settings(project, params, camera, size);
     Renderer::new().render(maps, &settings, Backend::Cpu).image
 }
 
@@ -123,13 +132,7 @@ fn the_three_js_package_renders_like_revbump_render() {
     let three = three_package();
     let export = tempfile::tempdir().unwrap();
     let project = export_example(export.path());
-    let maps = RenderMaps::bake(
-        &project.profile,
-        project.height_map.as_ref(),
-        &project.params,
-        project.quality.precision,
-    )
-    .unwrap();
+    let maps = project_maps(&project);
     let camera = project.camera;
     let beveled = Params { bevel: 0.3, ..project.params };
     let spec = serde_json::json!({
@@ -266,14 +269,7 @@ fn the_three_js_package_renders_like_revbump_render() {
         let frame_uniforms = FrameUniforms::new(
             &maps,
             &maps.shape_box(&project.params),
-            &FrameSettings {
-                params: project.params,
-                camera,
-                light: project.light,
-                quality: project.quality,
-                size: SIZE,
-                write_misses: true,
-            },
+            &settings(&project, project.params, camera, SIZE),
         );
         let shader = CpuShader::new(&frame_uniforms, &maps);
         // Directional light: toward SUN from anywhere; point light: toward BULB's position.
@@ -403,13 +399,7 @@ fn the_docs_snippet_runs_unedited_and_shows_the_object() {
     let pixels: Vec<[u8; 4]> = results["pixels"].chunks_exact(4).map(|p| [p[0], p[1], p[2], p[3]]).collect();
     // The snippet's camera, as the docs write it.
     let camera = Camera { eye: [1.64, 1.84, 3.06], target: [0.0, 0.75, 0.0], fovy_degrees: 40.0 };
-    let maps = RenderMaps::bake(
-        &project.profile,
-        project.height_map.as_ref(),
-        &project.params,
-        project.quality.precision,
-    )
-    .unwrap();
+    let maps = project_maps(&project);
     let reference = hits(&reference(&maps, &project, project.params, camera, size));
     let shown: Vec<bool> = pixels.iter().map(|p| p[0].max(p[1]).max(p[2]) > 4).collect();
     let agree = shown.iter().zip(&reference).filter(|(a, b)| a == b).count() as f64 / shown.len() as f64;

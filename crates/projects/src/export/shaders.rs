@@ -171,7 +171,7 @@ pub fn shader_files() -> Result<Shaders, ExportError> {
         kind: "wgsl".into(),
     }];
     let mut es300 = Vec::new();
-    let mut glsl_names = None;
+    let mut names = None;
     for (version, prefix, label) in [
         (glsl::Version::Desktop(330), "revolution", "glsl 330 core"),
         (glsl::Version::new_gles(300), "revolution_es300", "glsl es 300"),
@@ -186,7 +186,7 @@ pub fn shader_files() -> Result<Shaders, ExportError> {
             });
             translated.push(glsl);
         }
-        glsl_names = Some(glsl_names_of(&module, &translated)?);
+        names = Some(glsl_names(&module, &translated[0], &translated[1])?);
         if version.is_es() {
             es300 = translated.into_iter().map(|glsl| glsl.text).collect();
         }
@@ -204,12 +204,8 @@ pub fn shader_files() -> Result<Shaders, ExportError> {
         kind: "hlsl shader model 5.1, entry points vs_main, vs_instanced (vertex), fs_main, fs_geometry, fs_depth (pixel)"
             .into(),
     });
-    let glsl_names = glsl_names.expect("two GLSL versions were translated");
+    let glsl_names = names.expect("two GLSL versions were translated");
     Ok(Shaders { files, glsl_names, es300 })
-}
-
-fn glsl_names_of(module: &naga::Module, translated: &[Glsl]) -> Result<GlslNames, ExportError> {
-    glsl_names(module, &translated[0], &translated[1])
 }
 
 fn stage_name(stage: naga::ShaderStage) -> &'static str {

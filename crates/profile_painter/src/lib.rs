@@ -14,6 +14,7 @@ pub mod paint;
 pub mod profile;
 pub mod rect;
 pub mod resample;
+pub mod stress;
 
 pub use height_map::HeightMap;
 pub use history::Canvas;

@@ -8,7 +8,8 @@ use profile_painter::stress::StressProfile;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let size: u32 = std::env::args().nth(1).map_or(Ok(1024), |s| s.parse())?;
     let kind_name = std::env::args().nth(2).unwrap_or_else(|| "vase".into());
-    let kind = StressProfile::from_name(&kind_name).ok_or_else(|| format!("no stress profile {kind_name}"))?;
+    let kind =
+        StressProfile::from_name(&kind_name).ok_or_else(|| format!("no stress profile {kind_name}"))?;
     let profile = kind.profile(size)?;
     let mut baker = profile_painter::bake::ShapeBaker::default();
     let mut map = profile_painter::bake::ShapeMapRgba8::default();

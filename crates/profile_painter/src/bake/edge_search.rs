@@ -1,10 +1,9 @@
-//! The near-edge search of the shape bake: a texel within [`BAND`] texels of its nearest foot
-//! point takes its distance to the nearest edge segment instead.
+//! The near-edge search of the shape bake: a texel with an edge segment within [`BAND`] texels
+//! takes its distance to the nearest edge segment (beyond, its nearest foot point's).
 //!
-//! Such a texel's nearest segment lies within [`BAND`] of it: no farther than that foot, which
-//! lies on its own site's segment. So every segment stamps, once per bake, the texels within
-//! [`BAND`] of its bounding box with its distance to them, and each texel keeps the nearest
-//! segment that stamped it: every texel near the edge holds the nearest of *all* segments,
+//! Every segment stamps, once per bake, the texels within [`BAND`] of its bounding box with its
+//! distance to them, and each texel keeps the nearest segment that stamped it: every texel
+//! within [`BAND`] of a segment holds the nearest of *all* segments,
 //! exactly, for about 18 rows of a tile (8 texels each, one vector with AVX2) per segment,
 //! whatever the edge's shape (corners with long arms, edges a texel apart, noise). The stamped
 //! texels are kept in tiles of [`TILE`] × [`TILE`] allocated where the edge passes, so the memory
@@ -14,8 +13,8 @@
 use super::build::Build;
 use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH};
 
-/// Distance (texels) to the nearest foot point within which a texel searches the edge
-/// segments.
+/// Distance (texels) to the nearest edge segment within which a texel takes that segment's
+/// distance rather than its nearest foot's.
 pub(super) const BAND: f32 = 3.0;
 
 /// How far (texels) beyond [`BAND`] a stamp reaches: float rounding never leaves a texel that
@@ -221,12 +220,22 @@ impl NearField {
         }
     }
 
-    /// The segment stamped nearest to texel (x, y), if any.
+    /// The segment stamped nearest to texel (x, y), if one lies within [`BAND`] of it.
     #[inline(always)]
     fn stamped(&self, x: usize, y: usize) -> Option<u32> {
         let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
-        let number = self.tiles.get(tile as usize)?.segment[y % TILE][x % TILE].to_bits();
-        (number != NONE).then_some(number)
+        let tile = self.tiles.get(tile as usize)?;
+        let number = tile.segment[y % TILE][x % TILE].to_bits();
+        (number != NONE && tile.distance_sq[y % TILE][x % TILE] <= BAND * BAND).then_some(number)
+    }
+
+    /// Whether any texel of row `y` from column `x` on, [`super::transform::ROW_CHUNK`] of
+    /// them, may lie within [`BAND`] of a segment (a tile of stamps covers it).
+    #[inline(always)]
+    pub fn may_be_near(&self, x: usize, y: usize, texels: usize) -> bool {
+        let Some(row) = self.tile_of.get((y / TILE) * self.tiles_wide..) else { return false };
+        let last = ((x + texels - 1) / TILE).min(self.tiles_wide.saturating_sub(1));
+        row.get(x / TILE..=last).is_some_and(|tiles| tiles.iter().any(|&t| t != NONE))
     }
 
     /// Segment `number` (site × 2 + arm).
@@ -262,10 +271,9 @@ impl EdgeSearch<'_> {
     /// Unsigned distance (texels) from the centre `p` of texel (x, y) to the nearest edge
     /// segment, and the unit gradient of the signed distance there (texel space, y down): away
     /// from the nearest edge point outside, towards it inside, the site's outward normal on the
-    /// edge itself. `None` where no segment stamped the texel: every texel within [`BAND`] of
-    /// a foot point is stamped (by that foot's segment at least, with [`STAMP_SLACK`] to spare
-    /// for rounding), so the caller, which asks only for those, keeps the foot's distance
-    /// should this ever happen.
+    /// edge itself. `None` where no segment lies within [`BAND`]: every segment stamps the
+    /// texels within [`BAND`] of it (with [`STAMP_SLACK`] to spare for rounding), so a texel
+    /// without holds no segment that near, and takes its nearest foot's distance.
     pub fn nearest(&self, p: [f32; 2], solid: bool) -> Option<(f32, [f32; 2])> {
         let number = self.near.stamped(p[0] as usize, p[1] as usize)?;
         let segment = self.near.segment(number);

@@ -5,7 +5,10 @@ mod delaunay;
 pub mod depth;
 mod edge_search;
 pub mod edt;
+mod far_sites;
 pub mod pack;
+#[cfg(test)]
+mod reference;
 pub mod shape;
 mod sites;
 mod texel;

@@ -25,12 +25,13 @@
 
 use rayon::prelude::*;
 
-use super::edge_search::{EdgeSearch, NearField};
+use super::edge_search::{BAND, EdgeSearch, NearField};
+use super::far_sites;
 use super::pack::{ShapeMapRgba8, distance_range};
 use super::sites::{DomainCoverage, EdgeSite, SiteRows};
 use super::texel::{BlueMapping, RANGE_LANES, RowScratch, TexelSolver};
 use super::transform::{FootVoronoi, ROW_BAND, ROW_CHUNK};
-use crate::profile::Profile;
+use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Largest padding a bake adds, texels (larger requests are clamped).
 pub const MAX_PAD_TEXELS: u32 = 16_384;
@@ -129,6 +130,11 @@ pub struct ShapeBaker {
     row_scratch: Vec<RowScratch>,
     /// Per band of rows, the lowest and highest distance seen in each of [`RANGE_LANES`] lanes.
     band_ranges: Vec<([f32; RANGE_LANES], [f32; RANGE_LANES])>,
+    /// The last bake triangulated only the sites of the far field (dense sites).
+    far_field_only: bool,
+    /// Tests force the far-field filter on or off.
+    #[cfg(test)]
+    pub(super) filter_override: Option<bool>,
 }
 
 /// Bakes the float shape map of a profile (in fresh memory; see [`ShapeBaker`] to reuse it).
@@ -180,6 +186,18 @@ impl ShapeBaker {
         let (domain, sites, bounds) = self.prepare(profile, options, &mut lap, |voronoi, coverage| {
             voronoi.distance_bounds(|x, y| coverage.solid(x, y))
         });
+        // With the far field's sites only, texels within the band (their distance at most
+        // `BAND`) may lie in cells of sites farther away.
+        let bounds = if self.far_field_only && !sites.is_empty() {
+            let padded = domain.width > profile.width() || domain.height > profile.height();
+            let solid = profile.coverage().iter().any(|&c| c >= SOLID_THRESHOLD);
+            let empty = padded || profile.coverage().iter().any(|&c| c < SOLID_THRESHOLD);
+            let near = [solid, empty].map(|side| if side { f64::from(BAND) } else { 0.0 });
+            let far = bounds.unwrap_or([0.0; 2]);
+            Some([far[0].max(near[0]), far[1].max(near[1])])
+        } else {
+            bounds
+        };
         map.domain = domain;
         map.texels.resize(domain.width as usize * domain.height as usize, [0; 4]);
         let mut band_ranges = std::mem::take(&mut self.band_ranges);
@@ -209,7 +227,7 @@ impl ShapeBaker {
     /// Steps 1–3: edge sites, refined normals, and the Voronoi diagram of their feet (into
     /// `self`; the rows are walked through it in step 4), with `with_diagram(diagram,
     /// coverage)`'s result: it runs once the diagram is done, beside the near-edge stamps.
-    fn prepare<R: Send>(
+    pub(super) fn prepare<R: Send>(
         &mut self,
         profile: &Profile,
         options: ShapeBakeOptions,
@@ -241,8 +259,19 @@ impl ShapeBaker {
         // the triangulation's mesh (both threads: its halves), then its edges and triangles and
         // the walk's tables beside the near-edge stamps (step 4's segments for the texels near
         // the edge), which wait until then so that the halves do not wait for them.
+        // Where sites are dense, only those bordering open space (`bake::far_sites`).
         self.feet.clear();
-        self.feet.extend(sites.iter().map(|site| site.foot));
+        self.far_field_only = far_sites::worth_filtering(sites.len(), width, height);
+        #[cfg(test)]
+        if let Some(filter) = self.filter_override {
+            self.far_field_only = filter;
+        }
+        if self.far_field_only {
+            let keep = far_sites::far_field_sites(&sites, width, height);
+            self.feet.extend(sites.iter().zip(keep).filter(|(_, keep)| *keep).map(|(site, _)| site.foot));
+        } else {
+            self.feet.extend(sites.iter().map(|site| site.foot));
+        }
         self.voronoi.triangulate(&self.feet, width, height);
         let (voronoi, near, site_list, coverage) = (&mut self.voronoi, &mut self.near, &sites[..], &coverage);
         let (diagram_result, ()) = rayon::join(
@@ -256,7 +285,7 @@ impl ShapeBaker {
         (domain, sites, diagram_result)
     }
 
-    fn solver<'a>(
+    pub(super) fn solver<'a>(
         &'a self,
         profile: &'a Profile,
         domain: MapDomain,
@@ -270,6 +299,12 @@ impl ShapeBaker {
             far_texels: (width as f32).hypot(height as f32) * 2.0,
             search: EdgeSearch { near: &self.near, sites },
         }
+    }
+
+    /// The stamps of the last bake.
+    #[cfg(test)]
+    pub(super) fn near_field(&self) -> &NearField {
+        &self.near
     }
 
     /// How long each stage of the last bake took.

@@ -4,14 +4,10 @@
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
 use super::build::Build;
-use super::edge_search::{BAND, EdgeSearch};
+use super::edge_search::EdgeSearch;
 use super::pack::{byte_in_range, rg_a_word};
 use super::transform::{NearestRow, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
-
-/// Squared distance (texels²) to the nearest foot point within which texels search the edge
-/// segments themselves.
-const BAND_SQ: f32 = BAND * BAND;
 
 /// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
 /// foot point.
@@ -54,10 +50,8 @@ impl TexelSolver<'_> {
         sign_row
     }
 
-    /// A texel within [`BAND_SQ`] of its foot point (`p`: its centre, texels): the signed
-    /// distance (texels) to the nearest edge segment and the unit gradient (object space);
-    /// `None` (the texel keeps its foot's) where no segment stamped it, which the stamps' reach
-    /// rules out.
+    /// The texel with centre `p` (texels), if an edge segment lies within the band: the signed
+    /// distance (texels) to the nearest edge segment and the unit gradient (object space).
     #[inline(always)]
     fn near_texel(&self, p: [f32; 2], sign: f32) -> Option<(f32, [f32; 2])> {
         let (length, gradient) = self.search.nearest(p, sign < 0.0)?;
@@ -82,40 +76,34 @@ impl TexelSolver<'_> {
         let width = nearest.width;
         let signs = self.row_signs(y, width, scratch);
         let mut chunk = SolvedChunk::default();
-        let no_edge = nearest.no_feet;
+        let no_feet = nearest.no_feet;
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
             chunk.sign.copy_from_slice(&signs[range.clone()]);
-            if no_edge {
+            if no_feet {
                 for k in 0..ROW_CHUNK {
                     let sign = chunk.sign[k];
                     (chunk.distance[k], chunk.gradient_r[k], chunk.gradient_y[k]) =
                         (sign * self.far_texels * self.unit, 1.0, 0.0);
                 }
-                emit(x, &chunk);
-                continue;
+            } else {
+                let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
+                // The chunk's first texel centre; `k as f32` of the unrolled lanes are constants
+                // (a usize-to-float conversion per texel would run lane by lane).
+                let first_x = x as f32 + 0.5;
+                for k in 0..ROW_CHUNK {
+                    let (dx, dy) = (first_x + k as f32 - foot_x[k], centre_y - foot_y[k]);
+                    let (signed, gradient) = far_texel(dx, dy, dx * dx + dy * dy, chunk.sign[k]);
+                    chunk.distance[k] = signed * self.unit;
+                    (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
+                }
             }
-            let (foot_x, foot_y) = (&nearest.foot_x[range.clone()], &nearest.foot_y[range]);
-            // The chunk's first texel centre; `k as f32` of the unrolled lanes are constants (a
-            // usize-to-float conversion per texel would run lane by lane).
-            let first_x = x as f32 + 0.5;
-            let mut near = false;
-            for k in 0..ROW_CHUNK {
-                let (dx, dy) = (first_x + k as f32 - foot_x[k], centre_y - foot_y[k]);
-                let distance_sq = dx * dx + dy * dy;
-                near |= distance_sq <= BAND_SQ;
-                let (signed, gradient) = far_texel(dx, dy, distance_sq, chunk.sign[k]);
-                chunk.distance[k] = signed * self.unit;
-                (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
-            }
-            if near {
-                // Within 3 texels of the foot point: search the edge segments themselves.
-                for k in 0..ROW_CHUNK.min(width - x) {
-                    let p = [first_x + k as f32, centre_y];
-                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
-                    if dx * dx + dy * dy <= BAND_SQ
-                        && let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k])
-                    {
+            let texels = ROW_CHUNK.min(width - x);
+            if self.search.near.may_be_near(x, y, texels) {
+                // A segment within the band: the nearest segment's distance.
+                for k in 0..texels {
+                    let p = [x as f32 + 0.5 + k as f32, centre_y];
+                    if let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k]) {
                         chunk.distance[k] = signed * self.unit;
                         (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
                     }
@@ -179,15 +167,14 @@ impl TexelSolver<'_> {
         let centre_y = y as f32 + 0.5;
         let width = nearest.width;
         let signs = self.row_signs(y, width, scratch);
-        let no_edge = nearest.no_feet;
+        let no_feet = nearest.no_feet;
         let (mut words, mut signed) = ([0u32; ROW_CHUNK], [0f32; ROW_CHUNK]);
         for x in (0..width).step_by(ROW_CHUNK) {
             let range = x..x + ROW_CHUNK;
             let (foot_x, foot_y, sign) =
                 (&nearest.foot_x[range.clone()], &nearest.foot_y[range.clone()], &signs[range]);
             let first_x = x as f32 + 0.5;
-            let mut near = false;
-            if no_edge {
+            if no_feet {
                 for k in 0..ROW_CHUNK {
                     signed[k] = sign[k] * self.far_texels;
                     words[k] = texel_word(signed[k], [1.0, 0.0], sign[k], blue);
@@ -195,21 +182,17 @@ impl TexelSolver<'_> {
             } else {
                 for k in 0..ROW_CHUNK {
                     let (dx, dy) = (first_x + k as f32 - foot_x[k], centre_y - foot_y[k]);
-                    let distance_sq = dx * dx + dy * dy;
-                    near |= distance_sq <= BAND_SQ;
                     let gradient;
-                    (signed[k], gradient) = far_texel(dx, dy, distance_sq, sign[k]);
+                    (signed[k], gradient) = far_texel(dx, dy, dx * dx + dy * dy, sign[k]);
                     words[k] = texel_word(signed[k], gradient, sign[k], blue);
                 }
             }
             let texels = ROW_CHUNK.min(width - x);
-            if near {
+            if self.search.near.may_be_near(x, y, texels) {
+                // A segment within the band: the nearest segment's distance.
                 for k in 0..texels {
                     let p = [first_x + k as f32, centre_y];
-                    let (dx, dy) = (p[0] - foot_x[k], p[1] - foot_y[k]);
-                    if dx * dx + dy * dy <= BAND_SQ
-                        && let Some((near_signed, gradient)) = self.near_texel(p, sign[k])
-                    {
+                    if let Some((near_signed, gradient)) = self.near_texel(p, sign[k]) {
                         signed[k] = near_signed;
                         words[k] = texel_word(signed[k], gradient, sign[k], blue);
                     }

@@ -13,24 +13,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let profile = kind.profile(size)?;
     let mut baker = profile_painter::bake::ShapeBaker::default();
     let mut map = profile_painter::bake::ShapeMapRgba8::default();
-    let mut best = [f64::INFINITY; 5];
+    let mut best = [f64::INFINITY; 6];
     for _ in 0..5 {
         let start = std::time::Instant::now();
         baker.bake_rgba8_into(&profile, Default::default(), &mut map);
         let total = start.elapsed().as_secs_f64() * 1e3;
         let t = baker.last_timings();
-        for (b, v) in best.iter_mut().zip([total, t.sites_ms, t.refine_ms, t.triangulation_ms, t.distance_ms])
-        {
+        for (b, v) in best.iter_mut().zip([
+            total,
+            t.sites_ms,
+            t.refine_ms,
+            t.corners_ms,
+            t.triangulation_ms,
+            t.distance_ms,
+        ]) {
             *b = b.min(v);
         }
     }
     println!(
-        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, refine {:.1}, triangulation {:.1}, rows + distance + packing {:.1}), {} texels",
+        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, normals {:.1}, corners {:.1}, triangulation + stamps {:.1}, rows + distance + packing {:.1}), {} texels",
         best[0],
         best[1],
         best[2],
         best[3],
         best[4],
+        best[5],
         map.texels.len()
     );
     Ok(())

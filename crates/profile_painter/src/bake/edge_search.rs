@@ -103,8 +103,6 @@ impl SiteSegments {
 /// is kept).
 #[derive(Default)]
 pub(super) struct NearField {
-    /// Each site's segments.
-    segments: Vec<SiteSegments>,
     /// Tiles per row of tiles.
     tiles_wide: usize,
     /// Per tile of the domain (row-major), its index in `tiles`, or [`NONE`].
@@ -123,33 +121,30 @@ impl NearField {
     /// [`Self::rebuild`] with the stamps built as `build` says.
     #[allow(unsafe_code)]
     pub fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, build: Build) {
-        self.segments.clear();
-        self.segments.extend(sites.iter().map(SiteSegments::of));
         self.tiles_wide = width.div_ceil(TILE);
         self.tile_of.clear();
         self.tile_of.resize(self.tiles_wide * height.div_ceil(TILE), NONE);
         self.tiles.clear();
-        let segments = std::mem::take(&mut self.segments);
         match build {
-            Build::Portable => self.stamp_all(&segments, width, height),
+            Build::Portable => self.stamp_all(sites, width, height),
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-            Build::Avx2 => unsafe { self.stamp_all_avx2(&segments, width, height) },
+            Build::Avx2 => unsafe { self.stamp_all_avx2(sites, width, height) },
         }
-        self.segments = segments;
     }
 
     /// [`Self::stamp_all`] compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn stamp_all_avx2(&mut self, segments: &[SiteSegments], width: usize, height: usize) {
-        self.stamp_all(segments, width, height)
+    fn stamp_all_avx2(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+        self.stamp_all(sites, width, height)
     }
 
     /// Stamps every site's segments, in site order.
     #[inline(always)]
-    fn stamp_all(&mut self, segments: &[SiteSegments], width: usize, height: usize) {
-        for (id, site) in segments.iter().enumerate() {
+    fn stamp_all(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+        for (id, site) in sites.iter().enumerate() {
+            let site = SiteSegments::of(site);
             for (arm, segment) in site.segments[..site.count].iter().enumerate() {
                 self.stamp(segment, (id * 2 + arm) as u32, width, height);
             }
@@ -237,11 +232,6 @@ impl NearField {
         let last = ((x + texels - 1) / TILE).min(self.tiles_wide.saturating_sub(1));
         row.get(x / TILE..=last).is_some_and(|tiles| tiles.iter().any(|&t| t != NONE))
     }
-
-    /// Segment `number` (site × 2 + arm).
-    fn segment(&self, number: u32) -> &Segment {
-        &self.segments[number as usize / 2].segments[number as usize % 2]
-    }
 }
 
 #[cfg(test)]
@@ -254,9 +244,12 @@ impl NearField {
         self.tile_of.iter().map(|&t| (t != NONE).then(|| tile_bits(&self.tiles[t as usize]))).collect()
     }
 
-    /// The distance (texels) from `p` to the nearest segment of any site, by brute force.
-    pub fn brute_force_distance(&self, p: [f32; 2]) -> f32 {
-        let all = self.segments.iter().flat_map(|site| site.segments[..site.count].iter());
+    /// The distance (texels) from `p` to the nearest segment of any of `sites`, by brute force.
+    pub fn brute_force_distance(sites: &[EdgeSite], p: [f32; 2]) -> f32 {
+        let all = sites
+            .iter()
+            .map(SiteSegments::of)
+            .flat_map(|site| (0..site.count).map(move |k| site.segments[k]));
         all.map(|segment| segment.offset_from(p).0).fold(f32::INFINITY, f32::min).sqrt()
     }
 }
@@ -276,7 +269,7 @@ impl EdgeSearch<'_> {
     /// without holds no segment that near, and takes its nearest foot's distance.
     pub fn nearest(&self, p: [f32; 2], solid: bool) -> Option<(f32, [f32; 2])> {
         let number = self.near.stamped(p[0] as usize, p[1] as usize)?;
-        let segment = self.near.segment(number);
+        let segment = &SiteSegments::of(&self.sites[number as usize / 2]).segments[number as usize % 2];
         // The offset from the nearest point, by the stamps' arithmetic.
         let (distance_sq, offset) = segment.offset_from(p);
         let distance = distance_sq.sqrt();

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 
-use super::edge_search::BAND;
+use super::edge_search::{BAND, NearField};
 use super::shape::{ShapeBakeOptions, ShapeBaker, ShapeMap};
 use crate::profile::Profile;
 
@@ -25,7 +25,7 @@ fn first_disagreement(profile: &Profile, options: ShapeBakeOptions, filter: bool
     for y in 0..domain.height {
         for x in 0..domain.width {
             let p = [x as f32 + 0.5, y as f32 + 0.5];
-            let segment = baker.near_field().brute_force_distance(p);
+            let segment = NearField::brute_force_distance(&sites, p);
             let foot = || {
                 let distance = |f: [f32; 2]| ((p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2)).sqrt();
                 sites.iter().map(|site| distance(site.foot)).fold(f32::INFINITY, f32::min)

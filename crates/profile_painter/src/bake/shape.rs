@@ -103,8 +103,10 @@ impl ShapeMap {
 pub struct BakeTimings {
     /// Finding the edge sites and indexing them by row.
     pub sites_ms: f64,
-    /// Refining the site normals and making corner sites.
+    /// Refining the site normals.
     pub refine_ms: f64,
+    /// Making corner sites.
+    pub corners_ms: f64,
     /// The Delaunay triangulation of the sites' feet, then the Voronoi walk's tables and the
     /// sites' neighbour lists (and for RGBA8 the distance bounds) beside the near-edge stamps.
     pub triangulation_ms: f64,
@@ -247,13 +249,17 @@ impl ShapeBaker {
 
         // 1. Edge sites, numbered in row order.
         let sites = coverage.find_sites(width, height);
-        self.site_rows.rebuild(&sites, height);
+        self.site_rows.rebuild(&sites, width, height);
         self.timings.sites_ms = lap();
 
         // 2. Better normals, then sharp corners.
-        let sites = coverage.refine_normals(&sites, &self.site_rows, width, height);
-        let sites = coverage.sharpen_corners(&sites, &self.site_rows);
+        // Each step's input is dropped once the next is made (shadowing would keep it).
+        let refined = coverage.refine_normals(&sites, &self.site_rows, width, height);
+        drop(sites);
         self.timings.refine_ms = lap();
+        let sites = coverage.sharpen_corners(&refined, &self.site_rows);
+        drop(refined);
+        self.timings.corners_ms = lap();
 
         // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest:
         // the triangulation's mesh (both threads: its halves), then its edges and triangles and
@@ -299,12 +305,6 @@ impl ShapeBaker {
             far_texels: (width as f32).hypot(height as f32) * 2.0,
             search: EdgeSearch { near: &self.near, sites },
         }
-    }
-
-    /// The stamps of the last bake.
-    #[cfg(test)]
-    pub(super) fn near_field(&self) -> &NearField {
-        &self.near
     }
 
     /// How long each stage of the last bake took.
@@ -457,7 +457,7 @@ mod nearest_foot {
                         domain.width, domain.height
                     ));
                 };
-                let best = baker.near.brute_force_distance(p);
+                let best = NearField::brute_force_distance(&sites, p);
                 if found - best > 1e-4 {
                     return Some(format!(
                         "texel ({x}, {y}) of {}×{}: {found} against {best}",

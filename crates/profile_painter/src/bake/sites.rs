@@ -47,18 +47,36 @@ const NO_CORNER_COS: f32 = 0.867;
 /// and its 8 neighbours to within this (so two unrelated pieces of edge never make a corner).
 const CORNER_COVERAGE_TOLERANCE: f32 = 0.06;
 
-/// Area of the unit pixel with lower corner `origin` inside every half-plane `n·x ≤ c`.
-fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32)]) -> f32 {
-    let mut polygon: Vec<[f32; 2]> = vec![
-        origin,
-        [origin[0] + 1.0, origin[1]],
-        [origin[0] + 1.0, origin[1] + 1.0],
-        [origin[0], origin[1] + 1.0],
-    ];
+/// Most vertices of a unit pixel clipped by two half-planes: a cut keeps the vertices inside
+/// (on the line counts as inside) and adds its two crossings.
+const CLIPPED_VERTICES: usize = 8;
+
+/// A convex polygon of at most [`CLIPPED_VERTICES`] vertices, in fixed memory (the corner test
+/// clips nine pixels per candidate corner: no allocation per clip).
+#[derive(Clone, Copy)]
+struct Polygon {
+    vertices: [[f32; 2]; CLIPPED_VERTICES],
+    count: usize,
+}
+
+impl Polygon {
+    fn push(&mut self, vertex: [f32; 2]) {
+        self.vertices[self.count] = vertex;
+        self.count += 1;
+    }
+}
+
+/// Area of the unit pixel with lower corner `origin` inside both half-planes `n·x ≤ c`.
+fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
+    let mut polygon = Polygon { vertices: [[0.0; 2]; CLIPPED_VERTICES], count: 0 };
+    for corner in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] {
+        polygon.push([origin[0] + corner[0], origin[1] + corner[1]]);
+    }
     for &(n, c) in planes {
-        let mut clipped = Vec::with_capacity(polygon.len() + 2);
-        for k in 0..polygon.len() {
-            let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+        let mut clipped = Polygon { vertices: [[0.0; 2]; CLIPPED_VERTICES], count: 0 };
+        let vertices = &polygon.vertices[..polygon.count];
+        for k in 0..vertices.len() {
+            let (a, b) = (vertices[k], vertices[(k + 1) % vertices.len()]);
             let (da, db) = (n[0] * a[0] + n[1] * a[1] - c, n[0] * b[0] + n[1] * b[1] - c);
             if da <= 0.0 {
                 clipped.push(a);
@@ -69,13 +87,14 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32)]) -> f32 {
             }
         }
         polygon = clipped;
-        if polygon.is_empty() {
+        if polygon.count == 0 {
             return 0.0;
         }
     }
+    let vertices = &polygon.vertices[..polygon.count];
     let mut twice_area = 0.0;
-    for k in 0..polygon.len() {
-        let (a, b) = (polygon[k], polygon[(k + 1) % polygon.len()]);
+    for k in 0..vertices.len() {
+        let (a, b) = (vertices[k], vertices[(k + 1) % vertices.len()]);
         twice_area += a[0] * b[1] - b[0] * a[1];
     }
     0.5 * twice_area.abs()
@@ -108,27 +127,13 @@ impl DomainCoverage<'_> {
                     return *site;
                 }
                 // Among pairs turning by more than 60°, the one farthest out (the cleanest
-                // normals), then the sharpest turn.
-                let reach = |id: u32| {
-                    let p = sites[id as usize].pixel;
-                    (p.0 as i64 - x as i64).abs().max((p.1 as i64 - y as i64).abs())
-                };
-                let mut best: Option<(u32, u32)> = None;
-                let mut best_score = (i64::MIN, 0.0f32);
-                for (k, &a) in around.iter().enumerate() {
-                    let na = sites[a as usize].normal;
-                    for &b in &around[k + 1..] {
-                        let nb = sites[b as usize].normal;
-                        let cos = na[0] * nb[0] + na[1] * nb[1];
-                        let score = (reach(a) + reach(b), -cos);
-                        if cos < CORNER_COS
-                            && (score.0 > best_score.0 || (score.0 == best_score.0 && score.1 > best_score.1))
-                        {
-                            best_score = score;
-                            best = Some((a, b));
-                        }
-                    }
-                }
+                // normals), then the sharpest turn: the first such pair in `around`'s order.
+                let best = sharpest_farthest_pair(around, |id| {
+                    let other = &sites[id as usize];
+                    let reach =
+                        (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
+                    (other.normal, reach as u32)
+                });
                 let Some((a, b)) = best else { return *site };
                 let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
                 let (na, nb) = (sa.normal, sb.normal);
@@ -173,6 +178,47 @@ impl DomainCoverage<'_> {
             })
             .collect()
     }
+}
+
+/// Of the pairs of `around` (by `of(id)`: normal and reach, 1 or 2 pixels) whose normals turn
+/// by more than 60°, the one with the largest sum of reaches, then the sharpest turn; the first
+/// in the list's order (a before b, b after a) among equals. The sums are tried from the
+/// largest down, each over the list's own normals in fixed-length lanes (no lookups, no branch
+/// per pair).
+fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -> Option<(u32, u32)> {
+    const LANES: usize = 24;
+    // Normals by coordinate; lanes past the list have a reach no sum matches.
+    let (mut normal_x, mut normal_y) = ([0.0f32; LANES], [0.0f32; LANES]);
+    let mut reaches = [i32::MIN / 2; LANES];
+    for (k, &id) in around.iter().enumerate() {
+        let (normal, reach) = of(id);
+        (normal_x[k], normal_y[k], reaches[k]) = (normal[0], normal[1], reach as i32);
+    }
+    let order: [i32; LANES] = std::array::from_fn(|k| k as i32);
+    for sum in (2..=4).rev() {
+        // Per first site a, the sharpest turn with any later b, and only where it beats the
+        // best so far, the first such b.
+        let mut best: Option<(usize, usize)> = None;
+        let mut best_turn = f32::NEG_INFINITY;
+        for a in 0..around.len() {
+            let (ax, ay, partner_reach) = (normal_x[a], normal_y[a], sum - reaches[a]);
+            let mut turns = [f32::NEG_INFINITY; LANES];
+            for b in 0..LANES {
+                let cos = ax * normal_x[b] + ay * normal_y[b];
+                let valid = (order[b] > a as i32) & (reaches[b] == partner_reach) & (cos < CORNER_COS);
+                turns[b] = if valid { -cos } else { f32::NEG_INFINITY };
+            }
+            let row_best = turns.iter().fold(f32::NEG_INFINITY, |m, &t| if t > m { t } else { m });
+            if row_best > best_turn {
+                best_turn = row_best;
+                best = turns.iter().position(|&t| t == row_best).map(|b| (a, b));
+            }
+        }
+        if let Some((a, b)) = best {
+            return Some((around[a], around[b]));
+        }
+    }
+    None
 }
 
 /// Coverage in [0, 1] of the padded domain, with the axis mirror and empty space beyond.
@@ -436,6 +482,9 @@ impl AroundSegments {
     }
 }
 
+/// Columns per block of [`SiteRows`]' index into a row.
+const ROW_BLOCK: usize = 16;
+
 /// The sites of each pixel row, for lookups around a pixel without a `width × height` grid.
 #[derive(Default)]
 pub(super) struct SiteRows {
@@ -444,12 +493,17 @@ pub(super) struct SiteRows {
     start: Vec<u32>,
     /// Every site's pixel column, by id.
     column: Vec<u32>,
+    /// Per row, for each block of [`ROW_BLOCK`] columns (and one past the last), the first id
+    /// of the row at or right of the block's first column: a lookup searches one block, not
+    /// the whole row (a row of noise holds a site in most pixels).
+    block_start: Vec<u32>,
+    blocks: usize,
 }
 
 impl SiteRows {
-    /// Indexes `sites` (in row order, columns ascending within a row) of a grid `height` rows
-    /// tall.
-    pub fn rebuild(&mut self, sites: &[EdgeSite], height: usize) {
+    /// Indexes `sites` (in row order, columns ascending within a row) of a grid `width ×
+    /// height`.
+    pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
         self.start.clear();
         self.start.resize(height + 1, 0);
         for site in sites {
@@ -460,6 +514,19 @@ impl SiteRows {
         }
         self.column.clear();
         self.column.extend(sites.iter().map(|site| site.pixel.0));
+        self.blocks = width.div_ceil(ROW_BLOCK) + 1;
+        self.block_start.clear();
+        self.block_start.resize(height * self.blocks, 0);
+        let (start, column) = (&self.start, &self.column);
+        self.block_start.par_chunks_mut(self.blocks).enumerate().for_each(|(y, blocks)| {
+            let (mut id, end) = (start[y] as usize, start[y + 1] as usize);
+            for (block, first) in blocks.iter_mut().enumerate() {
+                while id < end && (column[id] as usize) < block * ROW_BLOCK {
+                    id += 1;
+                }
+                *first = id as u32;
+            }
+        });
     }
 
     /// Calls `found(id)` for every site within `reach` pixels of pixel (x, y) in both axes
@@ -476,8 +543,12 @@ impl SiteRows {
     #[inline(always)]
     fn for_each_in_row(&self, row: usize, x: usize, reach: usize, found: &mut impl FnMut(u32)) {
         let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
-        let (begin, end) = (self.start[row] as usize, self.start[row + 1] as usize);
-        let first = begin + self.column[begin..end].partition_point(|&c| c < x0);
+        let end = self.start[row + 1] as usize;
+        let block = (x0 as usize / ROW_BLOCK).min(self.blocks - 1);
+        let blocks = &self.block_start[row * self.blocks..(row + 1) * self.blocks];
+        let begin = blocks[block] as usize;
+        let block_end = blocks.get(block + 1).map_or(end, |&next| next as usize);
+        let first = begin + self.column[begin..block_end].partition_point(|&c| c < x0);
         for id in first..end {
             if self.column[id] > x1 {
                 break;
@@ -616,7 +687,7 @@ mod tests {
         let (width, height) = (259, 262);
         let sites = coverage.find_sites(width, height);
         let mut rows = SiteRows::default();
-        rows.rebuild(&sites, height);
+        rows.rebuild(&sites, width, height);
         let mut around = AroundSegments::default();
         let bits = |site: EdgeSite| [site.foot, site.normal].map(|v| v.map(f32::to_bits));
         assert!(sites.len() > 500);

@@ -1,16 +1,20 @@
-//! Prints the median time of a number of full RGBA8 bakes of the example vase, reusing the
-//! baker as the editor and the criterion benchmark do: `bake_median SIZE RUNS` prints
-//! `SIZE MEDIAN_MS`, the line format of `benches/opencv_edt.py`, so that
-//! `benches/compare_opencv.sh` can time both in alternating rounds seconds apart.
+//! Prints the median time of a number of full RGBA8 bakes of a stress profile (the example
+//! vase unless named: see `profile_painter::stress`), reusing the baker as the editor and the
+//! criterion benchmark do: `bake_median SIZE RUNS [KIND]` prints `SIZE MEDIAN_MS`, the line
+//! format of `benches/opencv_edt.py`, so that `benches/compare_opencv.sh` can time both in
+//! alternating rounds seconds apart.
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let size: u32 = args.next().ok_or("usage: bake_median SIZE RUNS")?.parse()?;
-    let runs: usize = args.next().ok_or("usage: bake_median SIZE RUNS")?.parse()?;
+    let size: u32 = args.next().ok_or("usage: bake_median SIZE RUNS [KIND]")?.parse()?;
+    let runs: usize = args.next().ok_or("usage: bake_median SIZE RUNS [KIND]")?.parse()?;
     if runs == 0 {
         return Err("RUNS must be at least 1".into());
     }
-    let profile = profile_painter::demo::vase(size, size)?;
+    let kind = args.next().unwrap_or_else(|| "vase".into());
+    let kind = profile_painter::stress::StressProfile::from_name(&kind)
+        .ok_or_else(|| format!("no stress profile {kind}"))?;
+    let profile = kind.profile(size)?;
     let mut baker = profile_painter::bake::ShapeBaker::default();
     let mut map = profile_painter::bake::ShapeMapRgba8::default();
     // Warm-up bakes: memory sized and touched, as in a baker that has baked before.

@@ -248,17 +248,14 @@ impl ShapeBaker {
         };
 
         // 1. Edge sites, numbered in row order.
-        let sites = coverage.find_sites(width, height);
+        let mut sites = coverage.find_sites(width, height);
         self.site_rows.rebuild(&sites, width, height);
         self.timings.sites_ms = lap();
 
         // 2. Better normals, then sharp corners.
-        // Each step's input is dropped once the next is made (shadowing would keep it).
-        let refined = coverage.refine_normals(&sites, &self.site_rows, width, height);
-        drop(sites);
+        coverage.refine_normals(&mut sites, &self.site_rows, width, height);
         self.timings.refine_ms = lap();
-        let sites = coverage.sharpen_corners(&refined, &self.site_rows);
-        drop(refined);
+        coverage.sharpen_corners(&mut sites, &self.site_rows);
         self.timings.corners_ms = lap();
 
         // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest:

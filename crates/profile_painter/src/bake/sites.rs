@@ -101,82 +101,91 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
 }
 
 impl DomainCoverage<'_> {
-    pub(super) fn sharpen_corners(&self, sites: &[EdgeSite], rows: &SiteRows) -> Vec<EdgeSite> {
-        sites
+    /// Turns the sites at sharp corners into corner sites, in place (every site reads its
+    /// neighbours as they were: the corners are found first, then written).
+    pub(super) fn sharpen_corners(&self, sites: &mut [EdgeSite], rows: &SiteRows) {
+        let all = &*sites;
+        let corners: Vec<(usize, EdgeSite)> = all
             .par_iter()
-            .map(|site| {
-                // Sites up to two pixels away: right next to a corner the sites see both edges and
-                // their normals are blends; two pixels out they are clean.
-                let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
-                let mut around = [0u32; 24];
-                let mut count = 0;
-                rows.for_each_around(x, y, 2, |id| {
-                    if sites[id as usize].pixel != site.pixel && count < around.len() {
-                        around[count] = id;
-                        count += 1;
-                    }
-                });
-                let around = &around[..count];
-                // Normals all within 30° of this site's turn by less than 60° pairwise: no pair
-                // can make a corner (the common case along smooth edges, tested in one pass).
-                let n = site.normal;
-                if around.iter().all(|&id| {
-                    let m = sites[id as usize].normal;
-                    n[0] * m[0] + n[1] * m[1] > NO_CORNER_COS
-                }) {
-                    return *site;
-                }
-                // Among pairs turning by more than 60°, the one farthest out (the cleanest
-                // normals), then the sharpest turn: the first such pair in `around`'s order.
-                let best = sharpest_farthest_pair(around, |id| {
-                    let other = &sites[id as usize];
-                    let reach =
-                        (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
-                    (other.normal, reach as u32)
-                });
-                let Some((a, b)) = best else { return *site };
-                let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
-                let (na, nb) = (sa.normal, sb.normal);
-                let det = na[0] * nb[1] - na[1] * nb[0];
-                if det.abs() < 0.3 {
-                    return *site; // nearly parallel or opposite (a thin line): no corner
-                }
-                let ca = na[0] * sa.foot[0] + na[1] * sa.foot[1];
-                let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
-                let corner = [(ca * nb[1] - cb * na[1]) / det, (na[0] * cb - nb[0] * ca) / det];
-                let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
-                if (corner[0] - centre[0]).abs() > 0.75 || (corner[1] - centre[1]).abs() > 0.75 {
-                    return *site;
-                }
-                // Convex when B's foot lies inside A's half-plane: the solid is the intersection
-                // of the two half-planes; concave: their union.
-                let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
-                // The corner model must predict the coverage of the site's pixel and of its 8
-                // neighbours: a true corner between straight edges does, a chance crossing of
-                // two unrelated pieces of edge (curved or soft blobs) does not.
-                let predicted = |x: i64, y: i64| {
-                    let origin = [x as f32, y as f32];
-                    if convex {
-                        clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
-                    } else {
-                        1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
-                    }
-                };
-                let (px, py) = (site.pixel.0 as i64, site.pixel.1 as i64);
-                for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
-                    if (predicted(px + dx, py + dy) - self.at(px + dx, py + dy)).abs()
-                        > CORNER_COVERAGE_TOLERANCE
-                    {
-                        return *site;
-                    }
-                }
-                let bisector = [na[0] + nb[0], na[1] + nb[1]];
-                let length = bisector[0].hypot(bisector[1]);
-                let normal =
-                    if length > 1e-6 { [bisector[0] / length, bisector[1] / length] } else { site.normal };
-                EdgeSite { foot: corner, normal, pixel: site.pixel, arms: Some([sa.foot, sb.foot]) }
+            .enumerate()
+            .filter_map(|(id, site)| {
+                let corner = self.corner_of(site, all, rows);
+                corner.arms.is_some().then_some((id, corner))
             })
-            .collect()
+            .collect();
+        for (id, corner) in corners {
+            sites[id] = corner;
+        }
+    }
+
+    /// `site` as a corner site where it lies at a sharp corner, else itself.
+    fn corner_of(&self, site: &EdgeSite, sites: &[EdgeSite], rows: &SiteRows) -> EdgeSite {
+        // Sites up to two pixels away: right next to a corner the sites see both edges and
+        // their normals are blends; two pixels out they are clean.
+        let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+        let mut around = [0u32; 24];
+        let mut count = 0;
+        rows.for_each_around(x, y, 2, |id| {
+            if sites[id as usize].pixel != site.pixel && count < around.len() {
+                around[count] = id;
+                count += 1;
+            }
+        });
+        let around = &around[..count];
+        // Normals all within 30° of this site's turn by less than 60° pairwise: no pair
+        // can make a corner (the common case along smooth edges, tested in one pass).
+        let n = site.normal;
+        if around.iter().all(|&id| {
+            let m = sites[id as usize].normal;
+            n[0] * m[0] + n[1] * m[1] > NO_CORNER_COS
+        }) {
+            return *site;
+        }
+        // Among pairs turning by more than 60°, the one farthest out (the cleanest
+        // normals), then the sharpest turn: the first such pair in `around`'s order.
+        let best = sharpest_farthest_pair(around, |id| {
+            let other = &sites[id as usize];
+            let reach = (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
+            (other.normal, reach as u32)
+        });
+        let Some((a, b)) = best else { return *site };
+        let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
+        let (na, nb) = (sa.normal, sb.normal);
+        let det = na[0] * nb[1] - na[1] * nb[0];
+        if det.abs() < 0.3 {
+            return *site; // nearly parallel or opposite (a thin line): no corner
+        }
+        let ca = na[0] * sa.foot[0] + na[1] * sa.foot[1];
+        let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
+        let corner = [(ca * nb[1] - cb * na[1]) / det, (na[0] * cb - nb[0] * ca) / det];
+        let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
+        if (corner[0] - centre[0]).abs() > 0.75 || (corner[1] - centre[1]).abs() > 0.75 {
+            return *site;
+        }
+        // Convex when B's foot lies inside A's half-plane: the solid is the intersection
+        // of the two half-planes; concave: their union.
+        let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
+        // The corner model must predict the coverage of the site's pixel and of its 8
+        // neighbours: a true corner between straight edges does, a chance crossing of
+        // two unrelated pieces of edge (curved or soft blobs) does not.
+        let predicted = |x: i64, y: i64| {
+            let origin = [x as f32, y as f32];
+            if convex {
+                clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
+            } else {
+                1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
+            }
+        };
+        let (px, py) = (site.pixel.0 as i64, site.pixel.1 as i64);
+        for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
+            if (predicted(px + dx, py + dy) - self.at(px + dx, py + dy)).abs() > CORNER_COVERAGE_TOLERANCE {
+                return *site;
+            }
+        }
+        let bisector = [na[0] + nb[0], na[1] + nb[1]];
+        let length = bisector[0].hypot(bisector[1]);
+        let normal = if length > 1e-6 { [bisector[0] / length, bisector[1] / length] } else { site.normal };
+        EdgeSite { foot: corner, normal, pixel: site.pixel, arms: Some([sa.foot, sb.foot]) }
     }
 }
 
@@ -559,25 +568,44 @@ impl SiteRows {
 }
 
 impl DomainCoverage<'_> {
-    /// Every edge site of a `width × height` domain, in row order.
+    /// Every edge site of a `width × height` domain, in row order, in a list of exactly their
+    /// number: each band of rows first lists its sites' pixels (4 bytes each), then every site
+    /// is made in its place (lists of sites grown by doubling and merged held up to three
+    /// times the sites' memory).
     pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {
+        const BAND: usize = 16;
         let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
         let x_end = (self.profile.width() as i64 + 1).min(width as i64);
-        // Folded into a list per task rather than one per row: a thousand allocations cost more
-        // than the rows' scan.
-        (0..height)
+        // A domain is at most 32 768 × 49 152 pixels (MAX_SIDE and MAX_PAD_TEXELS).
+        assert!(width <= 1 << 16 && height <= 1 << 16, "domain {width}×{height}");
+        let pixels: Vec<Vec<(u16, u16)>> = (0..height.div_ceil(BAND))
             .into_par_iter()
-            .fold(Vec::new, |mut sites, y| {
+            .map(|band| {
+                let mut pixels = Vec::new();
                 // Only rows touching the profile can hold sites.
-                if y + 1 >= pad && y <= pad + profile_height {
-                    self.for_each_site_in_row(y as i64, x_end, |x| sites.push(self.site(x, y as i64)));
+                for y in (band * BAND..((band + 1) * BAND).min(height))
+                    .filter(|&y| y + 1 >= pad && y <= pad + profile_height)
+                {
+                    self.for_each_site_in_row(y as i64, x_end, |x| pixels.push((x as u16, y as u16)));
                 }
-                sites
+                pixels
             })
-            .reduce(Vec::new, |mut above, below| {
-                above.extend(below);
-                above
-            })
+            .collect();
+        let placeholder = EdgeSite { foot: [0.0; 2], normal: [1.0, 0.0], pixel: (0, 0), arms: None };
+        let mut sites = vec![placeholder; pixels.iter().map(Vec::len).sum()];
+        let mut parts = Vec::with_capacity(pixels.len());
+        let mut rest = &mut sites[..];
+        for band in &pixels {
+            let (part, after) = rest.split_at_mut(band.len());
+            parts.push(part);
+            rest = after;
+        }
+        parts.into_par_iter().zip(&pixels).for_each(|(part, band)| {
+            for (site, &(x, y)) in part.iter_mut().zip(band) {
+                *site = self.site(i64::from(x), i64::from(y));
+            }
+        });
+        sites
     }
 
     /// Re-estimates every site's normal from the distance to the segments around it: the
@@ -585,23 +613,29 @@ impl DomainCoverage<'_> {
     /// distance estimate is smooth. On x86-64 CPUs with AVX2 each site's search runs compiled
     /// for it (8 lanes a vector instead of 4), the same operations in the same order.
     #[allow(unsafe_code)]
-    pub fn refine_normals(
-        &self,
-        sites: &[EdgeSite],
-        rows: &SiteRows,
-        width: usize,
-        height: usize,
-    ) -> Vec<EdgeSite> {
+    pub fn refine_normals(&self, sites: &mut [EdgeSite], rows: &SiteRows, width: usize, height: usize) {
         let build = Build::for_this_cpu();
-        sites
+        let all = &*sites;
+        // Only the new feet and normals are held beside the sites (every site reads its
+        // neighbours' first estimates), then written over them.
+        let refined: Vec<([f32; 2], [f32; 2])> = all
             .par_iter()
-            .map_init(AroundSegments::default, |around, site| match build {
-                Build::Portable => self.refined_site(around, site, sites, rows, [width, height]),
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-                Build::Avx2 => unsafe { self.refined_site_avx2(around, site, sites, rows, [width, height]) },
+            .map_init(AroundSegments::default, |around, site| {
+                let refined = match build {
+                    Build::Portable => self.refined_site(around, site, all, rows, [width, height]),
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
+                    Build::Avx2 => unsafe {
+                        self.refined_site_avx2(around, site, all, rows, [width, height])
+                    },
+                };
+                (refined.foot, refined.normal)
             })
-            .collect()
+            .collect();
+        sites
+            .par_iter_mut()
+            .zip(refined)
+            .for_each(|(site, (foot, normal))| (site.foot, site.normal) = (foot, normal));
     }
 
     /// [`Self::refined_site`] compiled for AVX2.

@@ -10,6 +10,8 @@
 //! follows the edge's length. The stamps run on one thread while the other extracts the
 //! triangulation and builds the walk's tables; the texel pass only looks a texel up.
 
+use rayon::prelude::*;
+
 use super::build::Build;
 use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH};
 
@@ -118,64 +120,148 @@ impl NearField {
         self.rebuild_with(sites, width, height, Build::for_this_cpu());
     }
 
-    /// [`Self::rebuild`] with the stamps built as `build` says.
+    /// [`Self::rebuild`] with the stamps built as `build` says. The domain's rows of tiles are
+    /// stamped in bands of [`BAND_TILE_ROWS`], in parallel: each band stamps, in site order, the
+    /// segments that reach it (sites are in row order: one range of them), clipped to its rows,
+    /// into tiles of its own; those are then put one after the other. So every texel sees the
+    /// same segments in the same order as one pass over all would give it.
     #[allow(unsafe_code)]
     pub fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, build: Build) {
         self.tiles_wide = width.div_ceil(TILE);
+        let tiles_wide = self.tiles_wide;
         self.tile_of.clear();
-        self.tile_of.resize(self.tiles_wide * height.div_ceil(TILE), NONE);
+        self.tile_of.resize(tiles_wide * height.div_ceil(TILE), NONE);
         self.tiles.clear();
-        match build {
-            Build::Portable => self.stamp_all(sites, width, height),
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-            Build::Avx2 => unsafe { self.stamp_all_avx2(sites, width, height) },
+        if tiles_wide == 0 {
+            return;
+        }
+        // How far (rows) a site's stamps reach from its pixel: its segments' ends, and the band.
+        let reach = sites
+            .iter()
+            .map(|site| {
+                let centre_y = site.pixel.1 as f32 + 0.5;
+                let ends = match site.arms {
+                    None => {
+                        [site.foot[1] + SEGMENT_HALF_LENGTH, site.foot[1] - SEGMENT_HALF_LENGTH, site.foot[1]]
+                    }
+                    Some([first, second]) => [site.foot[1], first[1], second[1]],
+                };
+                ends.iter().fold(0.0f32, |reach, &end| reach.max((end - centre_y).abs()))
+            })
+            .fold(0.0f32, f32::max);
+        let reach = (reach + BAND + STAMP_SLACK) as usize + 2;
+        let band_tiles = tiles_wide * BAND_TILE_ROWS;
+        let bands: Vec<Vec<Tile>> = self
+            .tile_of
+            .par_chunks_mut(band_tiles)
+            .enumerate()
+            .map(|(band, tile_of)| {
+                let rows = band * BAND_TILE_ROWS * TILE..((band + 1) * BAND_TILE_ROWS * TILE).min(height);
+                let first = sites.partition_point(|site| (site.pixel.1 as usize) + reach < rows.start);
+                let last = sites.partition_point(|site| (site.pixel.1 as usize) < rows.end + reach);
+                let mut stamps = BandStamps { rows, tile_of, tiles: Vec::new(), tiles_wide };
+                match build {
+                    Build::Portable => stamps.stamp_sites(sites, first..last, width),
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
+                    Build::Avx2 => unsafe { stamps.stamp_sites_avx2(sites, first..last, width) },
+                }
+                stamps.tiles
+            })
+            .collect();
+        // The bands' tiles one after the other, their numbers moved on by those before.
+        let mut offsets = Vec::with_capacity(bands.len());
+        let mut total = 0;
+        for tiles in &bands {
+            offsets.push(total as u32);
+            total += tiles.len();
+        }
+        self.tile_of.par_chunks_mut(band_tiles).zip(&offsets).for_each(|(tile_of, &offset)| {
+            tile_of.iter_mut().filter(|t| **t != NONE).for_each(|t| *t += offset);
+        });
+        self.tiles.reserve(total);
+        for tiles in bands {
+            self.tiles.extend_from_slice(&tiles);
         }
     }
 
-    /// [`Self::stamp_all`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn stamp_all_avx2(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
-        self.stamp_all(sites, width, height)
+    /// The segment stamped nearest to texel (x, y), if one lies within [`BAND`] of it.
+    #[inline(always)]
+    fn stamped(&self, x: usize, y: usize) -> Option<u32> {
+        let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
+        let tile = self.tiles.get(tile as usize)?;
+        let number = tile.segment[y % TILE][x % TILE].to_bits();
+        (number != NONE && tile.distance_sq[y % TILE][x % TILE] <= BAND * BAND).then_some(number)
     }
 
-    /// Stamps every site's segments, in site order.
+    /// Whether any texel of row `y` from column `x` on, [`super::transform::ROW_CHUNK`] of
+    /// them, may lie within [`BAND`] of a segment (a tile of stamps covers it).
     #[inline(always)]
-    fn stamp_all(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
-        for (id, site) in sites.iter().enumerate() {
-            let site = SiteSegments::of(site);
+    pub fn may_be_near(&self, x: usize, y: usize, texels: usize) -> bool {
+        let Some(row) = self.tile_of.get((y / TILE) * self.tiles_wide..) else { return false };
+        let last = ((x + texels - 1) / TILE).min(self.tiles_wide.saturating_sub(1));
+        row.get(x / TILE..=last).is_some_and(|tiles| tiles.iter().any(|&t| t != NONE))
+    }
+}
+
+/// Rows of tiles per band of the parallel stamps (64 texel rows).
+const BAND_TILE_ROWS: usize = 8;
+
+/// One band's share of the stamps: its rows of texels, its rows of the tile grid (numbers into
+/// its own tiles) and those tiles.
+struct BandStamps<'a> {
+    rows: std::ops::Range<usize>,
+    tile_of: &'a mut [u32],
+    tiles: Vec<Tile>,
+    tiles_wide: usize,
+}
+
+impl BandStamps<'_> {
+    /// [`Self::stamp_sites`] compiled for AVX2 (a tile's row is one vector instead of two).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn stamp_sites_avx2(&mut self, sites: &[EdgeSite], ids: std::ops::Range<usize>, width: usize) {
+        self.stamp_sites(sites, ids, width)
+    }
+
+    /// Stamps the segments of sites `ids`, in site order, into the band's rows.
+    #[inline(always)]
+    fn stamp_sites(&mut self, sites: &[EdgeSite], ids: std::ops::Range<usize>, width: usize) {
+        for id in ids {
+            let site = SiteSegments::of(&sites[id]);
             for (arm, segment) in site.segments[..site.count].iter().enumerate() {
-                self.stamp(segment, (id * 2 + arm) as u32, width, height);
+                self.stamp(segment, (id * 2 + arm) as u32, width);
             }
         }
     }
 
-    /// Stamps `segment` (number `number`) into the texels within [`BAND`] of its bounding box,
-    /// and the rest of those texels' tile rows (which changes no texel's nearest segment: a
-    /// texel takes a segment only where it is strictly nearer than all stamped before).
+    /// Stamps `segment` (number `number`) into the band's texels within [`BAND`] of its
+    /// bounding box, and the rest of those texels' tile rows (which changes no texel's nearest
+    /// segment: a texel takes a segment only where it is strictly nearer than all stamped
+    /// before).
     #[inline(always)]
-    fn stamp(&mut self, segment: &Segment, number: u32, width: usize, height: usize) {
+    fn stamp(&mut self, segment: &Segment, number: u32, width: usize) {
         let margin = BAND + STAMP_SLACK;
-        // The texels whose centre (x + ½) lies within the box, clipped to the domain (`None`:
+        // The texels whose centre (x + ½) lies within the box, clipped to `within` (`None`:
         // none).
-        let texels = |axis: usize, size: usize| {
+        let texels = |axis: usize, within: std::ops::Range<usize>| {
             let reach = segment.direction[axis].abs() * segment.half_length + margin;
             let (low, high) = (segment.centre[axis] - reach - 0.5, segment.centre[axis] + reach - 0.5);
             // Rounded up and down by truncation (`ceil` and `floor` are library calls on
             // baseline x86-64).
-            if size == 0 || high.is_nan() || high < 0.0 || low >= size as f32 {
+            if within.is_empty() || high.is_nan() || high < within.start as f32 || low >= within.end as f32 {
                 return None;
             }
             let first = if low > 0.0 { low as usize + usize::from((low as usize as f32) < low) } else { 0 };
-            Some(first..=(high as usize).min(size - 1))
+            Some(first.max(within.start)..=(high as usize).min(within.end - 1))
         };
-        let (Some(columns), Some(rows)) = (texels(0, width), texels(1, height)) else {
+        let (Some(columns), Some(rows)) = (texels(0, 0..width), texels(1, self.rows.clone())) else {
             return;
         };
+        let first_tile_row = self.rows.start / TILE;
         for tile_row in rows.start() / TILE..=rows.end() / TILE {
             for tile_column in columns.start() / TILE..=columns.end() / TILE {
-                let cell = &mut self.tile_of[tile_row * self.tiles_wide + tile_column];
+                let cell = &mut self.tile_of[(tile_row - first_tile_row) * self.tiles_wide + tile_column];
                 if *cell == NONE {
                     *cell = self.tiles.len() as u32;
                     self.tiles.push(EMPTY_TILE);
@@ -188,7 +274,7 @@ impl NearField {
         let lane_offset: [f32; TILE] = std::array::from_fn(|k| k as f32 + 0.5);
         for y in rows {
             let vy = (y as f32 + 0.5) - centre_y;
-            let tile_row = &self.tile_of[(y / TILE) * self.tiles_wide..];
+            let tile_row = &self.tile_of[(y / TILE - first_tile_row) * self.tiles_wide..];
             for tile_column in columns.start() / TILE..=columns.end() / TILE {
                 let left = (tile_column * TILE) as f32;
                 let tile = &mut self.tiles[tile_row[tile_column] as usize];
@@ -213,24 +299,6 @@ impl NearField {
                 }
             }
         }
-    }
-
-    /// The segment stamped nearest to texel (x, y), if one lies within [`BAND`] of it.
-    #[inline(always)]
-    fn stamped(&self, x: usize, y: usize) -> Option<u32> {
-        let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
-        let tile = self.tiles.get(tile as usize)?;
-        let number = tile.segment[y % TILE][x % TILE].to_bits();
-        (number != NONE && tile.distance_sq[y % TILE][x % TILE] <= BAND * BAND).then_some(number)
-    }
-
-    /// Whether any texel of row `y` from column `x` on, [`super::transform::ROW_CHUNK`] of
-    /// them, may lie within [`BAND`] of a segment (a tile of stamps covers it).
-    #[inline(always)]
-    pub fn may_be_near(&self, x: usize, y: usize, texels: usize) -> bool {
-        let Some(row) = self.tile_of.get((y / TILE) * self.tiles_wide..) else { return false };
-        let last = ((x + texels - 1) / TILE).min(self.tiles_wide.saturating_sub(1));
-        row.get(x / TILE..=last).is_some_and(|tiles| tiles.iter().any(|&t| t != NONE))
     }
 }
 

@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # Runs the bake benchmark and OpenCV's exact EDT on the same images in one go and prints the
-# comparison table (markdown). Not part of CI: it installs opencv-python-headless into a
-# virtual environment under benches/.venv.
+# comparison tables (markdown): the example vase against one EDT at every size (criterion), and
+# every stress profile (vase, noise, blocks, text, photo; `profile_painter::stress`) against
+# OpenCV's signed EDT (two EDTs) at 1024² and 2048², in alternating rounds. Not part of CI: it
+# installs opencv-python-headless into a virtual environment under benches/.venv.
 #
-#   bash benches/compare_opencv.sh            # all sizes
+#   bash benches/compare_opencv.sh                  # both tables
+#   STRESS_ONLY=1 bash benches/compare_opencv.sh    # the stress table only
+#   BASELINE=path/to/bake_median bash benches/compare_opencv.sh
+#       # adds a column timed by another build's `bake_median` example in the same rounds
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -14,6 +19,8 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 images=target/bench-images
 cargo run --quiet --release -p profile_painter --example bench_profiles "$images"
+cargo build --quiet --release -p profile_painter --example bake_median
+if [ -z "${STRESS_ONLY:-}" ]; then
 # Size by size, OpenCV is timed right before and right after criterion's benchmarks of that size
 # (seconds apart: this machine's speed drifts within minutes, so the table shows both and the
 # ratio against their mean; a large gap marks a run to repeat).
@@ -55,7 +62,6 @@ PY
 # Alternating rounds at the goal's sizes: OpenCV's median and the bake's median, timed back to
 # back (about a second a round), and the ratio per round; the median of the rounds' ratios is
 # the least disturbed by the machine's drift (criterion's runs above take seconds per size).
-cargo build --quiet --release -p profile_painter --example bake_median
 echo
 echo "| size | rounds: full bake / OpenCV (ms) | ratio per round | median ratio |"
 echo "|---:|---|---|---:|"
@@ -69,4 +75,40 @@ for size in 1024 2048; do
   done
   median=$(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 4p)
   echo "| ${size}² | ${pairs% } | ${ratios[*]} | **${median}** |"
+done
+fi
+# Every stress profile against OpenCV's signed EDT, rounds back to back: OpenCV, this build's
+# bake (and the baseline's), the ratio per round; the table gives the medians.
+median() { sort -n | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
+echo
+echo "OpenCV: $("$venv/bin/python" benches/opencv_edt.py "$images" --kind vase --signed 512 | head -1 | sed 's/^# //')"
+echo
+header="| profile | size | revbump bake | OpenCV signed EDT | bake / OpenCV signed |"
+rule="|---|---:|---:|---:|---:|"
+if [ -n "${BASELINE:-}" ]; then
+  header+=" baseline bake | baseline / OpenCV signed |"
+  rule+="---:|---:|"
+fi
+echo "$header"
+echo "$rule"
+for size in 1024 2048; do
+  for kind in vase noise blocks text photo; do
+    runs=$([ "$size" = 1024 ] && echo 9 || echo 5)
+    opencv=() ours=() theirs=()
+    for round in 1 2 3 4 5; do
+      opencv+=("$("$venv/bin/python" benches/opencv_edt.py "$images" --kind "$kind" --signed "$size" | awk '!/^#/{print $2}')")
+      ours+=("$(target/release/examples/bake_median "$size" "$runs" "$kind" | awk '{print $2}')")
+      if [ -n "${BASELINE:-}" ]; then
+        theirs+=("$("$BASELINE" "$size" 3 "$kind" | awk '{print $2}')")
+      fi
+    done
+    o=$(printf '%s\n' "${opencv[@]}" | median)
+    b=$(printf '%s\n' "${ours[@]}" | median)
+    row="| $kind | ${size}² | $(printf '%.1f' "$b") ms | $(printf '%.1f' "$o") ms | **$(awk -v a="$b" -v c="$o" 'BEGIN{printf "%.2f", a / c}')** |"
+    if [ -n "${BASELINE:-}" ]; then
+      t=$(printf '%s\n' "${theirs[@]}" | median)
+      row+=" $(printf '%.1f' "$t") ms | $(awk -v a="$t" -v c="$o" 'BEGIN{printf "%.2f", a / c}') |"
+    fi
+    echo "$row"
+  done
 done

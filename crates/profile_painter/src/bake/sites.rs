@@ -195,7 +195,20 @@ impl DomainCoverage<'_> {
 /// largest down, each over the list's own normals in fixed-length lanes (no lookups, no branch
 /// per pair).
 fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -> Option<(u32, u32)> {
-    const LANES: usize = 24;
+    // As few lanes as hold the list (near a smooth edge, a dozen sites or so).
+    match around.len() {
+        0..=8 => sharpest_farthest_pair_in::<8>(around, of),
+        9..=16 => sharpest_farthest_pair_in::<16>(around, of),
+        _ => sharpest_farthest_pair_in::<24>(around, of),
+    }
+}
+
+/// [`sharpest_farthest_pair`] over `LANES` lanes (at least `around.len()`).
+#[inline(always)]
+fn sharpest_farthest_pair_in<const LANES: usize>(
+    around: &[u32],
+    of: impl Fn(u32) -> ([f32; 2], u32),
+) -> Option<(u32, u32)> {
     // Normals by coordinate; lanes past the list have a reach no sum matches.
     let (mut normal_x, mut normal_y) = ([0.0f32; LANES], [0.0f32; LANES]);
     let mut reaches = [i32::MIN / 2; LANES];

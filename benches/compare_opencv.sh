@@ -81,7 +81,7 @@ fi
 # bake (and the baseline's), the ratio per round; the table gives the medians.
 median() { sort -n | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 echo
-echo "OpenCV: $("$venv/bin/python" benches/opencv_edt.py "$images" --kind vase --signed 512 | head -1 | sed 's/^# //')"
+echo "OpenCV: $("$venv/bin/python" benches/opencv_edt.py "$images" --kind vase --signed 512 | awk 'NR == 1 {sub(/^# /, ""); print}')"
 echo
 header="| profile | size | revbump bake | OpenCV signed EDT | bake / OpenCV signed |"
 rule="|---|---:|---:|---:|---:|"

@@ -4,7 +4,7 @@
 //!
 //! Each site belongs to one pixel and sits at a point of its own (texel coordinates, y down):
 //! the pixel centre for the exact binary EDT (the anti-aliased bake follows the Voronoi diagram
-//! of its sub-texel edge points instead, see `bake::transform`). Phase 1 runs down every column
+//! of its sub-texel edge points instead, see `bake::voronoi`). Phase 1 runs down every column
 //! in vertical strips (one strip per task, memory read row by row) and keeps, per pixel, the
 //! column's site nearest in y; phase 2 takes the lower envelope of the parabolas
 //! `(x − site.x)² + dy²` along every row, one row per task.

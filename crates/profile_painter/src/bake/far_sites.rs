@@ -1,6 +1,6 @@
 //! Which edge sites the Voronoi walk needs: those whose foot can be the nearest foot of a texel
 //! beyond the band (a texel nearer to a segment takes the segment's distance from the stamps,
-//! `bake::edge_search`, whatever its foot). Where sites are dense (noise, text, a stippled
+//! `bake::near_field`, whatever its foot). Where sites are dense (noise, text, a stippled
 //! scan) most lie where every texel is near the edge, and the triangulation then costs only
 //! the sites that border open space.
 //!
@@ -20,7 +20,7 @@
 //!
 //! Both steps are box filters over the pixel grid, linear in the texels.
 
-use super::edge_search::BAND;
+use super::near_field::BAND;
 use super::sites::EdgeSite;
 
 /// Sites per texel below which every site is triangulated: the test costs two passes over the

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 
-use super::edge_search::{BAND, NearField};
+use super::near_field::{BAND, NearField};
 use super::shape::{ShapeBakeOptions, ShapeBaker, ShapeMap};
 use crate::profile::Profile;
 

@@ -10,10 +10,10 @@
 //! 2. Each site's normal is re-estimated from the distance to the segments around it, which is
 //!    smooth where the coverage gradient is poor (barely touched pixels).
 //! 3. Every texel's nearest site foot point, exactly: each row of texels follows the cells of
-//!    the Voronoi diagram of the feet it crosses (`bake::transform`, from their Delaunay
+//!    the Voronoi diagram of the feet it crosses (`bake::voronoi`, from their Delaunay
 //!    triangulation in `bake::delaunay`).
 //! 4. Within 3 texels of its foot point, a texel takes the nearest of all edge segments (exact,
-//!    from the segments' stamps of the texels near them: `bake::edge_search`); beyond, the foot
+//!    from the segments' stamps of the texels near them: `bake::near_field`); beyond, the foot
 //!    point is accurate to ≈ 1/(8 × distance) texel (`bake::texel`). The gradient is the unit vector from
 //!    the nearest point, so it is unit length by construction; the sign comes from the texel's
 //!    own solidity (negative inside).
@@ -25,12 +25,12 @@
 
 use rayon::prelude::*;
 
-use super::edge_search::{BAND, EdgeSearch, NearField};
 use super::far_sites;
+use super::near_field::{BAND, EdgeSearch, NearField};
 use super::pack::{ShapeMapRgba8, distance_range};
 use super::sites::{DomainCoverage, EdgeSite, SiteRows};
 use super::texel::{BlueMapping, RANGE_LANES, RowScratch, TexelSolver};
-use super::transform::{FootVoronoi, ROW_BAND, ROW_CHUNK};
+use super::voronoi::{FootVoronoi, ROW_BAND, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Largest padding a bake adds, texels (larger requests are clamped).
@@ -554,87 +554,5 @@ mod packing {
             assert!(stamped.iter().any(Option::is_some));
             assert!(stamped == portable.stamp_bits(), "{width}×{height}: the stamps differ");
         }
-    }
-}
-
-#[cfg(test)]
-mod timing {
-    use super::*;
-
-    /// Development aid: `cargo test --release -p profile_painter --lib timing -- --ignored
-    /// --nocapture` prints single-thread costs of the row walk and the texel pass.
-    #[test]
-    #[ignore]
-    fn row_walk_and_texel_pass_costs() {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
-        pool.install(|| {
-            let profile = crate::demo::vase(1024, 1024).unwrap();
-            let mut baker = ShapeBaker::default();
-            let mut map = ShapeMapRgba8::default();
-            baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
-            let mut lap = stopwatch();
-            let (domain, sites, ()) =
-                baker.prepare(&profile, ShapeBakeOptions::default(), &mut lap, |_, _| ());
-            let width = domain.width as usize;
-            let mut sink = vec![0u32; width * domain.height as usize];
-            let mut best = [f64::INFINITY; 2];
-            for _ in 0..15 {
-                let start = std::time::Instant::now();
-                baker.voronoi.rows_in_bands(sink.par_chunks_mut(width * ROW_BAND), |band, _, dy, nearest| {
-                    band[dy * width] = nearest.foot_x[width / 2].to_bits();
-                });
-                best[0] = best[0].min(start.elapsed().as_secs_f64() * 1e3);
-                let solver = baker.solver(&profile, domain, &sites);
-                let start = std::time::Instant::now();
-                let mut scratch: Vec<RowScratch> = Vec::new();
-                scratch.resize_with(sink.len().div_ceil(width * ROW_BAND), RowScratch::default);
-                baker.voronoi.rows_in_bands(
-                    sink.par_chunks_mut(width * ROW_BAND).zip(scratch.par_iter_mut()),
-                    |(band, scratch), y, dy, nearest| {
-                        solver.solve_row(y, nearest, scratch, |x, chunk| {
-                            band[dy * width + x] = chunk.distance[0].to_bits();
-                        });
-                    },
-                );
-                best[1] = best[1].min(start.elapsed().as_secs_f64() * 1e3);
-            }
-            let mut full = f64::INFINITY;
-            for _ in 0..9 {
-                baker.bake_rgba8_into(&profile, ShapeBakeOptions::default(), &mut map);
-                full = full.min(baker.last_timings().distance_ms);
-            }
-            println!("1 thread, 1024²: walk + texel pass + packing {full:.2} ms");
-            let coverage =
-                DomainCoverage { profile: &profile, pad: (width - profile.width() as usize) as i64 };
-            let mut bounds = f64::INFINITY;
-            for _ in 0..15 {
-                let start = std::time::Instant::now();
-                std::hint::black_box(baker.voronoi.distance_bounds(|x, y| coverage.solid(x, y)));
-                bounds = bounds.min(start.elapsed().as_secs_f64() * 1e3);
-            }
-            println!("1 thread, 1024²: distance bounds {bounds:.2} ms");
-            let mut triangulation = f64::INFINITY;
-            for _ in 0..15 {
-                let start = std::time::Instant::now();
-                baker.voronoi.prepare(&baker.feet, width, domain.height as usize);
-                triangulation = triangulation.min(start.elapsed().as_secs_f64() * 1e3);
-            }
-            let points: Vec<[f64; 2]> = baker.feet.iter().map(|&[x, y]| [x as f64, y as f64]).collect();
-            let (mut edges, mut triangles) = (Vec::new(), Vec::new());
-            let mut delaunay = f64::INFINITY;
-            for _ in 0..15 {
-                let start = std::time::Instant::now();
-                crate::bake::delaunay::delaunay_triangulation(&points, &mut edges, &mut triangles);
-                delaunay = delaunay.min(start.elapsed().as_secs_f64() * 1e3);
-            }
-            println!("1 thread, 1024²: Delaunay alone {delaunay:.2} ms");
-            println!(
-                "1 thread, 1024²: walk {:.2} ms, walk + texel pass {:.2} ms, Voronoi of {} feet {:.2} ms",
-                best[0],
-                best[1],
-                baker.feet.len(),
-                triangulation
-            );
-        });
     }
 }

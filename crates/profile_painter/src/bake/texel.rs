@@ -4,9 +4,9 @@
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
 use super::build::Build;
-use super::edge_search::EdgeSearch;
+use super::near_field::EdgeSearch;
 use super::pack::{byte_in_range, rg_a_word};
-use super::transform::{NearestRow, ROW_CHUNK};
+use super::voronoi::{NearestRow, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
@@ -98,15 +98,15 @@ impl TexelSolver<'_> {
                     (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
                 }
             }
-            let texels = ROW_CHUNK.min(width - x);
-            if self.search.near.may_be_near(x, y, texels) {
-                // A segment within the band: the nearest segment's distance.
-                for k in 0..texels {
-                    let p = [x as f32 + 0.5 + k as f32, centre_y];
-                    if let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k]) {
-                        chunk.distance[k] = signed * self.unit;
-                        (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
-                    }
+            // Texels with a segment within the band: the nearest segment's distance.
+            let mut near = self.search.near.near_mask(x, y, ROW_CHUNK.min(width - x));
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                let p = [x as f32 + 0.5 + k as f32, centre_y];
+                if let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k]) {
+                    chunk.distance[k] = signed * self.unit;
+                    (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
                 }
             }
             emit(x, &chunk);
@@ -188,14 +188,15 @@ impl TexelSolver<'_> {
                 }
             }
             let texels = ROW_CHUNK.min(width - x);
-            if self.search.near.may_be_near(x, y, texels) {
-                // A segment within the band: the nearest segment's distance.
-                for k in 0..texels {
-                    let p = [first_x + k as f32, centre_y];
-                    if let Some((near_signed, gradient)) = self.near_texel(p, sign[k]) {
-                        signed[k] = near_signed;
-                        words[k] = texel_word(signed[k], gradient, sign[k], blue);
-                    }
+            // Texels with a segment within the band: the nearest segment's distance.
+            let mut near = self.search.near.near_mask(x, y, texels);
+            while near != 0 {
+                let k = near.trailing_zeros() as usize;
+                near &= near - 1;
+                let p = [first_x + k as f32, centre_y];
+                if let Some((near_signed, gradient)) = self.near_texel(p, sign[k]) {
+                    signed[k] = near_signed;
+                    words[k] = texel_word(signed[k], gradient, sign[k], blue);
                 }
             }
             if let Some(out) = out.get_mut(x..x + ROW_CHUNK) {

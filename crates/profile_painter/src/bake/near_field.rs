@@ -194,13 +194,26 @@ impl NearField {
         (number != NONE && tile.distance_sq[y % TILE][x % TILE] <= BAND * BAND).then_some(number)
     }
 
-    /// Whether any texel of row `y` from column `x` on, [`super::transform::ROW_CHUNK`] of
-    /// them, may lie within [`BAND`] of a segment (a tile of stamps covers it).
+    /// Which of the `texels` (at most 32) texels of row `y` from column `x` on (a multiple of
+    /// [`TILE`]) have a segment within [`BAND`]: bit k for texel x + k. A tile's row is read as
+    /// one compare, so the texel pass looks up only those.
     #[inline(always)]
-    pub fn may_be_near(&self, x: usize, y: usize, texels: usize) -> bool {
-        let Some(row) = self.tile_of.get((y / TILE) * self.tiles_wide..) else { return false };
-        let last = ((x + texels - 1) / TILE).min(self.tiles_wide.saturating_sub(1));
-        row.get(x / TILE..=last).is_some_and(|tiles| tiles.iter().any(|&t| t != NONE))
+    pub fn near_mask(&self, x: usize, y: usize, texels: usize) -> u32 {
+        debug_assert!(x % TILE == 0 && texels <= 32);
+        let row = &self.tile_of[(y / TILE) * self.tiles_wide..(y / TILE + 1) * self.tiles_wide];
+        let mut mask = 0u32;
+        for (t, &tile) in row.iter().skip(x / TILE).take(texels.div_ceil(TILE)).enumerate() {
+            if tile == NONE {
+                continue;
+            }
+            let distance_sq = &self.tiles[tile as usize].distance_sq[y % TILE];
+            let mut bits = 0u32;
+            for (k, &d) in distance_sq.iter().enumerate() {
+                bits |= u32::from(d <= BAND * BAND) << k;
+            }
+            mask |= bits << (t * TILE);
+        }
+        if texels < 32 { mask & ((1 << texels) - 1) } else { mask }
     }
 }
 

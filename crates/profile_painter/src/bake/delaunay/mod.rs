@@ -5,17 +5,21 @@
 //! points sorted by x (then y) are split in halves, each triangulated (the two halves of the
 //! top levels in parallel), and the halves are merged bottom-up along their common tangents.
 //! The feet lie along curves, often collinear and cocircular on straight and round edges; the
-//! merges cost about as much as the edges they cross, whatever the order of the feet, while the
-//! randomized incremental construction this replaces cost ≈ 400 ns a foot on one thread (3
-//! flips, 9 `incircle` tests and 5 walk steps each, the walks and flips waiting on memory).
+//! merges cost about as much as the edges they cross, whatever the order of the feet.
 //!
 //! The predicates are exact in integers: the points are rounded onto a fixed-point grid
 //! ([`FixedPoints`], steps far below an f32 ulp of the coordinates) where `orient2d` fits 64
-//! bits and `incircle` 128 (Shewchuk's adaptive floating-point predicates, the `robust` crate
-//! the tests check these against, took their slow exact path on every collinear run of feet).
+//! bits and `incircle` 128; the tests check them against Shewchuk's adaptive floating-point
+//! predicates (the `robust` crate).
 //! Points that round to the same grid point are duplicates: one of them is triangulated.
 //! The triangulation is the exact Delaunay triangulation of the rounded points: every convex
 //! hull edge is there, and no starting triangle's far corners are involved.
+//!
+//! `fixed.rs` holds the fixed-point grid and its exact predicates.
+
+mod fixed;
+
+use fixed::{FixedPoints, bounds, fixed_incircle, fixed_orient};
 
 const NONE: u32 = u32::MAX;
 
@@ -33,18 +37,6 @@ pub(super) struct DelaunayEdge {
 
 /// See [`DelaunayEdge`].
 pub(super) const NO_TRIANGLE: u32 = NONE;
-
-/// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and every
-/// triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both cleared
-/// first). Duplicate points are left out (they have no edges).
-#[cfg(test)]
-pub(super) fn delaunay_triangulation(
-    points: &[[f64; 2]],
-    edges: &mut Vec<DelaunayEdge>,
-    triangles: &mut Vec<[u32; 3]>,
-) {
-    Triangulator::default().triangulate(points, edges, triangles);
-}
 
 /// The Delaunay triangulation's memory, kept from one bake to the next (fresh arrays of this
 /// size are mapped page by page: their first touches cost more than the triangulation), up to
@@ -65,21 +57,6 @@ pub(super) struct Triangulator {
 }
 
 impl Triangulator {
-    /// Every Delaunay edge between two of `points`, once in each direction, into `edges`, and
-    /// every triangle of three of them (counterclockwise by `orient2d`), into `triangles` (both
-    /// cleared first): [`Self::mesh`], then [`Self::extract`]. Duplicate points are left out
-    /// (they have no edges).
-    #[cfg(test)]
-    pub fn triangulate(
-        &mut self,
-        points: &[[f64; 2]],
-        edges: &mut Vec<DelaunayEdge>,
-        triangles: &mut Vec<[u32; 3]>,
-    ) {
-        self.mesh(points);
-        self.extract(edges, triangles);
-    }
-
     /// The Delaunay triangulation of `points` as a mesh, for [`Self::extract`].
     pub fn mesh(&mut self, points: &[[f64; 2]]) {
         // Few points are cut across x alone (no medians to find, no hulls to walk).
@@ -546,73 +523,6 @@ impl QuadEdges {
 }
 
 /// The lowest and highest coordinate of the points along each axis (±∞ reversed for none).
-fn bounds(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
-    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in points {
-        for axis in 0..2 {
-            low[axis] = low[axis].min(p[axis]);
-            high[axis] = high[axis].max(p[axis]);
-        }
-    }
-    (low, high)
-}
-
-/// The fixed-point grid the points are triangulated on: coordinates from the points' lowest
-/// corner in steps of 2⁻ᵏ (k the largest that keeps every coordinate within 2³⁰), so that the
-/// predicates are exact in 64- and 128-bit integers. At the largest coordinate the step is
-/// 2⁻⁷ of an f32 ulp; the triangulation is the Delaunay one of the points so rounded, and points
-/// that round to the same grid point are duplicates.
-struct FixedPoints {
-    low: [f64; 2],
-    steps_per_unit: f64,
-}
-
-/// Largest fixed-point coordinate (see [`FixedPoints`]).
-const FIXED_MAX: f64 = (1u64 << 30) as f64;
-
-impl FixedPoints {
-    fn new(low: [f64; 2], high: [f64; 2]) -> Self {
-        let span = (high[0] - low[0]).max(high[1] - low[1]);
-        // The largest power of two with span × 2ᵏ ≤ 2³⁰ (2⁻³⁰ steps for a single point).
-        let mut steps_per_unit = FIXED_MAX;
-        while span * steps_per_unit > FIXED_MAX {
-            steps_per_unit *= 0.5;
-        }
-        Self { low, steps_per_unit }
-    }
-
-    /// The grid point nearest to a point of the bounding box (halves rounded up: the offsets
-    /// from the lowest corner are never negative, so adding ½ and truncating rounds them, where
-    /// `round` is a library call on baseline x86-64).
-    fn fixed(&self, [x, y]: [f64; 2]) -> [i64; 2] {
-        [
-            ((x - self.low[0]) * self.steps_per_unit + 0.5) as i64,
-            ((y - self.low[1]) * self.steps_per_unit + 0.5) as i64,
-        ]
-    }
-}
-
-/// Twice the signed area of triangle a, b, c (positive counterclockwise, as `orient2d`), exact
-/// for coordinates within [0, 2³⁰].
-#[inline(always)]
-fn fixed_orient(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
-    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-}
-
-/// Positive where d lies inside the circle through a, b, c (counterclockwise), zero on it, as
-/// `incircle`; exact for coordinates within [0, 2³⁰]: differences within 2³⁰, lifts and
-/// cross products within 2⁶¹, their products within 2¹²², the sum within 2¹²⁴.
-#[inline(always)]
-fn fixed_incircle(a: [i64; 2], b: [i64; 2], c: [i64; 2], d: [i64; 2]) -> i128 {
-    let [adx, ady] = [a[0] - d[0], a[1] - d[1]];
-    let [bdx, bdy] = [b[0] - d[0], b[1] - d[1]];
-    let [cdx, cdy] = [c[0] - d[0], c[1] - d[1]];
-    let lift = |x: i64, y: i64| i128::from(x * x + y * y);
-    lift(adx, ady) * i128::from(bdx * cdy - cdx * bdy)
-        + lift(bdx, bdy) * i128::from(cdx * ady - adx * cdy)
-        + lift(cdx, cdy) * i128::from(adx * bdy - bdx * ady)
-}
-
 #[cfg(test)]
 mod tests {
     use robust::{Coord, incircle, orient2d};

@@ -1,0 +1,199 @@
+//! Finding the edge sites: every pixel the edge crosses, its first normal (the coverage
+//! gradient) and its foot (the edge's offset from the pixel centre, `edgedf`).
+
+use rayon::prelude::*;
+
+use super::{DomainCoverage, EdgeSite};
+use crate::profile::{COVERAGE_ONE, SOLID_THRESHOLD};
+
+/// Pixels per run checked at once when skipping uniform parts of a row.
+const SKIP_RUN: usize = 32;
+
+/// Whether the [`SKIP_RUN`] pixels of `row` from `x` on all hold `value` (no row: the padding,
+/// all 0). Without early exits, so that the test vectorizes; a function that always inlines (as
+/// a closure or through `Option::map_or` the compiler left it a call).
+#[inline(always)]
+fn run_is_uniform(row: Option<&[u16]>, x: usize, value: u16) -> bool {
+    match row {
+        Some(row) => row[x..x + SKIP_RUN].iter().fold(0, |any, &c| any | (c ^ value)) == 0,
+        None => value == 0,
+    }
+}
+
+impl DomainCoverage<'_> {
+    /// Every edge site of a `width × height` domain, in row order, in a list of exactly their
+    /// number: each band of rows first lists its sites' pixels (4 bytes each), then every site
+    /// is made in its place (lists of sites grown by doubling and merged held up to three
+    /// times the sites' memory).
+    pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {
+        const BAND: usize = 16;
+        let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
+        let x_end = (self.profile.width() as i64 + 1).min(width as i64);
+        // A domain is at most 32 768 × 49 152 pixels (MAX_SIDE and MAX_PAD_TEXELS).
+        assert!(width <= 1 << 16 && height <= 1 << 16, "domain {width}×{height}");
+        let pixels: Vec<Vec<(u16, u16)>> = (0..height.div_ceil(BAND))
+            .into_par_iter()
+            .map(|band| {
+                let mut pixels = Vec::new();
+                // Only rows touching the profile can hold sites.
+                for y in (band * BAND..((band + 1) * BAND).min(height))
+                    .filter(|&y| y + 1 >= pad && y <= pad + profile_height)
+                {
+                    self.for_each_site_in_row(y as i64, x_end, |x| pixels.push((x as u16, y as u16)));
+                }
+                pixels
+            })
+            .collect();
+        let placeholder = EdgeSite { foot: [0.0; 2], normal: [1.0, 0.0], pixel: (0, 0), arms: None };
+        let mut sites = vec![placeholder; pixels.iter().map(Vec::len).sum()];
+        let mut parts = Vec::with_capacity(pixels.len());
+        let mut rest = &mut sites[..];
+        for band in &pixels {
+            let (part, after) = rest.split_at_mut(band.len());
+            parts.push(part);
+            rest = after;
+        }
+        parts.into_par_iter().zip(&pixels).for_each(|(part, band)| {
+            for (site, &(x, y)) in part.iter_mut().zip(band) {
+                *site = self.site(i64::from(x), i64::from(y));
+            }
+        });
+        sites
+    }
+    /// Calls `found(x)` for every edge site of domain row `y` with x < `x_end`.
+    pub fn for_each_site_in_row(&self, y: i64, x_end: i64, mut found: impl FnMut(i64)) {
+        let w = self.profile.width() as usize;
+        let row = |y: i64| {
+            let j = y - self.pad;
+            (j >= 0 && j < self.profile.height() as i64)
+                .then(|| &self.profile.coverage()[j as usize * w..(j as usize + 1) * w])
+        };
+        let (above, here, below) = (row(y - 1), row(y), row(y + 1));
+        let mut x = 0usize;
+        let x_end = x_end as usize;
+        while x < x_end {
+            // Skip a run whose pixels and 4-neighbours are all empty or all full.
+            if x > 0
+                && x + SKIP_RUN < w
+                && let Some(here) = here
+            {
+                let value = here[x];
+                let uniform = |r: Option<&[u16]>| run_is_uniform(r, x, value);
+                if (value == 0 || value == COVERAGE_ONE) && here[x - 1] == value {
+                    if here[x + SKIP_RUN] == value && uniform(Some(here)) && uniform(above) && uniform(below)
+                    {
+                        x += SKIP_RUN;
+                        continue;
+                    }
+                    // Not the whole run: skip the pixels before the first one that differs in
+                    // any of the three rows (their 4-neighbours all equal theirs), less the last
+                    // (its right neighbour differs).
+                    let differs = |r: Option<&[u16]>, k: usize| match r {
+                        Some(r) => r[x + k] != value,
+                        None => value != 0,
+                    };
+                    let uniform_length = (0..SKIP_RUN)
+                        .position(|k| differs(Some(here), k) || differs(above, k) || differs(below, k))
+                        .unwrap_or(SKIP_RUN);
+                    if uniform_length >= 2 {
+                        x += uniform_length - 1;
+                        continue;
+                    }
+                }
+            }
+            if self.is_site_in_rows(x, above, here, below) {
+                found(x as i64);
+            }
+            x += 1;
+        }
+    }
+
+    /// A pixel is an edge site when the edge crosses it or its border: a fractional pixel with
+    /// a 4-neighbour on the other side of the coverage-½ threshold (flat fractional regions, a
+    /// uniform 60 % ink say, are not edges), or a full pixel next to an empty one and vice versa
+    /// (hard edges). Left of column 0 is the axis mirror (the pixel itself); outside the
+    /// profile is empty.
+    fn is_site_in_rows(
+        &self,
+        x: usize,
+        above: Option<&[u16]>,
+        here: Option<&[u16]>,
+        below: Option<&[u16]>,
+    ) -> bool {
+        let at = |r: Option<&[u16]>, x: usize| r.and_then(|r| r.get(x).copied()).unwrap_or(0);
+        let c = at(here, x);
+        let left = if x == 0 { c } else { at(here, x - 1) };
+        let neighbours = [left, at(here, x + 1), at(above, x), at(below, x)];
+        match c {
+            0 => neighbours.contains(&COVERAGE_ONE),
+            COVERAGE_ONE => neighbours.contains(&0),
+            _ => {
+                let solid = c >= SOLID_THRESHOLD;
+                neighbours.iter().any(|&n| (n >= SOLID_THRESHOLD) != solid)
+            }
+        }
+    }
+
+    pub fn site(&self, x: i64, y: i64) -> EdgeSite {
+        let c = |dx: i64, dy: i64| self.at(x + dx, y + dy);
+        let s2 = std::f32::consts::SQRT_2;
+        let gx = (c(1, -1) + s2 * c(1, 0) + c(1, 1)) - (c(-1, -1) + s2 * c(-1, 0) + c(-1, 1));
+        let gy = (c(-1, 1) + s2 * c(0, 1) + c(1, 1)) - (c(-1, -1) + s2 * c(0, -1) + c(1, -1));
+        let length = (gx * gx + gy * gy).sqrt();
+        let coverage = c(0, 0);
+        let centre = [x as f32 + 0.5, y as f32 + 0.5];
+        let pixel = (x as u32, y as u32);
+        if length < 1e-6 {
+            // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
+            // pixel, a checkerboard. The edge then lies on the border with a 4-neighbour on the
+            // other side of the threshold.
+            let solid = self.raw(x, y) >= SOLID_THRESHOLD;
+            let border = [(0i64, -1i64), (0, 1), (1, 0), (-1, 0)]
+                .into_iter()
+                .find(|&(dx, dy)| (self.raw(x + dx, y + dy) >= SOLID_THRESHOLD) != solid);
+            return match border {
+                Some((dx, dy)) => {
+                    let towards = [dx as f32, dy as f32];
+                    // Outward runs from solid to empty: towards the border from a solid pixel.
+                    let normal = if solid { towards } else { [-towards[0], -towards[1]] };
+                    EdgeSite {
+                        foot: [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
+                        normal,
+                        pixel,
+                        arms: None,
+                    }
+                }
+                None => EdgeSite { foot: centre, normal: [1.0, 0.0], pixel, arms: None },
+            };
+        }
+        // Coverage grows into the solid, so the outward normal is against its gradient.
+        let normal = [-gx / length, -gy / length];
+        let offset = edge_offset(normal, coverage);
+        EdgeSite {
+            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+            normal,
+            pixel,
+            arms: None,
+        }
+    }
+}
+
+/// Signed distance (texels) from a pixel's centre to a straight edge with unit normal `normal`
+/// crossing the pixel so that it covers `coverage` of it; positive when the centre is outside.
+pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
+    let (mut gx, mut gy) = (normal[0].abs(), normal[1].abs());
+    if gx < gy {
+        std::mem::swap(&mut gx, &mut gy);
+    }
+    if gy < 1e-6 {
+        return 0.5 - coverage;
+    }
+    let a1 = 0.5 * gy / gx;
+    if coverage < a1 {
+        0.5 * (gx + gy) - (2.0 * gx * gy * coverage).sqrt()
+    } else if coverage < 1.0 - a1 {
+        (0.5 - coverage) * gx
+    } else {
+        -0.5 * (gx + gy) + (2.0 * gx * gy * (1.0 - coverage)).sqrt()
+    }
+}

@@ -1,0 +1,136 @@
+//! Edge sites of the anti-aliased distance bake: the pixels the profile's edge crosses, each
+//! with the straight piece of edge it holds (Gustavson & Strand's `edgedf` from the coverage).
+//!
+//! Files: `detect.rs` finds the sites and their first normals and feet; `refine.rs` re-estimates
+//! the normals from the segments around; `corners.rs` turns sites at sharp corners into corner
+//! sites. This file holds the site, the padded domain's coverage and the index of sites by row.
+
+mod corners;
+mod detect;
+mod refine;
+
+use rayon::prelude::*;
+
+use crate::profile::{COVERAGE_ONE, Profile, SOLID_THRESHOLD};
+
+pub use detect::edge_offset;
+
+/// Half the length of a site's edge segment, in texels.
+pub(super) const SEGMENT_HALF_LENGTH: f32 = 0.5;
+
+/// One edge site: a segment one texel long through `foot`, across its outward unit normal
+/// (texel space, y down), in pixel `pixel`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct EdgeSite {
+    pub foot: [f32; 2],
+    pub normal: [f32; 2],
+    pub pixel: (u32, u32),
+    /// A corner site ([`DomainCoverage::sharpen_corners`]): `foot` is the corner and the edge
+    /// runs from it to these two points (the neighbouring sites' feet on either edge) instead of
+    /// along one segment.
+    pub arms: Option<[[f32; 2]; 2]>,
+}
+
+/// Coverage in [0, 1] of the padded domain, with the axis mirror and empty space beyond.
+pub(super) struct DomainCoverage<'a> {
+    pub profile: &'a Profile,
+    pub pad: i64,
+}
+
+impl DomainCoverage<'_> {
+    /// Coverage in [0, 1] of domain pixel (x, y).
+    pub fn at(&self, x: i64, y: i64) -> f32 {
+        self.raw(x, y) as f32 / COVERAGE_ONE as f32
+    }
+
+    /// Whether domain pixel (x, y) is solid (by the contract's coverage rule).
+    pub fn solid(&self, x: usize, y: usize) -> bool {
+        self.raw(x as i64, y as i64) >= SOLID_THRESHOLD
+    }
+
+    /// Stored coverage of domain pixel (x, y): mirrored across the axis, 0 beyond the profile.
+    pub fn raw(&self, x: i64, y: i64) -> u16 {
+        let x = if x < 0 { -1 - x } else { x };
+        let y = y - self.pad;
+        if x >= self.profile.width() as i64 || y < 0 || y >= self.profile.height() as i64 {
+            return 0;
+        }
+        self.profile.coverage()[y as usize * self.profile.width() as usize + x as usize]
+    }
+}
+
+/// Columns per block of [`SiteRows`]' index into a row.
+const ROW_BLOCK: usize = 16;
+
+/// The sites of each pixel row, for lookups around a pixel without a `width × height` grid.
+#[derive(Default)]
+pub(super) struct SiteRows {
+    /// `start[y]..start[y + 1]` are the ids of row y's sites (sites are numbered in row order,
+    /// columns ascending).
+    start: Vec<u32>,
+    /// Every site's pixel column, by id.
+    column: Vec<u32>,
+    /// Per row, for each block of [`ROW_BLOCK`] columns (and one past the last), the first id
+    /// of the row at or right of the block's first column: a lookup searches one block, not
+    /// the whole row (a row of noise holds a site in most pixels).
+    block_start: Vec<u32>,
+    blocks: usize,
+}
+
+impl SiteRows {
+    /// Indexes `sites` (in row order, columns ascending within a row) of a grid `width ×
+    /// height`.
+    pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+        self.start.clear();
+        self.start.resize(height + 1, 0);
+        for site in sites {
+            self.start[site.pixel.1 as usize + 1] += 1;
+        }
+        for y in 0..height {
+            self.start[y + 1] += self.start[y];
+        }
+        self.column.clear();
+        self.column.extend(sites.iter().map(|site| site.pixel.0));
+        self.blocks = width.div_ceil(ROW_BLOCK) + 1;
+        self.block_start.clear();
+        self.block_start.resize(height * self.blocks, 0);
+        let (start, column) = (&self.start, &self.column);
+        self.block_start.par_chunks_mut(self.blocks).enumerate().for_each(|(y, blocks)| {
+            let (mut id, end) = (start[y] as usize, start[y + 1] as usize);
+            for (block, first) in blocks.iter_mut().enumerate() {
+                while id < end && (column[id] as usize) < block * ROW_BLOCK {
+                    id += 1;
+                }
+                *first = id as u32;
+            }
+        });
+    }
+
+    /// Calls `found(id)` for every site within `reach` pixels of pixel (x, y) in both axes
+    /// (itself included), rows in order, columns ascending.
+    #[inline]
+    pub fn for_each_around(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
+        let rows = self.start.len() - 1;
+        for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
+            self.for_each_in_row(row, x, reach, &mut found);
+        }
+    }
+
+    /// The sites of pixel row `row` within `reach` columns of column `x`, columns ascending.
+    #[inline(always)]
+    fn for_each_in_row(&self, row: usize, x: usize, reach: usize, found: &mut impl FnMut(u32)) {
+        let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
+        let end = self.start[row + 1] as usize;
+        let block = (x0 as usize / ROW_BLOCK).min(self.blocks - 1);
+        let blocks = &self.block_start[row * self.blocks..(row + 1) * self.blocks];
+        let begin = blocks[block] as usize;
+        let block_end = blocks.get(block + 1).map_or(end, |&next| next as usize);
+        let first = begin + self.column[begin..block_end].partition_point(|&c| c < x0);
+        for id in first..end {
+            if self.column[id] > x1 {
+                break;
+            }
+            found(id as u32);
+        }
+    }
+}

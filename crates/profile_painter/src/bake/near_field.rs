@@ -199,7 +199,7 @@ impl NearField {
     /// one compare, so the texel pass looks up only those.
     #[inline(always)]
     pub fn near_mask(&self, x: usize, y: usize, texels: usize) -> u32 {
-        debug_assert!(x % TILE == 0 && texels <= 32);
+        debug_assert!(x.is_multiple_of(TILE) && texels <= 32);
         let row = &self.tile_of[(y / TILE) * self.tiles_wide..(y / TILE + 1) * self.tiles_wide];
         let mut mask = 0u32;
         for (t, &tile) in row.iter().skip(x / TILE).take(texels.div_ceil(TILE)).enumerate() {

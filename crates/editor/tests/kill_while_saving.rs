@@ -44,7 +44,7 @@ fn a_killed_save_leaves_the_old_or_the_new_project_complete() {
     assert!(save_with_revbump(&block_png, &target).wait().unwrap().success());
     let save_time = started.elapsed();
 
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut random = profile_painter::stress::Xorshift::new(0x2545_f491_4f6c_dd1d);
     let mut outcomes = [0usize; 2]; // old, new
     for round in 0..100 {
         let (old, new, new_png) =
@@ -59,10 +59,7 @@ fn a_killed_save_leaves_the_old_or_the_new_project_complete() {
                     .success()
             );
         }
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        let delay = save_time.mul_f64((seed % 1000) as f64 / 1000.0 * 1.2);
+        let delay = save_time.mul_f64((random.next_u64() % 1000) as f64 / 1000.0 * 1.2);
         let mut child = save_with_revbump(new_png, &target);
         std::thread::sleep(delay);
         let _ = child.kill(); // SIGKILL on Unix; it may have finished already

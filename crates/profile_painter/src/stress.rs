@@ -56,6 +56,26 @@ impl StressProfile {
     }
 }
 
+/// Marsaglia's xorshift64 (shifts 13, 7, 17): the deterministic random numbers of the tests and
+/// benchmarks' inputs. Not for anything that needs statistical quality.
+#[derive(Clone, Debug)]
+pub struct Xorshift(u64);
+
+impl Xorshift {
+    /// A generator from a non-zero seed (zero stays zero forever, so it is replaced).
+    pub fn new(seed: u64) -> Self {
+        Self(if seed == 0 { 0x9E37_79B9_7F4A_7C15 } else { seed })
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+}
+
 fn binary(size: u32, solid: impl Fn(u32, u32) -> bool) -> Result<Profile, ProfileError> {
     let mut coverage = Vec::with_capacity(size as usize * size as usize);
     for y in 0..size {

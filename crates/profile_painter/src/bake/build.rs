@@ -23,3 +23,14 @@ impl Build {
         Self::Portable
     }
 }
+
+/// Whether this CPU runs the AVX2 builds, for a test comparing them with the builds for any
+/// CPU; where it does not, says loudly that `comparison` is not tested here.
+#[cfg(all(test, target_arch = "x86_64"))]
+pub(super) fn avx2_here(comparison: &str) -> bool {
+    let here = std::arch::is_x86_feature_detected!("avx2");
+    if !here {
+        eprintln!("!!! {comparison}: NOT TESTED, this CPU has no AVX2 (only the build for any CPU runs)");
+    }
+    here
+}

@@ -477,14 +477,9 @@ mod nearest_foot {
 /// A `width × height` profile of random coverage (xorshift from `seed`): an edge through every
 /// pixel.
 #[cfg(test)]
-fn noise_profile(width: u32, height: u32, mut seed: u64) -> Profile {
-    Profile::from_fn(width, height, |_, _| {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed % 1000) as f32 / 999.0
-    })
-    .unwrap()
+fn noise_profile(width: u32, height: u32, seed: u64) -> Profile {
+    let mut random = crate::stress::Xorshift::new(seed);
+    Profile::from_fn(width, height, |_, _| (random.next_u64() % 1000) as f32 / 999.0).unwrap()
 }
 
 #[cfg(test)]
@@ -497,6 +492,9 @@ mod packing {
     /// and of noise (edges everywhere: every texel near the edge).
     #[test]
     fn packing_for_this_cpu_matches_packing_for_any_cpu() {
+        // Without AVX2 both sides are the build for any CPU; say so.
+        #[cfg(target_arch = "x86_64")]
+        crate::bake::build::avx2_here("the AVX2 packing against the packing for any CPU");
         let noise = noise_profile(96, 64, 0x2545_f491_4f6c_dd1d);
         for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
             let mut baker = ShapeBaker::default();
@@ -542,6 +540,8 @@ mod packing {
     /// bit, on a vase and on noise (corners, edges a texel apart).
     #[test]
     fn stamps_for_this_cpu_match_stamps_for_any_cpu() {
+        #[cfg(target_arch = "x86_64")]
+        crate::bake::build::avx2_here("the AVX2 stamps against the stamps for any CPU");
         let noise = noise_profile(96, 64, 0x9e37_79b9_7f4a_7c15);
         for (profile, pad_texels) in [(crate::demo::vase(256, 256).unwrap(), 5), (noise, 0)] {
             let mut baker = ShapeBaker::default();

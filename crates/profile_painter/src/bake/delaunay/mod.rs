@@ -706,12 +706,10 @@ mod tests {
             .collect();
         points.extend((0..600).map(|k| [120.5, 40.5 + k as f64 * 0.75]));
         points.extend((0..400).map(|k| [400.5 + (k % 20) as f64, 500.5 + (k / 20) as f64]));
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut random = crate::stress::Xorshift::new(0x9e37_79b9_7f4a_7c15);
         points.extend((0..800).map(|_| {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            [(seed % 60_000) as f64 / 100.0, ((seed >> 20) % 60_000) as f64 / 100.0]
+            let bits = random.next_u64();
+            [(bits % 60_000) as f64 / 100.0, ((bits >> 20) % 60_000) as f64 / 100.0]
         }));
         assert!(points.len() >= 2 * PARALLEL_POINTS);
         assert_delaunay(&points);
@@ -727,13 +725,8 @@ mod tests {
         let span: Vec<[f64; 2]> =
             vec![[0.0, 0.0], [8.0, 0.0], [4.0, 3.0], [8.0, 8.0], [0.0, 8.0], [2.5, 6.0]];
         assert_delaunay(&span);
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut unit = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed % 10_000) as f64 / 100.0
-        };
+        let mut random = crate::stress::Xorshift::new(0x2545_f491_4f6c_dd1d);
+        let mut unit = move || (random.next_u64() % 10_000) as f64 / 100.0;
         let mut random: Vec<[f64; 2]> = (0..300).map(|_| [unit(), unit()]).collect();
         random[7] = random[3];
         assert_delaunay(&random);

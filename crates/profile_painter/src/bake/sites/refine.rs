@@ -203,8 +203,7 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
     fn refinement_for_avx2_matches_refinement_for_any_cpu() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("this CPU has no AVX2: only the build for any CPU runs here");
+        if !crate::bake::build::avx2_here("the AVX2 normal refinement against the refinement for any CPU") {
             return;
         }
         let profile = crate::demo::vase(256, 256).unwrap();

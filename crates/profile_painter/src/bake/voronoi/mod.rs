@@ -299,13 +299,9 @@ mod tests {
         }
     }
 
-    fn random_source(mut seed: u64) -> impl FnMut() -> u64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            seed
-        }
+    fn random_source(seed: u64) -> impl FnMut() -> u64 {
+        let mut random = crate::stress::Xorshift::new(seed);
+        move || random.next_u64()
     }
 
     /// Points at pixel centres (collinear and cocircular everywhere): the nearest is exact.
@@ -358,8 +354,7 @@ mod tests {
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn fill_for_avx2_matches_fill_for_any_cpu() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            eprintln!("this CPU has no AVX2: only the build for any CPU runs here");
+        if !crate::bake::build::avx2_here("the AVX2 row fill against the fill for any CPU") {
             return;
         }
         let mut random = random_source(0x7f4a_7c15);

@@ -12,6 +12,9 @@ use renderer::{
 
 const SIZE: [u32; 2] = [200, 150];
 
+/// The largest angle between the GPU's and the CPU's normal at a pixel both hit (degrees).
+const NORMAL_ANGLE_BOUND_DEGREES: f64 = 0.8;
+
 struct Case {
     name: &'static str,
     params: Params,
@@ -105,6 +108,7 @@ fn gpu_matches_cpu_twin() {
         let mut agree = 0usize;
         let mut both = 0usize;
         let mut position_sum = 0.0f64;
+        let mut normal_angle_max = 0.0f64;
         let mut colour_diff_max = 0u8;
         for ((g, c), (gc, cc)) in gpu.aov.iter().zip(&cpu.aov).zip(gpu.colour.iter().zip(&cpu.colour)) {
             let (gh, ch) = (g[0] != 0.0, c[0] != 0.0);
@@ -115,6 +119,8 @@ fn gpu_matches_cpu_twin() {
                 both += 1;
                 let d: f64 = (1..4).map(|k| (g[k] as f64 - c[k] as f64).powi(2)).sum::<f64>().sqrt();
                 position_sum += d / texel;
+                let dot: f64 = (4..7).map(|k| g[k] as f64 * c[k] as f64).sum();
+                normal_angle_max = normal_angle_max.max(dot.clamp(-1.0, 1.0).acos().to_degrees());
                 for k in 0..4 {
                     colour_diff_max = colour_diff_max.max(gc[k].abs_diff(cc[k]));
                 }
@@ -123,14 +129,22 @@ fn gpu_matches_cpu_twin() {
         let agreement = agree as f64 / pixels as f64;
         let mean_position = position_sum / both.max(1) as f64;
         report.push(format!(
-            "{:<22} hits {:>6}  mask agreement {:>8.4}%  mean |Δp| {:.5} texel  max |Δcolour| {}",
+            "{:<22} hits {:>6}  mask agreement {:>8.4}%  mean |Δp| {:.5} texel  max normal angle {:.3}°  max |Δcolour| {}",
             case.name,
             cpu.hit_count(),
             100.0 * agreement,
             mean_position,
+            normal_angle_max,
             colour_diff_max
         ));
-        if both < 1000 || agreement < 0.995 || mean_position >= 0.1 {
+        // Bounds about 2 × the largest figures measured on lavapipe (mask 100 %, mean |Δp|
+        // 0.00053 texel, normal 0.4°, colour 5 / 255): a regression of either side fails.
+        if both < 1000
+            || agreement < 0.9999
+            || mean_position >= 0.001
+            || normal_angle_max >= NORMAL_ANGLE_BOUND_DEGREES
+            || colour_diff_max > 10
+        {
             failures.push(case.name);
         }
     }

@@ -1,5 +1,4 @@
-//! `revbump`: the command line (CONTRACT §3) and the editor window. Only subcommands that work
-//! are offered; `export` arrives with its issue.
+//! `revbump`: the command line (CONTRACT §3) and the editor window.
 
 fn main() -> std::process::ExitCode {
     match editor::cli::run(std::env::args_os()) {

@@ -7,8 +7,9 @@
 // The 12-triangle shape box is drawn (back faces, so the camera may be inside it; front faces
 // work too); the vertex stage hands each fragment the box point it covers and the eye, both in
 // object space, so the ray needs no window coordinates: no viewport origin, no y direction.
-// The fragment clips the ray to the box and marches. `cpu.rs` is the CPU twin of these
-// functions (same names, same f32 arithmetic); tests hold the two renders equal.
+// The fragment clips the ray to the box and marches. `cpu.rs` is the CPU twin: the same steps
+// in the same f32 arithmetic, most under the same names; `tests/gpu_vs_cpu.rs` holds the two
+// renders' hit masks, positions, normals and colours together.
 //
 // Inputs: `view` is what an engine already has each frame (model, view and projection
 // matrices, the viewport size, its depth convention); `solid` holds constants of the project.

@@ -51,7 +51,12 @@ fn first_disagreement(profile: &Profile, options: ShapeBakeOptions, filter: bool
 
 /// A profile of anti-aliased discs (kind 0), hard rectangles (1), thin lines (2) and patches
 /// of binary noise (3), each `(centre x, centre y, size, kind)` in pixels.
-fn profile_of_shapes(width: u32, height: u32, shapes: &[(f32, f32, f32, u8)], seed: u32) -> Profile {
+pub(super) fn profile_of_shapes(
+    width: u32,
+    height: u32,
+    shapes: &[(f32, f32, f32, u8)],
+    seed: u32,
+) -> Profile {
     Profile::from_fn(width, height, |i, j| {
         let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
         let mut coverage: f32 = 0.0;

@@ -399,34 +399,9 @@ mod nearest_foot {
         }
     }
 
-    /// A profile of anti-aliased discs (kind 0), hard rectangles (1) and thin vertical lines
-    /// (2), each `(centre x, centre y, size, kind)` in pixels.
+    /// Discs, rectangles and thin lines (kinds 0–2 of the whole-bake reference's shapes).
     fn profile_of_shapes(width: u32, height: u32, shapes: &[(f32, f32, f32, u8)]) -> Profile {
-        Profile::from_fn(width, height, |i, j| {
-            let (x, y) = (i as f32 + 0.5, j as f32 + 0.5);
-            let mut coverage: f32 = 0.0;
-            for &(cx, cy, r, kind) in shapes {
-                coverage = coverage.max(match kind {
-                    0 => (r - ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() + 0.5).clamp(0.0, 1.0),
-                    1 => {
-                        if (x - cx).abs() < r && (y - cy).abs() < r * 0.5 {
-                            1.0
-                        } else {
-                            0.0
-                        }
-                    }
-                    _ => {
-                        if (x - cx).abs() < 0.6 {
-                            1.0
-                        } else {
-                            0.0
-                        }
-                    }
-                });
-            }
-            coverage
-        })
-        .unwrap()
+        crate::bake::reference::profile_of_shapes(width, height, shapes, 0)
     }
 
     /// Bakes `profile` up to the stamps and searches every texel within the band of its

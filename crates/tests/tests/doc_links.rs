@@ -1,6 +1,8 @@
 //! Every relative link in README.md and docs/*.md leads to a file that exists, and every
 //! repository path the docs name in code spans (`crates/…`, `docs/…`, `benches/…`, `.ci/…`)
-//! exists: docs that point at moved or deleted files fail here.
+//! exists: docs that point at moved or deleted files fail here. Paths under a rooted entry of
+//! `.gitignore` (made by a tool, like the benchmark's virtual environment) are not looked for:
+//! a fresh clone has none of them.
 
 use std::path::{Path, PathBuf};
 
@@ -50,9 +52,16 @@ fn named_paths(text: &str) -> Vec<String> {
         .collect()
 }
 
+/// The rooted entries of `.gitignore` (`/benches/.venv` → `benches/.venv`).
+fn ignored_roots(root: &Path) -> Vec<String> {
+    let ignore = std::fs::read_to_string(root.join(".gitignore")).unwrap_or_default();
+    ignore.lines().filter_map(|line| line.trim().strip_prefix('/')).map(str::to_string).collect()
+}
+
 #[test]
 fn every_relative_link_and_named_path_in_the_docs_exists() {
     let root = repository();
+    let ignored = ignored_roots(&root);
     let mut missing = Vec::new();
     let mut checked = 0;
     for document in documents(&root) {
@@ -66,6 +75,9 @@ fn every_relative_link_and_named_path_in_the_docs_exists() {
             }
         }
         for path in named_paths(&text) {
+            if ignored.iter().any(|entry| path.starts_with(entry.as_str())) {
+                continue;
+            }
             checked += 1;
             if !root.join(&path).exists() {
                 missing.push(format!("{name}: path {path}"));

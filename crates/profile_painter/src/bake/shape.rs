@@ -441,6 +441,20 @@ mod nearest_foot {
         None
     }
 
+    /// Two feet a hair apart on one vertical line (3·10⁻⁷ texel: a one-pixel line's sites
+    /// beside the axis), whose bisectors with a cell's site cross the row at one point: the row
+    /// enters the cell that holds it, and so reaches the cells beyond (the texel at (25, 4) once
+    /// kept a foot 1.118 texel away where the nearest lies 0.556 away).
+    #[test]
+    fn a_row_enters_the_right_one_of_two_nearly_equal_cells() {
+        let profile = profile_of_shapes(27, 1, &[(26.04314, 0.0, 0.5, 2), (0.0, 0.0, 0.5, 2)]);
+        let mut baker = ShapeBaker::default();
+        let options = ShapeBakeOptions { pad_texels: 3 };
+        let (domain, _, ()) = baker.prepare(&profile, options, &mut stopwatch(), |_, _| ());
+        let wrong = baker.voronoi.first_wrong_texel(&baker.feet, 1e-3);
+        assert!(wrong.is_none(), "{}×{}: {wrong:?}", domain.width, domain.height);
+    }
+
     /// Noise: edges everywhere, every texel stamped by many segments, still the nearest.
     #[test]
     fn texels_in_noise_find_the_nearest_segment() {
@@ -531,3 +545,4 @@ mod packing {
         }
     }
 }
+

@@ -33,7 +33,42 @@ impl FootVoronoi {
                 }
             }
         }
-        (best.rank != NO_SITE).then_some(best)
+        if best.rank == NO_SITE {
+            return None;
+        }
+        // Crossings within rounding of the first (two sites a hair apart, whose bisectors with
+        // this cell's site cross the row at almost one point): the row enters the cell of the
+        // site nearest to that point, which is the cell that holds it (by exact f64 distances;
+        // the wrong one of two such cells need not touch the cells the row crosses next).
+        let tie = 1e-5 * (best.cross.abs() + 1.0);
+        let point = [f64::from(best.cross), f64::from(centre_y)];
+        let distance_sq = |rank: u32| {
+            let [x, y] = self.foot_by_rank[rank as usize];
+            (point[0] - f64::from(x)).powi(2) + (point[1] - f64::from(y)).powi(2)
+        };
+        let mut best_sq = f64::NAN;
+        for group in &self.right[first_group..first_group + count] {
+            for k in 0..GROUP {
+                let cross = group.a[k] + group.b[k] * centre_y;
+                if cross <= best.cross + tie && group.rank[k] != best.rank {
+                    if best_sq.is_nan() {
+                        best_sq = distance_sq(best.rank);
+                    }
+                    let candidate_sq = distance_sq(group.rank[k]);
+                    if candidate_sq < best_sq {
+                        best_sq = candidate_sq;
+                        best = Boundary {
+                            cross,
+                            a: group.a[k],
+                            b: group.b[k],
+                            end: group.end[k],
+                            rank: group.rank[k],
+                        };
+                    }
+                }
+            }
+        }
+        Some(best)
     }
 
     /// The cells row `y` crosses, into `new`, from those of the row above (`old`, empty for a

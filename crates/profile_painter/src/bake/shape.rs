@@ -545,4 +545,3 @@ mod packing {
         }
     }
 }
-

@@ -8,7 +8,7 @@ use profile_painter::{HeightMap, Profile};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
-use crate::manifest::{LayerEntry, Manifest, VersionProbe};
+use crate::project_json::{LayerEntry, ProjectJson, VersionProbe};
 use crate::{Project, ProjectError};
 
 /// The format name in `project.json`.
@@ -26,7 +26,7 @@ const MAX_MANIFEST_BYTES: u64 = 1 << 20;
 /// Largest uncompressed PNG layer, bytes (a 16384² 16-bit layer compresses to well under this).
 pub const MAX_LAYER_BYTES: u64 = 1 << 30;
 
-/// Largest project file, bytes: two layers at their limit and the manifest.
+/// Largest project file, bytes: two layers at their limit and `project.json`.
 pub const MAX_FILE_BYTES: u64 = 2 * MAX_LAYER_BYTES + MAX_MANIFEST_BYTES;
 
 /// Most bytes reserved ahead of reading a member, whatever its header claims.
@@ -62,7 +62,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
     let profile_png = encode("profile", project.profile.to_png_bytes())?;
     let height_png =
         project.height_map.as_ref().map(|h| encode("height map", h.to_png_bytes())).transpose()?;
-    let manifest = Manifest {
+    let json = ProjectJson {
         format: FORMAT_NAME.to_owned(),
         version: CURRENT_VERSION,
         params: project.params,
@@ -80,7 +80,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
             height: h.height(),
         }),
     };
-    let json = serde_json::to_vec_pretty(&manifest).map_err(|e| ProjectError::BadJson(e.to_string()))?;
+    let json = serde_json::to_vec_pretty(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
     let zip_error =
         |e: zip::result::ZipError| ProjectError::Encode { layer: "archive", reason: e.to_string() };
@@ -226,11 +226,11 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
     }
     let value: serde_json::Value =
         serde_json::from_slice(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
-    let manifest: Manifest = serde_json::from_value(migrate(probe.version, value)?)
+    let document: ProjectJson = serde_json::from_value(migrate(probe.version, value)?)
         .map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
-    let profile = read_layer(&mut archive, "profile", PROFILE, &manifest.profile, Profile::from_image_bytes)?;
-    let height_map = match &manifest.height_map {
+    let profile = read_layer(&mut archive, "profile", PROFILE, &document.profile, Profile::from_image_bytes)?;
+    let height_map = match &document.height_map {
         Some(entry) => {
             Some(read_layer(&mut archive, "height map", HEIGHT, entry, HeightMap::from_image_bytes)?)
         }
@@ -239,10 +239,10 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
     let project = Project {
         profile,
         height_map,
-        params: manifest.params,
-        camera: manifest.camera,
-        light: manifest.light,
-        quality: manifest.quality,
+        params: document.params,
+        camera: document.camera,
+        light: document.light,
+        quality: document.quality,
     };
     project.validate()?;
     Ok(project)

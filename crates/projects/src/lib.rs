@@ -6,8 +6,8 @@
 mod error;
 pub mod export;
 mod file;
-mod manifest;
 mod project;
+mod project_json;
 
 pub use error::ProjectError;
 pub use file::{

@@ -18,7 +18,7 @@ pub struct LayerEntry {
 /// The contents of `project.json`, format version 1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Manifest {
+pub struct ProjectJson {
     /// Always [`crate::FORMAT_NAME`].
     pub format: String,
     /// The format version the file was written in.

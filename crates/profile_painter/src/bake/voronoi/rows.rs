@@ -18,18 +18,18 @@ impl FootVoronoi {
             7 => self.group_count[rank as usize] as usize,
             count => count as usize,
         };
+        let groups = &self.right[first_group..first_group + count];
         let mut best = Boundary { cross: f32::INFINITY, a: 0.0, b: 0.0, end: 0.0, rank: NO_SITE };
-        for group in &self.right[first_group..first_group + count] {
+        // The runner-up's crossing: only where it ties with the first is a second look needed.
+        let mut second_cross = f32::INFINITY;
+        for group in groups {
             for k in 0..GROUP {
-                let cross = group.a[k] + group.b[k] * centre_y;
-                if cross < best.cross {
-                    best = Boundary {
-                        cross,
-                        a: group.a[k],
-                        b: group.b[k],
-                        end: group.end[k],
-                        rank: group.rank[k],
-                    };
+                let boundary = group.boundary(k, centre_y);
+                if boundary.cross < best.cross {
+                    second_cross = best.cross;
+                    best = boundary;
+                } else if boundary.cross < second_cross {
+                    second_cross = boundary.cross;
                 }
             }
         }
@@ -40,30 +40,23 @@ impl FootVoronoi {
         // this cell's site cross the row at almost one point): the row enters the cell of the
         // site nearest to that point, which is the cell that holds it (by exact f64 distances;
         // the wrong one of two such cells need not touch the cells the row crosses next).
-        let tie = 1e-5 * (best.cross.abs() + 1.0);
+        let last_tied = best.cross + 1e-5 * (best.cross.abs() + 1.0);
+        if second_cross > last_tied {
+            return Some(best);
+        }
         let point = [f64::from(best.cross), f64::from(centre_y)];
         let distance_sq = |rank: u32| {
             let [x, y] = self.foot_by_rank[rank as usize];
             (point[0] - f64::from(x)).powi(2) + (point[1] - f64::from(y)).powi(2)
         };
-        let mut best_sq = f64::NAN;
-        for group in &self.right[first_group..first_group + count] {
+        let mut best_sq = distance_sq(best.rank);
+        for group in groups {
             for k in 0..GROUP {
-                let cross = group.a[k] + group.b[k] * centre_y;
-                if cross <= best.cross + tie && group.rank[k] != best.rank {
-                    if best_sq.is_nan() {
-                        best_sq = distance_sq(best.rank);
-                    }
-                    let candidate_sq = distance_sq(group.rank[k]);
+                let boundary = group.boundary(k, centre_y);
+                if boundary.cross <= last_tied && boundary.rank != best.rank {
+                    let candidate_sq = distance_sq(boundary.rank);
                     if candidate_sq < best_sq {
-                        best_sq = candidate_sq;
-                        best = Boundary {
-                            cross,
-                            a: group.a[k],
-                            b: group.b[k],
-                            end: group.end[k],
-                            rank: group.rank[k],
-                        };
+                        (best, best_sq) = (boundary, candidate_sq);
                     }
                 }
             }
@@ -214,16 +207,16 @@ impl FootVoronoi {
 
 /// A row's crossing from one cell into the next.
 #[derive(Clone, Copy)]
-struct Boundary {
+pub(super) struct Boundary {
     /// Where the row crosses the bisector (texel x).
-    cross: f32,
+    pub(super) cross: f32,
     /// The bisector as x = a + b·y.
-    a: f32,
-    b: f32,
+    pub(super) a: f32,
+    pub(super) b: f32,
     /// Where its Voronoi edge ends going down (texel y).
-    end: f32,
+    pub(super) end: f32,
     /// The next cell's site, x-order rank.
-    rank: u32,
+    pub(super) rank: u32,
 }
 
 /// The cells a row crosses, left to right, and the boundaries between them (boundary k lies

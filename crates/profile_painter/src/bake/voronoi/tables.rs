@@ -6,6 +6,7 @@ use rayon::prelude::*;
 
 use super::super::delaunay::{DelaunayEdge, NO_TRIANGLE};
 use super::super::edt::NO_SITE;
+use super::rows::Boundary;
 
 /// Up to [`GROUP`] Delaunay neighbours further right of a site, with the bisectors between
 /// them: one cache line, and a fixed-size group keeps the walk's inner loop free of
@@ -23,6 +24,15 @@ pub(super) struct RightGroup {
     pub end: [f32; GROUP],
     /// The neighbours' places in x order.
     pub rank: [u32; GROUP],
+}
+
+impl RightGroup {
+    /// Lane `k`'s boundary where the row at height `centre_y` crosses it.
+    #[inline(always)]
+    pub(super) fn boundary(&self, k: usize, centre_y: f32) -> Boundary {
+        let (a, b) = (self.a[k], self.b[k]);
+        Boundary { cross: a + b * centre_y, a, b, end: self.end[k], rank: self.rank[k] }
+    }
 }
 
 /// Right neighbours per group (most sites have at most this many).

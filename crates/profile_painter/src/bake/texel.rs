@@ -59,6 +59,29 @@ impl TexelSolver<'_> {
         Some((sign * length, [gradient[0], -gradient[1]]))
     }
 
+    /// For each of the `texels` texels of row `y` from column `x` on (a chunk) with a segment
+    /// within the band, `near(k, signed, gradient)`: texel x + k's signed distance (texels) to
+    /// the nearest segment and its unit gradient (object space); `sign` holds the chunk's signs.
+    #[inline(always)]
+    fn for_each_near_texel(
+        &self,
+        x: usize,
+        y: usize,
+        texels: usize,
+        sign: &[f32],
+        mut near: impl FnMut(usize, f32, [f32; 2]),
+    ) {
+        let mut mask = self.search.near.near_mask(x, y, texels);
+        while mask != 0 {
+            let k = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            let p = [x as f32 + 0.5 + k as f32, y as f32 + 0.5];
+            if let Some((signed, gradient)) = self.near_texel(p, sign[k]) {
+                near(k, signed, gradient);
+            }
+        }
+    }
+
     /// Solves row `y`, given each texel's nearest foot point (`nearest`, perhaps with no feet:
     /// no edge anywhere), handing each chunk of [`ROW_CHUNK`] texels from texel `x` on to
     /// `emit(x, chunk)` (the chunk's texels past the row's end are not part of the map):
@@ -98,17 +121,10 @@ impl TexelSolver<'_> {
                     (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
                 }
             }
-            // Texels with a segment within the band: the nearest segment's distance.
-            let mut near = self.search.near.near_mask(x, y, ROW_CHUNK.min(width - x));
-            while near != 0 {
-                let k = near.trailing_zeros() as usize;
-                near &= near - 1;
-                let p = [x as f32 + 0.5 + k as f32, centre_y];
-                if let Some((signed, gradient)) = self.near_texel(p, chunk.sign[k]) {
-                    chunk.distance[k] = signed * self.unit;
-                    (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
-                }
-            }
+            self.for_each_near_texel(x, y, ROW_CHUNK.min(width - x), &chunk.sign, |k, signed, gradient| {
+                chunk.distance[k] = signed * self.unit;
+                (chunk.gradient_r[k], chunk.gradient_y[k]) = (gradient[0], gradient[1]);
+            });
             emit(x, &chunk);
         }
     }
@@ -188,17 +204,10 @@ impl TexelSolver<'_> {
                 }
             }
             let texels = ROW_CHUNK.min(width - x);
-            // Texels with a segment within the band: the nearest segment's distance.
-            let mut near = self.search.near.near_mask(x, y, texels);
-            while near != 0 {
-                let k = near.trailing_zeros() as usize;
-                near &= near - 1;
-                let p = [first_x + k as f32, centre_y];
-                if let Some((near_signed, gradient)) = self.near_texel(p, sign[k]) {
-                    signed[k] = near_signed;
-                    words[k] = texel_word(signed[k], gradient, sign[k], blue);
-                }
-            }
+            self.for_each_near_texel(x, y, texels, sign, |k, near_signed, gradient| {
+                signed[k] = near_signed;
+                words[k] = texel_word(signed[k], gradient, sign[k], blue);
+            });
             if let Some(out) = out.get_mut(x..x + ROW_CHUNK) {
                 // A whole chunk: fixed-length loops vectorize.
                 for k in 0..ROW_CHUNK {

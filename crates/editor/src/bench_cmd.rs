@@ -1,6 +1,7 @@
-//! `revbump bench render`: frame cost of the ray march per variant and image size, side by
-//! side in the same run with the fill-rate floor (same box, same targets, trivial fragment
-//! shader, same adapter), and the paper's stepping against safe stepping (error and cost).
+//! `revbump bench render`: frame cost of the ray march per variant and image size, through
+//! the shape box and through the hull, side by side in the same run with the fill-rate floor
+//! (the box, same targets, trivial fragment shader, same adapter), and the paper's stepping
+//! against safe stepping (error and cost).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -65,7 +66,12 @@ fn variants() -> [(&'static str, Params); 4] {
     ]
 }
 
-/// Mean steps over the pixels the box covers (steps ≥ 1) and over hits.
+/// The pixels a proxy was rasterized on (every fragment takes at least one step).
+fn covered_pixels(image: &RenderImage) -> usize {
+    image.aov.iter().filter(|a| a[7] >= 1.0).count()
+}
+
+/// Mean steps over the pixels the proxy covers (steps ≥ 1) and over hits.
 fn mean_steps(image: &RenderImage) -> (f64, f64) {
     let mean = |filter: &dyn Fn(&[f32; 8]) -> bool| {
         let (sum, count) =
@@ -287,9 +293,9 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
         Quality::default().refinement
     );
     println!(
-        "| size | variant | march ms | floor ms | ratio | steps/px (box) | steps/px (hits) | CPU twin ms |"
+        "| size | variant | proxy | fragments | march ms | box floor ms | ratio | steps/px (box fragments) | steps/px (hits) | CPU twin ms |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
     let mut cpu = Renderer::new();
     for size in [[800u32, 600], [1366, 706]] {
         for (name, params) in variants() {
@@ -304,24 +310,30 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
                 size,
                 write_misses: false,
             };
-            let shape_box = maps.shape_box(&params);
-            let frame = FrameUniforms::new(&maps, &shape_box, &settings);
-            let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
-            let floor_ms = median(&mut floor.time_frames(&context, &maps, &frame, &shape_box, frames)?);
+            let hull_box = maps.shape_box(&params);
+            let plain_box = hull_box.with_box_proxy();
+            let frame = FrameUniforms::new(&maps, &hull_box, &settings);
+            let floor_ms = median(&mut floor.time_frames(&context, &maps, &frame, &plain_box, frames)?);
             // Steps are read from a frame that writes misses too (the timed one discards them).
             let counted =
-                FrameUniforms::new(&maps, &shape_box, &FrameSettings { write_misses: true, ..settings });
-            let image = march.render(&context, &maps, &counted, &shape_box)?;
-            let (box_steps, hit_steps) = mean_steps(&image);
-            let started = Instant::now();
-            cpu.render(&maps, &settings, Backend::Cpu);
-            let cpu_ms = started.elapsed().as_secs_f64() * 1e3;
-            println!(
-                "| {}×{} | {name} | {march_ms:.2} | {floor_ms:.2} | {:.1} | {box_steps:.1} | {hit_steps:.1} | {cpu_ms:.0} |",
-                size[0],
-                size[1],
-                march_ms / floor_ms
-            );
+                FrameUniforms::new(&maps, &hull_box, &FrameSettings { write_misses: true, ..settings });
+            let box_fragments = covered_pixels(&march.render(&context, &maps, &counted, &plain_box)?);
+            for (proxy, shape_box) in [("box", plain_box), ("hull", hull_box)] {
+                let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
+                let image = march.render(&context, &maps, &counted, &shape_box)?;
+                let (steps, hit_steps) = mean_steps(&image);
+                let fragments = covered_pixels(&image);
+                let steps_over_box = steps * fragments as f64 / box_fragments.max(1) as f64;
+                let started = Instant::now();
+                cpu.render_frame(&maps, &frame, &shape_box, Backend::Cpu);
+                let cpu_ms = started.elapsed().as_secs_f64() * 1e3;
+                println!(
+                    "| {}×{} | {name} | {proxy} | {fragments} | {march_ms:.2} | {floor_ms:.2} | {:.1} | {steps_over_box:.1} | {hit_steps:.1} | {cpu_ms:.0} |",
+                    size[0],
+                    size[1],
+                    march_ms / floor_ms
+                );
+            }
         }
     }
 

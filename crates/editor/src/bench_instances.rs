@@ -1,7 +1,7 @@
 //! `revbump bench mesh`, second table: instances anywhere. N copies of the example at random
 //! transforms (position, rotation about a random axis, uniform scale), drawn by hardware
-//! instancing as N shape boxes (`vs_instanced`, one model matrix per instance, the ray march
-//! with its depth writes) and as N lathe meshes of ½-texel silhouette error (one model matrix
+//! instancing as N shape boxes and as N hulls (`vs_instanced`, one model matrix per instance,
+//! the ray march with its depth writes) and as N lathe meshes of ½-texel silhouette error (one model matrix
 //! per instance), both with a reversed-Z depth test, at 800 × 600 on the same adapter.
 
 use anyhow::Context as _;
@@ -62,8 +62,7 @@ fn time_instanced_march(
     let target = ColourDepthTarget::new(&context.device, "instances", SIZE, wgpu::TextureUsages::empty());
     Ok(renderer::gpu::time_submissions(context, frames, |encoder| {
         let mut pass = target.begin_pass(encoder);
-        pass.set_pipeline(&pipeline.pipeline);
-        resources.draw_instanced(&mut pass, instances, count);
+        resources.draw_instanced(&mut pass, &pipeline.pipelines, instances, count);
     })?)
 }
 
@@ -79,13 +78,16 @@ pub fn bench_instances(
     let params = Params { bump: 0.0, ..Params::default() };
     let shape_box = maps.shape_box(&params);
     println!(
-        "\nInstances anywhere: N copies at random positions, rotations and scales, hardware instancing of the shape box (12 triangles each, per-instance matrix) against the lathe mesh ({} triangles each, per-instance matrix), reversed-Z depth test, {} × {}, median of {frames} frames\n",
+        "\nInstances anywhere: N copies at random positions, rotations and scales, hardware instancing of the shape box (12 triangles each) and of the hull ({} triangles each), per-instance matrix, against the lathe mesh ({} triangles each, per-instance matrix), reversed-Z depth test, {} × {}, median of {frames} frames\n",
+        renderer::hull::HULL_TRIANGLES,
         mesh.indices.len() / 3,
         SIZE[0],
         SIZE[1]
     );
-    println!("| instances | shape boxes ms | lathe meshes ms | mesh / march | goal ≥ 2 from 100 |");
-    println!("|---:|---:|---:|---:|---|");
+    println!(
+        "| instances | shape boxes ms | hulls ms | lathe meshes ms | mesh / boxes | mesh / hulls | goal ≥ 2 from 100 |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---|");
     for count in [1u32, 100, 10_000] {
         let (models, camera) = random_instances(count);
         let settings = FrameSettings {
@@ -97,15 +99,17 @@ pub fn bench_instances(
             write_misses: false,
         };
         let frame = FrameUniforms::new(maps, &shape_box, &settings);
-        let resources = FrameResources::new(context, &pipeline.layout, maps, &frame, &shape_box)?;
         let columns: Vec<[[f32; 4]; 4]> = models.iter().map(Mat4::to_cols_array_2d).collect();
         let instances = context.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("instances"),
             contents: bytemuck::cast_slice(&columns),
             usage: wgpu::BufferUsages::VERTEX,
         });
-        let march_ms =
-            median(time_instanced_march(context, &pipeline, &resources, &instances, count, frames)?);
+        let mut march_ms = [0.0; 2];
+        for (ms, proxy) in march_ms.iter_mut().zip([shape_box.with_box_proxy(), shape_box]) {
+            let resources = FrameResources::new(context, &pipeline.layout, maps, &frame, &proxy)?;
+            *ms = median(time_instanced_march(context, &pipeline, &resources, &instances, count, frames)?);
+        }
         let baseline = MeshBaseline::new(
             context,
             &mesh.positions,
@@ -117,9 +121,12 @@ pub fn bench_instances(
         )
         .context("the lathe mesh baseline")?;
         let mesh_ms = median(baseline.time_frames(context, SIZE, frames)?);
-        let ratio = mesh_ms / march_ms;
+        let ratio = mesh_ms / march_ms[1];
         println!(
-            "| {count} | {march_ms:.2} | {mesh_ms:.2} | {ratio:.2} | {} |",
+            "| {count} | {:.2} | {:.2} | {mesh_ms:.2} | {:.2} | {ratio:.2} | {} |",
+            march_ms[0],
+            march_ms[1],
+            mesh_ms / march_ms[0],
             if count < 100 {
                 "—"
             } else if ratio >= 2.0 {

@@ -51,8 +51,7 @@ fn time_ray_march(
             })],
             ..Default::default()
         });
-        pass.set_pipeline(&pipeline.pipeline);
-        resources.draw(&mut pass);
+        resources.draw(&mut pass, &pipeline.pipelines);
     })?;
     let covered = renderer::gpu_mesh::count_lit(context, &colour, SIZE);
     Ok((times, covered))
@@ -125,7 +124,8 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
         let mesh_pixels = baseline.covered_pixels(&context, SIZE)?;
         let copies = (copies_per_side * copies_per_side) as u64;
         println!(
-            "| {copies} | 12 | {march_ms:.2} | {} | {mesh_ms:.2} | {:.2} | {march_pixels} / {mesh_pixels} |",
+            "| {copies} | {} | {march_ms:.2} | {} | {mesh_ms:.2} | {:.2} | {march_pixels} / {mesh_pixels} |",
+            renderer::hull::HULL_TRIANGLES,
             copies * (mesh.indices.len() / 3) as u64,
             mesh_ms / march_ms
         );

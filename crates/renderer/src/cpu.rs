@@ -8,8 +8,10 @@ use glam::{BVec3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
 use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, ViewUniforms};
+use crate::hull::ShapeHull;
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps};
+use crate::solid::ShapeBox;
 
 const SHADOW_ITERATIONS: u32 = 48;
 const SHADOW_SOFTNESS: f32 = 8.0;
@@ -55,6 +57,9 @@ pub struct CpuShader<'a> {
     eye: Vec4,
     footprint: Vec2,
     object_from_view: Mat4,
+    /// The proxy the GPU rasterizes, and whether its front faces are drawn.
+    hull: ShapeHull,
+    front_faces: bool,
 }
 
 fn lerp2(a: Vec2, b: Vec2, t: f32) -> Vec2 {
@@ -76,8 +81,22 @@ fn unorm8(value: f32) -> u8 {
 }
 
 impl<'a> CpuShader<'a> {
-    /// Binds the uniforms and maps.
+    /// Binds the uniforms and maps, for the box drawn as `frame.solid.steps[3]` says (what an
+    /// engine draws with the exported shape box: its back faces).
     pub fn new(frame: &'a FrameUniforms, maps: &'a RenderMaps) -> Self {
+        let (box_min, box_max) =
+            (Vec3::from_slice(&frame.solid.box_min), Vec3::from_slice(&frame.solid.box_max));
+        let hull = ShapeHull::of_box(Vec2::new(box_max.x, box_max.z), box_min.y, box_max.y);
+        Self::bind(frame, maps, hull, *frame)
+    }
+
+    /// Binds the uniforms and maps for `shape_box` drawn as the renderer draws it: its proxy,
+    /// by the faces [`FrameUniforms::drawing_proxy`] picks.
+    pub fn with_proxy(frame: &'a FrameUniforms, maps: &'a RenderMaps, shape_box: &ShapeBox) -> Self {
+        Self::bind(frame, maps, shape_box.hull, frame.drawing_proxy(shape_box))
+    }
+
+    fn bind(frame: &'a FrameUniforms, maps: &'a RenderMaps, hull: ShapeHull, drawn: FrameUniforms) -> Self {
         Self {
             frame,
             maps,
@@ -87,7 +106,7 @@ impl<'a> CpuShader<'a> {
             decode: Vec4::from(frame.solid.decode),
             relief: Vec4::from(frame.solid.relief),
             light: Vec4::from(frame.solid.light),
-            steps: Vec4::from(frame.solid.steps),
+            steps: Vec4::from(drawn.solid.steps),
             counts: Vec4::from(frame.solid.counts),
             flags: Vec4::from(frame.solid.flags),
             box_min: Vec4::from(frame.solid.box_min),
@@ -95,6 +114,8 @@ impl<'a> CpuShader<'a> {
             eye: eye_in_object_space(&frame.view),
             footprint: pixel_footprint(&frame.view, frame.solid.steps[1]),
             object_from_view: frame.view.view_from_object().inverse(),
+            hull,
+            front_faces: drawn.front_faces_drawn(),
         }
     }
 
@@ -398,10 +419,11 @@ impl<'a> CpuShader<'a> {
         Vec4::new(srgb_encode(linear.x), srgb_encode(linear.y), srgb_encode(linear.z), 1.0)
     }
 
-    /// The box point that pixel centre `pixel` (framebuffer coordinates, y down) covers, as
-    /// the rasterized back faces hand it to the fragment shader: where the pixel's ray leaves
-    /// the box. `None` where the ray misses the box (no fragment there on the GPU).
-    pub fn box_point(&self, pixel: Vec2) -> Option<Vec3> {
+    /// The proxy point that pixel centre `pixel` (framebuffer coordinates, y down) covers, as
+    /// the rasterized faces hand it to the fragment shader: where the pixel's ray enters the
+    /// proxy (front faces drawn) or leaves it (back faces). `None` where the ray misses the
+    /// proxy or meets it behind the eye (no fragment there on the GPU).
+    pub fn proxy_point(&self, pixel: Vec2) -> Option<Vec3> {
         let view = &self.frame.view;
         let size = Vec2::new(view.viewport[0], view.viewport[1]);
         let ndc = Vec2::new(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
@@ -424,8 +446,23 @@ impl<'a> CpuShader<'a> {
             let back = (a - centre).length() + (self.box_max.xyz() - self.box_min.xyz()).length();
             (a - back * dir, dir)
         };
-        let span = self.box_interval(origin, dir);
-        (span.y >= span.x).then(|| origin + span.y * dir)
+        let (enter, exit) = self.hull.ray_interval(origin, dir)?;
+        if self.front_faces {
+            (enter > 0.0).then(|| origin + enter * dir)
+        } else {
+            (exit >= enter.max(0.0)).then(|| origin + exit * dir)
+        }
+    }
+
+    /// Where the march starts along the ray through `point`: the box entry, or with front faces
+    /// drawn the point itself where that is farther; see the shader's `find_surface`.
+    fn march_origin(&self, point: Vec3) -> (Vec3, Vec3) {
+        let (through, dir) = self.ray_through(point);
+        let mut t_start = self.box_interval(through, dir).x;
+        if self.steps.w == 1.0 {
+            t_start = t_start.max((point - through).dot(dir));
+        }
+        (through + t_start * dir, dir)
     }
 
     /// The ray through an object-space point; see the shader's `ray_through`.
@@ -445,9 +482,8 @@ impl<'a> CpuShader<'a> {
             aov[7] = steps as f32;
             PixelResult { colour: BACKGROUND_SRGB8, aov }
         };
-        let Some(point) = self.box_point(pixel) else { return miss(0) };
-        let (through, dir) = self.ray_through(point);
-        let origin = through + self.box_interval(through, dir).x * dir;
+        let Some(point) = self.proxy_point(pixel) else { return miss(0) };
+        let (origin, dir) = self.march_origin(point);
         let m = self.march(origin, dir, self.footprint);
         if !m.hit {
             return miss(m.steps);
@@ -495,11 +531,12 @@ fn pixel_footprint(view: &ViewUniforms, min_step_pixels: f32) -> Vec2 {
     Vec2::new(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel)
 }
 
-/// Renders a whole image on the CPU (all cores). Pixels whose ray misses the shape box are the
-/// background with zero AOVs, as on the GPU where the box is not rasterized there.
-pub fn render_cpu(maps: &RenderMaps, frame: &FrameUniforms) -> RenderImage {
+/// Renders a whole image on the CPU (all cores), `shape_box`'s proxy drawn as on the GPU.
+/// Pixels whose ray misses the proxy are the background with zero AOVs, as on the GPU where
+/// nothing is rasterized there.
+pub fn render_cpu(maps: &RenderMaps, frame: &FrameUniforms, shape_box: &ShapeBox) -> RenderImage {
     let [width, height] = frame.size().map(|side| side as usize);
-    let shader = CpuShader::new(frame, maps);
+    let shader = CpuShader::with_proxy(frame, maps, shape_box);
     let mut image = RenderImage::new(width as u32, height as u32);
     image.colour.par_chunks_mut(width).zip(image.aov.par_chunks_mut(width)).enumerate().for_each(
         |(row, (colours, aovs))| {

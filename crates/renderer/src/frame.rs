@@ -292,6 +292,21 @@ impl FrameUniforms {
         Self { view, solid: SolidUniforms::new(maps, shape_box, settings) }
     }
 
+    /// The uniforms as the renderer draws `shape_box`'s proxy: by its front faces where this
+    /// frame's eye is outside the box ([`ShapeBox::draws_front_faces`]; `solid.steps[3]` = 1,
+    /// each ray starts where it enters the proxy), else by its back faces (0: how engines draw
+    /// the exported box, the value [`FrameUniforms::new`] leaves).
+    pub fn drawing_proxy(mut self, shape_box: &ShapeBox) -> Self {
+        let front = shape_box.draws_front_faces(crate::cpu::eye_in_object_space(&self.view));
+        self.solid.steps[3] = if front { 1.0 } else { 0.0 };
+        self
+    }
+
+    /// Whether the proxy is drawn by its front faces (`solid.steps[3]` = 1).
+    pub fn front_faces_drawn(&self) -> bool {
+        self.solid.steps[3] == 1.0
+    }
+
     /// Selects linear colour output, for sRGB targets (which encode themselves).
     pub fn with_linear_output(mut self, linear_output: bool) -> Self {
         self.view.viewport[3] = if linear_output { 1.0 } else { 0.0 };

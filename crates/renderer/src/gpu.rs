@@ -7,6 +7,7 @@ use profile_painter::DirtyRect;
 use wgpu::util::{BufferInitDescriptor, DeviceExt as _, TextureDataOrder};
 
 use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, SolidUniforms, ViewUniforms};
+use crate::hull::{HULL_TRIANGLES, HULL_VERTICES, ShapeHull};
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
 use crate::shader::REVOLUTION_WGSL;
@@ -115,8 +116,24 @@ impl GpuContext {
 
 /// The ray-march pipeline for offscreen frames (colour + two AOV targets + depth).
 pub struct OffscreenRenderer {
-    pipeline: wgpu::RenderPipeline,
+    pipelines: ProxyPipelines,
     layout: wgpu::BindGroupLayout,
+}
+
+/// One pipeline's two ways of drawing the proxy: its front faces (the eye outside the box; each
+/// ray starts where it enters the proxy) and its back faces (the eye inside the box).
+pub struct ProxyPipelines {
+    /// Back faces culled.
+    pub front_faces: wgpu::RenderPipeline,
+    /// Front faces culled.
+    pub back_faces: wgpu::RenderPipeline,
+}
+
+impl ProxyPipelines {
+    /// The pipeline for `front_faces` ([`FrameUniforms::front_faces_drawn`]).
+    pub fn pick(&self, front_faces: bool) -> &wgpu::RenderPipeline {
+        if front_faces { &self.front_faces } else { &self.back_faces }
+    }
 }
 
 fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
@@ -181,12 +198,13 @@ pub fn instance_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
-/// Back faces only: the box is seen from inside as well as from outside.
-pub fn box_primitive() -> wgpu::PrimitiveState {
+/// Triangles of the proxy, counter-clockwise outward, `culled` faces dropped: the front faces
+/// for drawing back faces (the proxy is seen from inside as well as from outside), or the back.
+pub fn proxy_primitive(culled: wgpu::Face) -> wgpu::PrimitiveState {
     wgpu::PrimitiveState {
         topology: wgpu::PrimitiveTopology::TriangleList,
         front_face: wgpu::FrontFace::Ccw,
-        cull_mode: Some(wgpu::Face::Front),
+        cull_mode: Some(culled),
         ..Default::default()
     }
 }
@@ -253,7 +271,7 @@ pub fn depth_state() -> wgpu::DepthStencilState {
     }
 }
 
-/// GPU copies of a frame's maps, uniforms and box, bound together.
+/// GPU copies of a frame's maps, uniforms and proxy mesh, bound together.
 pub struct FrameResources {
     shape: wgpu::Texture,
     bind_group: wgpu::BindGroup,
@@ -261,6 +279,13 @@ pub struct FrameResources {
     solid_uniforms: wgpu::Buffer,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
+    /// Whether the last frame's eye sees the proxy from outside the box.
+    front_faces: std::sync::atomic::AtomicBool,
+}
+
+/// The proxy mesh's vertices for `shape_box`.
+fn proxy_vertices(shape_box: &ShapeBox) -> [[f32; 3]; HULL_VERTICES] {
+    shape_box.hull.vertices().map(|v| v.to_array())
 }
 
 /// A single-level, single-sample 2-D texture of `size` texels.
@@ -334,17 +359,17 @@ impl FrameResources {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             })
         };
+        let frame = frame.drawing_proxy(shape_box);
         let view_uniforms = uniform_buffer("view uniforms", bytemuck::bytes_of(&frame.view));
         let solid_uniforms = uniform_buffer("solid uniforms", bytemuck::bytes_of(&frame.solid));
-        let corners = shape_box.corners().map(|c| c.to_array());
         let vertices = device.create_buffer_init(&BufferInitDescriptor {
-            label: Some("shape box vertices"),
-            contents: bytemuck::cast_slice(&corners),
+            label: Some("proxy vertices"),
+            contents: bytemuck::cast_slice(&proxy_vertices(shape_box)),
             usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
         });
         let indices = device.create_buffer_init(&BufferInitDescriptor {
-            label: Some("shape box indices"),
-            contents: bytemuck::cast_slice(&ShapeBox::TRIANGLES),
+            label: Some("proxy indices"),
+            contents: bytemuck::cast_slice(&ShapeHull::triangles()),
             usage: wgpu::BufferUsages::INDEX,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -363,16 +388,18 @@ impl FrameResources {
                 },
             ],
         });
-        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices })
+        let front_faces = std::sync::atomic::AtomicBool::new(frame.front_faces_drawn());
+        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices, front_faces })
     }
 
-    /// Updates the uniforms and the box for a new frame of the same maps (the viewport does
+    /// Updates the uniforms and the proxy for a new frame of the same maps (the viewport does
     /// this every frame; the maps are uploaded only when they change).
     pub fn update(&self, queue: &wgpu::Queue, frame: &FrameUniforms, shape_box: &ShapeBox) {
+        let frame = frame.drawing_proxy(shape_box);
         queue.write_buffer(&self.view_uniforms, 0, bytemuck::bytes_of(&frame.view));
         queue.write_buffer(&self.solid_uniforms, 0, bytemuck::bytes_of(&frame.solid));
-        let corners = shape_box.corners().map(|c| c.to_array());
-        queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&corners));
+        queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&proxy_vertices(shape_box)));
+        self.front_faces.store(frame.front_faces_drawn(), std::sync::atomic::Ordering::Relaxed);
     }
 
     /// Uploads the shape-map texels of `rect` (domain coordinates) from `maps` again: after
@@ -407,22 +434,33 @@ impl FrameResources {
         );
     }
 
-    /// Records the box draw into a render pass whose pipeline is already set.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+    /// Records the proxy's draw into a render pass with the one of `pipelines` for how the
+    /// last frame's eye sees it.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipelines: &ProxyPipelines) {
+        pass.set_pipeline(pipelines.pick(self.front_faces.load(std::sync::atomic::Ordering::Relaxed)));
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed(0..(ShapeBox::TRIANGLES.len() as u32 * 3), 0, 0..1);
+        pass.draw_indexed(0..(HULL_TRIANGLES as u32 * 3), 0, 0..1);
     }
 
-    /// Draws `count` instances of the box with a pipeline of `vs_instanced`, their model
-    /// matrices in `instances` ([`instance_vertex_layout`]).
-    pub fn draw_instanced(&self, pass: &mut wgpu::RenderPass<'_>, instances: &wgpu::Buffer, count: u32) {
+    /// Draws `count` instances of the proxy with `vs_instanced` pipelines, their model
+    /// matrices in `instances` ([`instance_vertex_layout`]), all by the faces the frame's eye
+    /// would draw of the untransformed proxy (front faces from outside: then an instance around
+    /// the eye draws nothing).
+    pub fn draw_instanced(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipelines: &ProxyPipelines,
+        instances: &wgpu::Buffer,
+        count: u32,
+    ) {
+        pass.set_pipeline(pipelines.pick(self.front_faces.load(std::sync::atomic::Ordering::Relaxed)));
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_vertex_buffer(1, instances.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed(0..(ShapeBox::TRIANGLES.len() as u32 * 3), 0, 0..count);
+        pass.draw_indexed(0..(HULL_TRIANGLES as u32 * 3), 0, 0..count);
     }
 }
 
@@ -544,7 +582,7 @@ impl OffscreenRenderer {
 
     fn with_fragment(context: &GpuContext, fragment_entry: &str) -> Self {
         let targets = [COLOUR_FORMAT, AOV_FORMAT, AOV_FORMAT];
-        let (pipeline, layout) = build_pipeline(
+        let (pipelines, layout) = build_pipelines(
             &context.device,
             "revbump offscreen",
             fragment_entry,
@@ -552,7 +590,7 @@ impl OffscreenRenderer {
             Some(depth_state()),
             false,
         );
-        Self { pipeline, layout }
+        Self { pipelines, layout }
     }
 
     fn check_size(context: &GpuContext, size: [u32; 2]) -> Result<(), GpuError> {
@@ -610,8 +648,7 @@ impl OffscreenRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
-        resources.draw(&mut pass);
+        resources.draw(&mut pass, &self.pipelines);
     }
 
     /// Renders `frames` frames (after one warm-up) without reading back, each submitted and
@@ -680,8 +717,8 @@ impl OffscreenRenderer {
 /// The editor viewport's pipeline: `fs_viewport` (colour only, misses discarded) into one
 /// target of `format`, no depth, for drawing inside another render pass (egui's).
 pub struct ViewportPipeline {
-    /// The pipeline.
-    pub pipeline: wgpu::RenderPipeline,
+    /// The pipeline, both ways of drawing the proxy.
+    pub pipelines: ProxyPipelines,
     /// Its bind group layout, for [`FrameResources::new`].
     pub layout: wgpu::BindGroupLayout,
 }
@@ -689,31 +726,31 @@ pub struct ViewportPipeline {
 impl ViewportPipeline {
     /// Compiles the pipeline for colour targets of `format`.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let (pipeline, layout) =
-            build_pipeline(device, "revbump viewport", "fs_viewport", &[format], None, false);
-        Self { pipeline, layout }
+        let (pipelines, layout) =
+            build_pipelines(device, "revbump viewport", "fs_viewport", &[format], None, false);
+        Self { pipelines, layout }
     }
 
     /// The same for instances anywhere (`vs_instanced`, [`FrameResources::draw_instanced`]),
     /// with the reversed-Z depth test so that instances hide each other.
     pub fn instanced(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let (pipeline, layout) =
-            build_pipeline(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
-        Self { pipeline, layout }
+        let (pipelines, layout) =
+            build_pipelines(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
+        Self { pipelines, layout }
     }
 }
 
-/// The shape-box pipeline of `revolution.wgsl` with fragment entry `fragment_entry`, one colour
+/// The proxy pipelines of `revolution.wgsl` with fragment entry `fragment_entry`, one colour
 /// target per format (no blending), an optional depth state, and `vs_instanced` with its
-/// instance buffer where `instanced`; with its bind group layout.
-fn build_pipeline(
+/// instance buffer where `instanced`; with their bind group layout.
+fn build_pipelines(
     device: &wgpu::Device,
     label: &str,
     fragment_entry: &str,
     formats: &[wgpu::TextureFormat],
     depth_stencil: Option<wgpu::DepthStencilState>,
     instanced: bool,
-) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+) -> (ProxyPipelines, wgpu::BindGroupLayout) {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("revolution.wgsl"),
         source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
@@ -731,26 +768,30 @@ fn build_pipeline(
             Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
         })
         .collect();
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some(if instanced { "vs_instanced" } else { "vs_main" }),
-            compilation_options: Default::default(),
-            buffers: &vertex_buffers[..if instanced { 2 } else { 1 }],
-        },
-        primitive: box_primitive(),
-        depth_stencil,
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(fragment_entry),
-            compilation_options: Default::default(),
-            targets: &targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    (pipeline, layout)
+    let pipeline = |culled| {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(if instanced { "vs_instanced" } else { "vs_main" }),
+                compilation_options: Default::default(),
+                buffers: &vertex_buffers[..if instanced { 2 } else { 1 }],
+            },
+            primitive: proxy_primitive(culled),
+            depth_stencil: depth_stencil.clone(),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fragment_entry),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let pipelines =
+        ProxyPipelines { front_faces: pipeline(wgpu::Face::Back), back_faces: pipeline(wgpu::Face::Front) };
+    (pipelines, layout)
 }

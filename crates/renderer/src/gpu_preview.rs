@@ -167,8 +167,7 @@ impl ScaledViewport {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&pipeline.pipeline);
-        resources.draw(&mut pass);
+        resources.draw(&mut pass, &pipeline.pipelines);
     }
 
     /// Draws the last low-resolution image over the pass's whole viewport.

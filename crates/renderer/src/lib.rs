@@ -14,6 +14,7 @@ pub mod gpu;
 pub mod gpu_mesh;
 #[cfg(feature = "gpu")]
 pub mod gpu_preview;
+pub mod hull;
 pub mod image;
 pub mod live;
 pub mod maps;
@@ -24,6 +25,7 @@ pub mod shader;
 pub mod solid;
 
 pub use frame::{CameraBasis, DepthRange, FrameSettings, FrameUniforms, SolidUniforms, ViewUniforms};
+pub use hull::ShapeHull;
 pub use image::RenderImage;
 pub use maps::RenderMaps;
 pub use render::{Backend, RenderOutcome, Renderer};

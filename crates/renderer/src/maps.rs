@@ -283,11 +283,8 @@ impl RenderMaps {
         let margin = 0.5 * self.extent.texel_size;
         let half_x = radius * params.repeat[0] as f32 + margin;
         let half_z = radius * params.repeat[1] as f32 + margin;
-        ShapeBox {
-            min: glam::Vec3::new(-half_x, conservative.min.y, -half_z),
-            max: glam::Vec3::new(half_x, conservative.max.y, half_z),
-            cell_radius: radius,
-        }
+        let half = glam::Vec3::new(half_x, conservative.max.y, half_z);
+        ShapeBox::new(&self.extent, params, half, conservative.min.y, radius)
     }
 
     /// Whether the shape map holds 32-bit floats (the layout patches and exports use).

@@ -62,7 +62,7 @@ impl Renderer {
     ) -> RenderOutcome {
         match backend {
             Backend::Cpu => RenderOutcome {
-                image: render_cpu(maps, frame),
+                image: render_cpu(maps, frame, shape_box),
                 backend,
                 fallback_reason: None,
                 adapter: None,
@@ -103,7 +103,7 @@ impl Renderer {
             None => self.gpu_failure.clone().unwrap_or_default(),
         };
         RenderOutcome {
-            image: render_cpu(maps, frame),
+            image: render_cpu(maps, frame, shape_box),
             backend: Backend::Cpu,
             fallback_reason: Some(failure),
             adapter: None,
@@ -115,10 +115,10 @@ impl Renderer {
         &mut self,
         maps: &RenderMaps,
         frame: &FrameUniforms,
-        _shape_box: &crate::solid::ShapeBox,
+        shape_box: &crate::solid::ShapeBox,
     ) -> RenderOutcome {
         RenderOutcome {
-            image: render_cpu(maps, frame),
+            image: render_cpu(maps, frame, shape_box),
             backend: Backend::Cpu,
             fallback_reason: Some("this build has no GPU support (feature `gpu`)".to_owned()),
             adapter: None,

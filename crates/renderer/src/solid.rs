@@ -10,6 +10,7 @@ use glam::Vec3;
 use profile_painter::Profile;
 use rayon::prelude::*;
 
+use crate::hull::ShapeHull;
 use crate::scene::Params;
 
 /// The extent of a profile's ink, row by row, in object units (CONTRACT §1): everything the
@@ -28,7 +29,8 @@ pub struct SolidExtent {
     pub inked_rows: Vec<(f32, f32, f32)>,
 }
 
-/// The 12-triangle box a variant's solid is rendered through, object space.
+/// The 12-triangle box a variant's solid is marched in, object space, and the convex hull
+/// inside it that the renderer rasterizes (engines may draw either).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShapeBox {
     /// Lowest corner.
@@ -37,6 +39,9 @@ pub struct ShapeBox {
     pub max: Vec3,
     /// The largest radius of one copy of the solid, R_max (half the repetition pitch).
     pub cell_radius: f32,
+    /// The proxy drawn for the solid: [`ShapeHull::of_solid`], or the box itself
+    /// ([`ShapeBox::with_box_proxy`]).
+    pub hull: ShapeHull,
 }
 
 /// The index of the last non-zero coverage of a row.
@@ -119,11 +124,7 @@ impl SolidExtent {
         let half_x = cell_radius * params.repeat[0] as f32;
         let half_z = cell_radius * params.repeat[1] as f32;
         let e = params.extension;
-        ShapeBox {
-            min: Vec3::new(-half_x, self.y_bot - e, -half_z),
-            max: Vec3::new(half_x, self.y_top + e, half_z),
-            cell_radius,
-        }
+        ShapeBox::new(self, params, Vec3::new(half_x, self.y_top + e, half_z), self.y_bot - e, cell_radius)
     }
 
     /// Texels of padding the shape map needs so that its domain covers the whole solid of one
@@ -142,6 +143,38 @@ impl SolidExtent {
 }
 
 impl ShapeBox {
+    /// The box `[−half.x, half.x] × [y_bot, half.y] × [−half.z, half.z]` holding copies of radius
+    /// `cell_radius`, with the hull of `extent`'s solid inside it.
+    pub fn new(extent: &SolidExtent, params: &Params, half: Vec3, y_bot: f32, cell_radius: f32) -> Self {
+        let hull = ShapeHull::of_solid(
+            extent,
+            params,
+            cell_radius,
+            glam::Vec2::new(half.x, half.z),
+            (y_bot, half.y),
+        );
+        Self { min: Vec3::new(-half.x, y_bot, -half.z), max: half, cell_radius, hull }
+    }
+
+    /// The same box drawn as itself: the 12-triangle proxy engines use, the baseline the hull is
+    /// measured against.
+    pub fn with_box_proxy(self) -> Self {
+        let hull = ShapeHull::of_box(glam::Vec2::new(self.max.x, self.max.z), self.min.y, self.max.y);
+        Self { hull, ..self }
+    }
+
+    /// Whether the eye `eye` (object space, homogeneous as the shader's `eye_in_object_space`)
+    /// sees the proxy from outside the box: then its front faces are drawn and each ray starts
+    /// where it enters the proxy; from inside, its back faces, and the ray starts at the eye.
+    /// An orthographic eye (w = 0) is always outside.
+    pub fn draws_front_faces(&self, eye: glam::Vec4) -> bool {
+        if eye.w == 0.0 {
+            return true;
+        }
+        let eye = eye.truncate() / eye.w;
+        eye.cmplt(self.min).any() || eye.cmpgt(self.max).any()
+    }
+
     /// The 8 corners, index `i` has x from bit 0, y from bit 1, z from bit 2 (0 = min, 1 = max).
     pub fn corners(&self) -> [Vec3; 8] {
         std::array::from_fn(|i| {

@@ -19,9 +19,7 @@ use std::time::Duration;
 
 use glam::{Vec2, Vec3};
 use renderer::cpu::CpuShader;
-use renderer::{
-    Backend, Camera, CameraBasis, FrameSettings, FrameUniforms, Params, RenderImage, RenderMaps, Renderer,
-};
+use renderer::{Camera, CameraBasis, FrameSettings, FrameUniforms, Params, RenderImage, RenderMaps};
 use tests::browser::{Browser, Server, Site, browser_folder, three_package};
 
 const SIZE: [u32; 2] = [320, 240];
@@ -106,7 +104,10 @@ fn reference(
     size: [u32; 2],
 ) -> RenderImage {
     let settings = settings(project, params, camera, size);
-    Renderer::new().render(maps, &settings, Backend::Cpu).image
+    // The package draws the exported box by its back faces; so does the reference.
+    let shape_box = maps.shape_box(&params).with_box_proxy();
+    let frame = FrameUniforms::new(maps, &shape_box, &settings);
+    renderer::cpu::render_cpu(maps, &frame, &shape_box)
 }
 
 fn hits(image: &RenderImage) -> Vec<bool> {

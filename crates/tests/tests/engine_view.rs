@@ -212,10 +212,14 @@ fn render_colour(scene: &Scene, frame: &FrameUniforms, instances: Option<&[Mat4]
             depth_stencil_attachment: instances.map(|_| renderer::gpu::reversed_z_depth(&depth_view)),
             ..Default::default()
         });
-        pass.set_pipeline(&pipeline.pipeline);
         match instances {
-            Some(models) => resources.draw_instanced(&mut pass, &instance_buffer, models.len() as u32),
-            None => resources.draw(&mut pass),
+            Some(models) => resources.draw_instanced(
+                &mut pass,
+                &pipeline.pipelines,
+                &instance_buffer,
+                models.len() as u32,
+            ),
+            None => resources.draw(&mut pass, &pipeline.pipelines),
         }
     }
     context.queue.submit([encoder.finish()]);

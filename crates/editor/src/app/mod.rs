@@ -741,7 +741,8 @@ impl EditorApp {
             }
             ui.separator();
             let copies = self.project.params.repeat[0] as u64 * self.project.params.repeat[1] as u64;
-            let boxes = format!("{} triangles", 12 * copies);
+            // One hull holds every copy of the grid.
+            let boxes = format!("{} triangles", renderer::hull::HULL_TRIANGLES);
             match self.lathe {
                 Some(lathe) => ui.label(format!(
                     "{boxes} (lathe mesh at ½-texel error: {}, {} × {})",

@@ -225,8 +225,7 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         if state.previewing {
             state.preview.draw(render_pass);
         } else if let Some((_, _, frame)) = &state.uploaded {
-            render_pass.set_pipeline(&state.pipeline.pipeline);
-            frame.draw(render_pass);
+            frame.draw(render_pass, &state.pipeline.pipelines);
         }
     }
 }

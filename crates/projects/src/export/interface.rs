@@ -114,7 +114,7 @@ pub const SOLID_FIELDS: [Field; 11] = [
     Field {
         name: "steps",
         kind: "vec4<f32>",
-        meaning: "x: minimum march step (object units); y: minimum step as a fraction of one pixel's width; z: the distance is read clamped to ±z (object units; 1e30 in exports: not clamped); w unused",
+        meaning: "x: minimum march step (object units); y: minimum step as a fraction of one pixel's width; z: the distance is read clamped to ±z (object units; 1e30 in exports: not clamped); w: which faces of the proxy are drawn (0: back faces, as the exported shape box is drawn, the ray starts at the box; 1: front faces of a convex proxy holding the solid, the ray starts where it enters it)",
         source: "",
     },
     Field {

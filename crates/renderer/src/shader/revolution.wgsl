@@ -4,10 +4,12 @@
 // f(p) = d(p) − e − b·clamp(y_top − p.y, 0, c), d the distance to the solid of revolution,
 // read from the shape map in p's meridian half-plane (r = √(x² + z²), y).
 //
-// The 12-triangle shape box is drawn (back faces, so the camera may be inside it; front faces
-// work too); the vertex stage hands each fragment the box point it covers and the eye, both in
-// object space, so the ray needs no window coordinates: no viewport origin, no y direction.
-// The fragment clips the ray to the box and marches. `cpu.rs` is the CPU twin: the same steps
+// A convex proxy of the solid is drawn: the 12-triangle shape box by its back faces (the
+// camera may be inside it), or the renderer's low-polygon hull inside the box (`hull.rs`), by
+// its front faces from outside the box (`steps.w` says which); the vertex stage hands each fragment the proxy point it
+// covers and the eye, both in object space, so the ray needs no window coordinates: no viewport
+// origin, no y direction. The fragment clips the ray to the box, starts it at the proxy where
+// front faces are drawn, and marches. `cpu.rs` is the CPU twin: the same steps
 // in the same f32 arithmetic, most under the same names; `tests/gpu_vs_cpu.rs` holds the two
 // renders' hit masks, positions, normals and colours together.
 //
@@ -32,7 +34,7 @@ struct Solid {
     decode: vec4<f32>,         // distance offset, distance scale, derivative scale, hit epsilon
     relief: vec4<f32>,         // tu, tv, depth-map width, height
     light: vec4<f32>,          // xyz unit direction to the light, w ambient
-    steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), unused
+    steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), proxy faces drawn (0: back, 1: front)
     counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
     flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
 }
@@ -592,10 +594,20 @@ struct Surface {
     normal: vec3<f32>,
 }
 
+// Drawn by its back faces (`steps.w` = 0), the proxy hands over where the ray leaves it, and
+// the march starts at the box entry (or at an eye inside the box); drawn by its front faces
+// (`steps.w` = 1), where the ray enters it, and the march starts there: any closed convex proxy
+// holding the solid (the box, the hull) works either way. A uniform says which, not
+// `front_facing`, whose sense engines flip for back-side materials.
 fn find_surface(in: Varyings) -> Surface {
     let through = ray_through(in.object_position, in.eye);
-    // March from the box entry, not the eye: far eyes keep their precision near the solid.
-    let origin = through.origin + box_interval(through.origin, through.dir).x * through.dir;
+    // March from the box or proxy entry, not the eye: far eyes keep their precision near the
+    // solid.
+    var t_start = box_interval(through.origin, through.dir).x;
+    if solid.steps.w == 1.0 {
+        t_start = max(t_start, dot(in.object_position - through.origin, through.dir));
+    }
+    let origin = through.origin + t_start * through.dir;
     let ray = Ray(origin, through.dir);
     let m = march(origin, ray.dir, pixel_footprint(view_from_object_of(in)));
     var s = Surface(ray, m, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0));

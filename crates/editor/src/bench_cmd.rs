@@ -339,7 +339,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
 
     println!("\nPaper vs safe stepping at 800×600 (reference: safe, 4096 iterations, 32 refinement steps)\n");
     println!(
-        "| variant | stepping | mask mismatch | position median (texel) | position max (texel) | march ms | steps/px (box) |"
+        "| variant | stepping | mask mismatch | position median (texel) | position max (texel) | march ms | steps/px (hull fragments) |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|");
     let texel = project.profile.texel_size() as f64;

@@ -7,7 +7,7 @@ use std::f32::consts::TAU;
 use glam::{BVec3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
-use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, ViewUniforms};
+use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, REFINE_SETTLED, ViewUniforms};
 use crate::hull::ShapeHull;
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps};
@@ -289,23 +289,29 @@ impl<'a> CpuShader<'a> {
             }
         }
         if result.hit && inside {
-            t = self.refine(origin, dir, [t_outside, t], [value_outside, value_inside]);
-            result.steps += self.counts.w as u32;
+            let evaluations;
+            (t, evaluations) = self.refine(origin, dir, [t_outside, t], [value_outside, value_inside]);
+            result.steps += evaluations;
         }
         result.t = t;
         result
     }
 
-    /// The surface inside a bracket; see the shader's `refine`.
-    fn refine(&self, origin: Vec3, dir: Vec3, bracket: [f32; 2], values: [f32; 2]) -> f32 {
+    /// The surface inside a bracket and the evaluations spent; see the shader's `refine`.
+    fn refine(&self, origin: Vec3, dir: Vec3, bracket: [f32; 2], values: [f32; 2]) -> (f32, u32) {
         let ([mut lo, mut hi], [mut f_lo, mut f_hi]) = (bracket, values);
         let mut side = 0;
         let narrow = 4.0 * self.steps.x;
-        for _ in 0..self.counts.w as u32 {
+        let settled = REFINE_SETTLED * self.decode.w;
+        let refinement = self.counts.w as u32;
+        for k in 0..refinement {
             let mid = if hi - lo <= narrow { secant_root(lo, hi, f_lo, f_hi) } else { 0.5 * (lo + hi) };
             let p = origin + mid * dir;
             let centre = self.cell_centre(p);
             let f_mid = self.inside_value(Self::local(p, centre));
+            if f_mid.abs() <= settled {
+                return (mid, k + 1);
+            }
             if f_mid < 0.0 {
                 (hi, f_hi) = (mid, f_mid);
                 if side == -1 {
@@ -320,7 +326,8 @@ impl<'a> CpuShader<'a> {
                 side = 1;
             }
         }
-        if hi - lo <= narrow { secant_root(lo, hi, f_lo, f_hi) } else { 0.5 * (lo + hi) }
+        let t = if hi - lo <= narrow { secant_root(lo, hi, f_lo, f_hi) } else { 0.5 * (lo + hi) };
+        (t, refinement)
     }
 
     /// Unit geometric normal at a cell-local point; see the shader.

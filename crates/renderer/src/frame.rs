@@ -16,6 +16,9 @@ pub const UNLIMITED_CHAMFER: f32 = 1.0e30;
 /// A march stops as a hit when the lower bound of the distance to the solid is below this,
 /// texels.
 pub const HIT_EPSILON_TEXELS: f32 = 0.01;
+/// Refinement ends at an evaluation within this fraction of the hit tolerance of the surface:
+/// a thousandth of it, far below the maps' reconstruction error (the shader's `REFINE_SETTLED`).
+pub const REFINE_SETTLED: f32 = 0.01;
 
 /// The smallest march step, texels: bounds the iterations spent on grazing rays; a step through
 /// the surface is caught by the sign of f and refined (the shader's `refine`).

@@ -144,3 +144,37 @@ fn stress_profiles_render_the_same_through_the_hull_and_the_box() {
         check(kind.name(), &maps, params);
     }
 }
+
+#[test]
+fn analytic_shapes_render_the_same_through_the_hull_and_the_box() {
+    use renderer::analytic::Shape;
+    for (name, shape) in Shape::all(1.0) {
+        for side in [256u32, 1024] {
+            let profile = shape.rasterize(side, side, 4);
+            let maps =
+                RenderMaps::bake(&profile, None, &Params::default(), renderer::MapPrecision::Float).unwrap();
+            let shape_box = maps.shape_box(&Params::default());
+            let (radius, y_min, y_max) = (shape_box.cell_radius, shape_box.min.y, shape_box.max.y);
+            // `bench accuracy`'s two cameras: framing the solid, and level with its top.
+            let framing = Camera::framing(shape_box.max.x, y_min, y_max);
+            let distance = 3.5 * radius.max(y_max - y_min);
+            let level = Camera {
+                eye: [0.3 * radius, y_max, distance],
+                target: [0.0, y_max, 0.0],
+                fovy_degrees: 35.0,
+            };
+            for camera in [framing, level] {
+                let a = compare(&maps, Params::default(), camera);
+                println!("{name} {side}² eye {:?}: {} hits, {} differ", camera.eye, a.hits, a.mismatched);
+                // Grazing rays that use up their iterations crawling along the surface end as
+                // misses from one start and hits from the other (docs/rendering.md).
+                assert!(
+                    a.mismatched * 400 <= a.hits,
+                    "{name} {side}²: {} of {} hits differ",
+                    a.mismatched,
+                    a.hits
+                );
+            }
+        }
+    }
+}

@@ -130,14 +130,13 @@ impl Bench {
         for scene in 0..self.scenes.len() {
             let maps = self.maps(scene, config)?;
             let exact = self.exact(scene, config)?;
-            let aov = self.render_aov(&maps, &self.settings(scene, config, ERROR_IMAGE, true))?;
+            let settings = self.settings(scene, config, ERROR_IMAGE, true);
+            let aov = self.render_aov(&maps, &settings)?;
             let agreement = compare_hits(&aov, &exact, 1.0 / config.map_side as f64);
             mismatches += agreement.mask_mismatches;
             object += agreement.object_pixels;
-            for a in aov.iter().filter(|a| a[7] >= 1.0) {
-                steps += a[7] as f64;
-                covered += 1;
-            }
+            steps += aov.iter().map(|a| a[7] as f64).sum::<f64>();
+            covered += box_pixels(&maps, &settings);
             measured.position_median_texels =
                 measured.position_median_texels.max(agreement.position_median_texels);
             measured.position_p99_texels = measured.position_p99_texels.max(agreement.position_p99_texels);
@@ -151,4 +150,17 @@ impl Bench {
         measured.frame_ms = self.frame_ms(&maps, &self.settings(0, config, COST_IMAGE, false))?;
         Ok(measured)
     }
+}
+
+/// The pixels the shape box covers in a frame of `settings`: the denominator of steps per
+/// pixel, whichever proxy the renderer draws (the hull's culled pixels count as zero steps).
+fn box_pixels(maps: &RenderMaps, settings: &FrameSettings) -> usize {
+    let shape_box = maps.shape_box(&settings.params).with_box_proxy();
+    let frame = FrameUniforms::new(maps, &shape_box, settings);
+    let shader = renderer::cpu::CpuShader::new(&frame, maps);
+    let [width, height] = settings.size;
+    (0..height)
+        .flat_map(|row| (0..width).map(move |col| glam::Vec2::new(col as f32 + 0.5, row as f32 + 0.5)))
+        .filter(|&pixel| shader.proxy_point(pixel).is_some())
+        .count()
 }

@@ -113,9 +113,14 @@ pub(super) fn csv(results: &[(&str, Config, Measured)]) -> String {
     let mut out = format!("sweep,{}\n", names.join(","));
     for (sweep, c, m) in results {
         let values: Vec<String> = COLUMNS.iter().map(|column| (column.csv)(c, m)).collect();
-        let _ = writeln!(out, "{sweep},{}", values.join(","));
+        let _ = writeln!(out, "{},{}", csv_field(sweep), values.join(","));
     }
     out
+}
+
+/// A CSV field (RFC 4180): quoted, with quotes doubled, where it holds a comma or a quote.
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_owned() }
 }
 
 /// A markdown table row of one configuration.
@@ -262,6 +267,13 @@ mod tests {
     use super::*;
 
     /// The column table writes what the hand-written rows wrote, digit for digit.
+    #[test]
+    fn a_sweep_name_with_a_comma_stays_one_csv_field() {
+        assert_eq!(csv_field("map size"), "map size");
+        assert_eq!(csv_field("grid (safe, float)"), "\"grid (safe, float)\"");
+        assert_eq!(csv_field("a \"b\""), "\"a \"\"b\"\"\"");
+    }
+
     #[test]
     fn the_column_table_writes_the_former_rows() {
         let c = Config {

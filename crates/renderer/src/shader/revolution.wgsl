@@ -46,6 +46,8 @@ struct Solid {
 
 const TAU: f32 = 6.28318530717958647692;
 const SHADOW_ITERATIONS: u32 = 48u;
+// REFINE_SETTLED of frame.rs.
+const REFINE_SETTLED: f32 = 0.01;
 const SHADOW_SOFTNESS: f32 = 8.0;
 const ALBEDO: vec3<f32> = vec3<f32>(0.78, 0.74, 0.69);
 const SPECULAR: f32 = 0.25;
@@ -288,25 +290,29 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         }
     }
     if result.hit && inside {
-        t = refine(origin, dir, vec2<f32>(t_outside, t), vec2<f32>(value_outside, value_inside));
-        result.steps += u32(solid.counts.w);
+        let refined = refine(origin, dir, vec2<f32>(t_outside, t), vec2<f32>(value_outside, value_inside));
+        t = refined.x;
+        result.steps += u32(refined.y);
     }
     result.t = t;
     return result;
 }
 
-// The surface between t_outside (implicit value f_out > 0) and t_inside (f_in < 0), with
-// `counts.w` evaluations: bisection while the bracket is wider than a few minimum steps (a
+// The surface between t_outside (implicit value f_out > 0) and t_inside (f_in < 0), with at
+// most `counts.w` evaluations: bisection while the bracket is wider than a few minimum steps (a
 // secant there may land far from the surface), regula falsi (Illinois rule) once it is narrow,
 // where the field is nearly linear; then the secant root of the last bracket, which alone is as
-// accurate as eight bisections on a bracket one minimum step wide.
-fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>) -> f32 {
+// accurate as eight bisections on a bracket one minimum step wide. An evaluation within
+// REFINE_SETTLED hit tolerances of 0 is the surface (a thousandth of the hit tolerance: far
+// below the map's reconstruction error) and ends the search. Returns (t, evaluations).
+fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>) -> vec2<f32> {
     var lo = bracket.x;
     var hi = bracket.y;
     var f_lo = values.x;
     var f_hi = values.y;
     var side = 0;
     let narrow = 4.0 * solid.steps.x;
+    let settled = REFINE_SETTLED * solid.decode.w;
     let refinement = u32(solid.counts.w);
     for (var k = 0u; k < refinement; k += 1u) {
         var mid = 0.5 * (lo + hi);
@@ -316,6 +322,9 @@ fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f3
         let p = origin + mid * dir;
         let centre = cell_centre(p);
         let f_mid = inside_value(p - vec3<f32>(centre.x, 0.0, centre.y));
+        if abs(f_mid) <= settled {
+            return vec2<f32>(mid, f32(k + 1u));
+        }
         if f_mid < 0.0 {
             hi = mid;
             f_hi = f_mid;
@@ -333,9 +342,9 @@ fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f3
         }
     }
     if hi - lo <= narrow {
-        return secant_root(lo, hi, f_lo, f_hi);
+        return vec2<f32>(secant_root(lo, hi, f_lo, f_hi), f32(refinement));
     }
-    return 0.5 * (lo + hi);
+    return vec2<f32>(0.5 * (lo + hi), f32(refinement));
 }
 
 // Where the line through (lo, f_lo) and (hi, f_hi) crosses 0, kept inside the bracket (its

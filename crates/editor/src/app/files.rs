@@ -128,8 +128,9 @@ impl EditorApp {
 
     /// Whether the project differs from the file it was opened from or last saved to.
     pub fn is_modified(&self) -> bool {
-        self.edits_since_save > 0
-            || (self.project.params, self.project.light, self.project.quality) != self.saved_settings
+        self.doc.edits_since_save > 0
+            || (self.doc.project.params, self.doc.project.light, self.doc.project.quality)
+                != self.doc.saved_settings
     }
 
     fn perform(&mut self, action: FileAction) {
@@ -144,7 +145,7 @@ impl EditorApp {
                 self.replace_project(project, Some(path.clone()));
                 format!("opened {}", path.display())
             }),
-            FileAction::Save => match self.path.clone() {
+            FileAction::Save => match self.doc.path.clone() {
                 Some(path) => self.save_to(&path),
                 None => {
                     self.dialog = Some(open_dialog(DialogKind::SaveAs, None));
@@ -155,7 +156,7 @@ impl EditorApp {
             FileAction::ImportProfile(path) => {
                 read(&path).and_then(|bytes| Ok(Profile::from_image_bytes(&bytes)?)).map(|profile| {
                     let size = (profile.width(), profile.height());
-                    self.canvas.replace(profile);
+                    self.doc.canvas.replace(profile);
                     self.profile_changed(profile_painter::DirtyRect::full(size.0, size.1));
                     format!("imported the profile {} ({} × {})", path.display(), size.0, size.1)
                 })
@@ -163,8 +164,8 @@ impl EditorApp {
             FileAction::LoadHeightMap(path) => {
                 read(&path).and_then(|bytes| Ok(HeightMap::from_image_bytes(&bytes)?)).map(|height_map| {
                     let size = (height_map.width(), height_map.height());
-                    self.height_map = Some(Arc::new(height_map));
-                    self.edits_since_save += 1;
+                    self.doc.height_map = Some(Arc::new(height_map));
+                    self.doc.edits_since_save += 1;
                     self.request_bake();
                     format!("height map {} ({} × {})", path.display(), size.0, size.1)
                 })
@@ -188,11 +189,11 @@ impl EditorApp {
         let project = self.current_project();
         projects::save(&project, path)?;
         // The work is safe in the file now: its recovery slot (and the untitled one) go.
-        self.autosave.clear(self.path.as_deref());
+        self.autosave.clear(self.doc.path.as_deref());
         self.autosave.clear(Some(path));
-        self.path = Some(path.to_path_buf());
-        self.edits_since_save = 0;
-        self.saved_settings = (project.params, project.light, project.quality);
+        self.doc.path = Some(path.to_path_buf());
+        self.doc.edits_since_save = 0;
+        self.doc.saved_settings = (project.params, project.light, project.quality);
         remember(&mut self.prefs.recent, path);
         Ok(format!("saved {}", path.display()))
     }
@@ -244,7 +245,7 @@ impl EditorApp {
                 }
                 Some(false) => {
                     self.guarded = None;
-                    self.autosave.clear(self.path.as_deref());
+                    self.autosave.clear(self.doc.path.as_deref());
                     self.perform(action);
                 }
                 None => {}
@@ -309,9 +310,9 @@ impl EditorApp {
 
     /// The File menu.
     pub(super) fn file_menu(&mut self, ui: &mut egui::Ui) {
-        let directory = self.path.as_deref().and_then(Path::parent).map(Path::to_path_buf);
+        let directory = self.doc.path.as_deref().and_then(Path::parent).map(Path::to_path_buf);
         if ui.button("New…").clicked() {
-            let profile = self.canvas.profile();
+            let profile = self.doc.canvas.profile();
             self.new_size = Some([profile.width(), profile.height()]);
         }
         if ui.button("Open…").clicked() {
@@ -341,9 +342,9 @@ impl EditorApp {
         if ui.button("Load height map PNG…").clicked() {
             self.dialog = Some(open_dialog(DialogKind::LoadHeightMap, directory.as_deref()));
         }
-        if ui.add_enabled(self.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
-            self.height_map = None;
-            self.edits_since_save += 1;
+        if ui.add_enabled(self.doc.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
+            self.doc.height_map = None;
+            self.doc.edits_since_save += 1;
             self.request_bake();
         }
         ui.separator();
@@ -382,6 +383,7 @@ impl EditorApp {
     pub fn start_export(&mut self, directory: PathBuf) {
         let project = self.current_project();
         let name = self
+            .doc
             .path
             .as_deref()
             .and_then(Path::file_name)

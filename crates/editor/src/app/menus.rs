@@ -1,0 +1,147 @@
+//! The menu bar, the canvas toolbar and the keyboard shortcuts: every command the editor has,
+//! each reachable from a menu or a button and most from a key.
+
+use super::*;
+
+impl EditorApp {
+    pub(super) fn shortcuts(&mut self, ui: &egui::Ui) {
+        use egui::{Key, KeyboardShortcut, Modifiers};
+        let pressed = |modifiers: Modifiers, key: Key| {
+            ui.ctx().input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(modifiers, key)))
+        };
+        let shift_command = Modifiers::COMMAND | Modifiers::SHIFT;
+        if pressed(shift_command, Key::Z) || pressed(Modifiers::COMMAND, Key::Y) {
+            self.redo();
+        }
+        if pressed(Modifiers::COMMAND, Key::Z) {
+            self.undo();
+        }
+        if pressed(shift_command, Key::S) {
+            let directory = self.doc.path.as_deref().and_then(std::path::Path::parent);
+            self.dialog = Some(files::open_dialog(files::DialogKind::SaveAs, directory));
+        }
+        if pressed(Modifiers::COMMAND, Key::S) {
+            self.request(FileAction::Save);
+        }
+        if pressed(Modifiers::COMMAND, Key::O) {
+            let directory = self.doc.path.as_deref().and_then(std::path::Path::parent);
+            self.dialog = Some(files::open_dialog(files::DialogKind::Open, directory));
+        }
+        if pressed(Modifiers::COMMAND, Key::N) {
+            let profile = self.doc.canvas.profile();
+            self.new_size = Some([profile.width(), profile.height()]);
+        }
+        if pressed(Modifiers::COMMAND, Key::Q) {
+            self.request(FileAction::Quit);
+        }
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
+        let keys = ui.input(|i| {
+            if i.modifiers.command {
+                return Vec::new();
+            }
+            i.keys_down.iter().copied().filter(|key| i.key_pressed(*key)).collect::<Vec<_>>()
+        });
+        for key in keys {
+            if let Some((tool, _, _)) = Tool::ALL.iter().find(|(_, _, k)| *k == key) {
+                self.panel.tool = *tool;
+            }
+            match key {
+                Key::OpenBracket => self.panel.brush.radius = (self.panel.brush.radius / 1.25).max(0.5),
+                Key::CloseBracket => self.panel.brush.radius = (self.panel.brush.radius * 1.25).min(512.0),
+                Key::Home => self.panel.fit(),
+                _ => {}
+            }
+        }
+    }
+
+    pub(super) fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| self.file_menu(ui));
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(self.doc.canvas.undo_len() > 0, egui::Button::new("Undo (Ctrl+Z)"))
+                    .clicked()
+                {
+                    self.undo();
+                }
+                if ui
+                    .add_enabled(self.doc.canvas.redo_len() > 0, egui::Button::new("Redo (Ctrl+Shift+Z)"))
+                    .clicked()
+                {
+                    self.redo();
+                }
+                ui.separator();
+                if ui.button("Invert profile").clicked() {
+                    self.apply(&PaintOp::Invert);
+                }
+                if ui.button("Clear profile").clicked() {
+                    self.apply(&PaintOp::Clear);
+                }
+            });
+            ui.menu_button("Profile", |ui| {
+                ui.label("Map size (profile width, texels)");
+                ui.horizontal(|ui| {
+                    for side in parameters::MAP_SIDES {
+                        ui.selectable_value(&mut self.resample_side, side, side.to_string());
+                    }
+                });
+                if ui.button("Resample").clicked() {
+                    self.resample(self.resample_side);
+                }
+            });
+            ui.menu_button("View", |ui| {
+                if ui.button("Fit canvas (Home)").clicked() {
+                    self.panel.fit();
+                }
+                if ui.button("Reset 3-D view").clicked() {
+                    self.orbit = OrbitCamera::from_camera(&self.doc.project.camera);
+                }
+            });
+        });
+    }
+
+    pub(super) fn canvas_toolbar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            for (tool, label, _) in Tool::ALL {
+                ui.selectable_value(&mut self.panel.tool, tool, label);
+            }
+        });
+        ui.horizontal_wrapped(|ui| {
+            let brush = &mut self.panel.brush;
+            ui.add(egui::Slider::new(&mut brush.radius, 0.5..=256.0).logarithmic(true).text("size"))
+                .on_hover_text("Brush radius in texels ([ and ] change it)");
+            ui.add(egui::Slider::new(&mut brush.hardness, 0.0..=1.0).text("hardness"));
+            ui.checkbox(&mut self.panel.shapes_erase, "shapes erase")
+                .on_hover_text("Line, rectangle, ellipse and fill remove instead of add (Alt inverts)");
+        });
+        ui.horizontal(|ui| {
+            let before = self.panel.overlay;
+            egui::ComboBox::from_label("overlay").selected_text(format!("{:?}", self.panel.overlay)).show_ui(
+                ui,
+                |ui| {
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::None, "None");
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::Distance, "Distance");
+                    ui.selectable_value(&mut self.panel.overlay, Overlay::Gradient, "Gradient");
+                },
+            );
+            if self.panel.overlay != before && self.panel.overlay != Overlay::None {
+                self.overlay_texture = None;
+                self.request_bake();
+            }
+            if ui.button("Undo").clicked() {
+                self.undo();
+            }
+            if ui.button("Redo").clicked() {
+                self.redo();
+            }
+            if ui.button("Fit").clicked() {
+                self.panel.fit();
+            }
+            if let Some(zoom) = self.panel.zoom() {
+                ui.label(format!("{:.0} %", zoom * 100.0));
+            }
+        });
+    }
+}

@@ -1,0 +1,78 @@
+//! The two central panels: the profile canvas and the live 3-D viewport (its GPU side is
+//! `viewport.rs`).
+
+use super::*;
+
+impl EditorApp {
+    pub(super) fn canvas_ui(&mut self, ui: &mut egui::Ui) {
+        self.canvas_toolbar(ui);
+        let texture = self.update_profile_texture(ui.ctx());
+        let was_stroking = self.doc.canvas.stroke_in_progress();
+        let overlay = self.overlay_texture.clone();
+        let edit = self.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref());
+        if !edit.changed.is_empty() {
+            self.profile_changed(edit.changed);
+        } else if was_stroking && !edit.stroking {
+            // The stroke ended: one more bake with the lathe estimate.
+            self.request_bake();
+        }
+    }
+
+    pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
+        self.viewport_rect = Some(rect);
+        self.orbit.handle(ui, &response);
+        ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(38, 40, 46));
+        let Some((generation, maps)) = self.bake.maps.clone() else { return };
+        let ppp = ui.ctx().pixels_per_point();
+        let size =
+            [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
+        let camera = self.orbit.camera();
+        if camera.validate().is_err() || self.doc.project.params.validate().is_err() {
+            return;
+        }
+        let settings = FrameSettings {
+            params: self.doc.project.params,
+            camera,
+            light: self.doc.project.light,
+            quality: self.doc.project.quality,
+            size,
+            write_misses: false,
+        };
+        // The box needs R_max measured on the field: once per bake and parameter change.
+        let shape_box = match self.bake.shape_box {
+            Some((key, shape_box)) if key == (generation, self.doc.project.params) => shape_box,
+            _ => {
+                let shape_box = maps.shape_box(&self.doc.project.params);
+                self.bake.shape_box = Some(((generation, self.doc.project.params), shape_box));
+                shape_box
+            }
+        };
+        // Not while painting: a measurement holds the maps, and a patch would then copy them.
+        if !self.doc.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, shape_box, &settings)
+        {
+            ui.ctx().request_repaint_after(measure::SETTLE);
+        }
+        let key = preview::ViewKey {
+            generation,
+            camera,
+            params: self.doc.project.params,
+            light: self.doc.project.light,
+            quality: self.doc.project.quality,
+            size,
+        };
+        let measured = match &self.meter.latest {
+            Some(Ok(cost)) => Some((cost.frame_ms, cost.size)),
+            _ => None,
+        };
+        let (now, last_frame_ms) = ui.input(|i| (i.time, i.unstable_dt as f64 * 1e3));
+        let (preview_size, refine_in) = self.preview.size(key, now, measured, last_frame_ms);
+        if let Some(delay) = refine_in {
+            ui.ctx().request_repaint_after(delay);
+        }
+        let gpu_state = (self.bake.ready.clone(), self.bake.upload.clone());
+        let callback =
+            ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.srgb_target, preview_size);
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
+    }
+}

@@ -88,6 +88,12 @@ pub fn measure(
     (agreement, outcome.image)
 }
 
+// Bounds about twice the worst measured case (docs/rendering.md: mismatch 0.128 % for the 3 × 2
+// sphere and 0.089 % otherwise, position median 0.032 texel, normal median 0.85°).
+const MISMATCH_BOUND: f64 = 0.0025;
+const POSITION_MEDIAN_BOUND_TEXELS: f64 = 0.06;
+const NORMAL_MEDIAN_BOUND_DEGREES: f64 = 1.5;
+
 #[test]
 fn renders_match_exact_intersections_for_all_shapes_variants_and_cameras() {
     let mut renderer = Renderer::new();
@@ -111,9 +117,9 @@ fn renders_match_exact_intersections_for_all_shapes_variants_and_cameras() {
                 );
                 let ok = a.object_pixels > 100
                     && a.non_finite == 0
-                    && a.mismatch_fraction() < 0.005
-                    && a.position_median_texels < 0.25
-                    && a.normal_median_degrees < 2.0;
+                    && a.mismatch_fraction() < MISMATCH_BOUND
+                    && a.position_median_texels < POSITION_MEDIAN_BOUND_TEXELS
+                    && a.normal_median_degrees < NORMAL_MEDIAN_BOUND_DEGREES;
                 if !ok {
                     failures.push(format!("{shape_name} {variant_name} {camera_name}: {a:?}"));
                 }
@@ -131,8 +137,8 @@ fn repetition_matches_exact_intersections() {
         let (a, _) = measure(&mut renderer, shape, params, "oblique", Backend::Cpu);
         println!("{shape_name} 3×2: {a:?}");
         assert!(a.object_pixels > 100 && a.non_finite == 0);
-        assert!(a.mismatch_fraction() < 0.005, "{shape_name}: {a:?}");
-        assert!(a.position_median_texels < 0.25, "{shape_name}: {a:?}");
-        assert!(a.normal_median_degrees < 2.0, "{shape_name}: {a:?}");
+        assert!(a.mismatch_fraction() < MISMATCH_BOUND, "{shape_name}: {a:?}");
+        assert!(a.position_median_texels < POSITION_MEDIAN_BOUND_TEXELS, "{shape_name}: {a:?}");
+        assert!(a.normal_median_degrees < NORMAL_MEDIAN_BOUND_DEGREES, "{shape_name}: {a:?}");
     }
 }

@@ -50,6 +50,10 @@ pub struct RenderArgs {
     /// Bisection refinement steps after the march.
     #[arg(long, value_name = "M")]
     refine: Option<u32>,
+    /// Aim and move the camera (its direction and field of view kept) so that the whole solid
+    /// fills the picture, whatever e, b and the repetition do; prints the camera used.
+    #[arg(long)]
+    fit: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -144,6 +148,17 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
             maps.pad_wanted, maps.pad_texels
         );
     }
+    let camera = if args.fit {
+        let fitted = camera.fitted(&maps.shape_box(&params), args.size[0] as f32 / args.size[1] as f32);
+        let [e, t] = [fitted.eye, fitted.target];
+        println!(
+            "camera fitted: --camera {},{},{},{},{},{},{}",
+            e[0], e[1], e[2], t[0], t[1], t[2], fitted.fovy_degrees
+        );
+        fitted
+    } else {
+        camera
+    };
     let settings =
         FrameSettings { params, camera, light: project.light, quality, size: args.size, write_misses: true };
     let backend = match args.backend {

@@ -482,3 +482,56 @@ fn export_from_the_editor_writes_the_current_project() {
     let renderer::maps::ShapeTexels::Float(texels) = &maps.shape else { unreachable!() };
     assert_eq!(exr.get_pixel(100, 100).0, texels[100 * maps.shape_domain.width as usize + 100]);
 }
+
+/// Whether lit surface reaches the outermost pixel rows or columns of the viewport.
+fn lit_at_the_border(harness: &mut Harness<'_, EditorApp>) -> bool {
+    let image = harness.render().expect("the wgpu test renderer renders");
+    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
+    let view = crop(&image, rect);
+    let (w, h) = view.dimensions();
+    let lit = |x: u32, y: u32| {
+        let p = view.get_pixel(x, y).0;
+        p[0] > 120 && p[1] > 120
+    };
+    (0..w).any(|x| lit(x, 1) || lit(x, h - 2)) || (0..h).any(|y| lit(1, y) || lit(w - 2, y))
+}
+
+#[test]
+fn frame_shows_the_whole_solid_after_zooming_in() {
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
+    // Zoom far in over the viewport: the solid overflows it.
+    harness.event(egui::Event::PointerMoved(rect.center()));
+    for _ in 0..40 {
+        harness.event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: egui::vec2(0.0, 60.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Unknown,
+            modifiers: egui::Modifiers::NONE,
+        });
+        harness.step();
+    }
+    harness.run_steps(20);
+    let zoomed = harness.state().view_camera();
+    assert!(lit_at_the_border(&mut harness), "zooming in did not make the solid overflow the view");
+    harness.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::F);
+    harness.run_steps(2);
+    let framed = harness.state().view_camera();
+    assert_ne!(zoomed, framed, "Shift+F did not move the camera");
+    let direction = |c: &renderer::Camera| {
+        let d = [0, 1, 2].map(|i| c.target[i] - c.eye[i]);
+        let n = d.iter().map(|v| v * v).sum::<f32>().sqrt();
+        d.map(|v| v / n)
+    };
+    let (a, b) = (direction(&zoomed), direction(&framed));
+    assert!(a[0] * b[0] + a[1] * b[1] + a[2] * b[2] > 0.999, "framing turned the view");
+    let pixels = viewport_pixels(&mut harness);
+    assert!(!lit_at_the_border(&mut harness), "after Shift+F the solid still touches the view's border");
+    assert!(
+        lit_pixels(&pixels) > pixels.len() / 4 / 10,
+        "the framed solid is small: {} lit pixels",
+        lit_pixels(&pixels)
+    );
+}

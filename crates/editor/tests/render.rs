@@ -147,3 +147,34 @@ fn gpu_backend_without_adapter_says_so_and_renders_on_the_cpu() {
     assert!(String::from_utf8_lossy(&output.stdout).contains("on the CPU"));
     assert!(out.exists() && aov.exists());
 }
+
+/// Whether any hit pixel of an AOV (`[h, w, 8]`, channel 0 the hit flag) touches the border.
+fn hits_touch_the_border(shape: &[usize], data: &[f32]) -> (bool, usize) {
+    let (height, width) = (shape[0], shape[1]);
+    let hit = |row: usize, col: usize| data[(row * width + col) * 8] > 0.5;
+    let hits =
+        (0..height).flat_map(|row| (0..width).map(move |col| (row, col))).filter(|&(r, c)| hit(r, c)).count();
+    let border = (0..width).any(|col| hit(0, col) || hit(height - 1, col))
+        || (0..height).any(|row| hit(row, 0) || hit(row, width - 1));
+    (border, hits)
+}
+
+#[test]
+fn fit_frames_the_whole_solid_where_the_project_camera_does_not() {
+    let dir = tempfile::tempdir().unwrap();
+    let (out, aov) = (dir.path().join("o.png"), dir.path().join("o.npy"));
+    let args = ["--size", "120x90", "--backend", "cpu", "--e", "0.8"];
+    let output = render(&args, &out, &aov);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let (shape, data) = read_npy(&std::fs::read(&aov).unwrap());
+    let (border, _) = hits_touch_the_border(&shape, &data);
+    assert!(border, "the project's camera was expected to cut the e = 0.8 solid");
+    let output = render(&[&args[..], &["--fit"]].concat(), &out, &aov);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("camera fitted: --camera "), "{stdout}");
+    let (shape, data) = read_npy(&std::fs::read(&aov).unwrap());
+    let (border, hits) = hits_touch_the_border(&shape, &data);
+    assert!(!border, "the fitted solid touches the picture's border");
+    assert!(hits * 5 > 120 * 90, "the fitted solid covers only {hits} of {} pixels", 120 * 90);
+}

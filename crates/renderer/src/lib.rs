@@ -7,6 +7,7 @@
 
 pub mod analytic;
 pub mod cpu;
+pub mod fit;
 pub mod frame;
 #[cfg(feature = "gpu")]
 pub mod gpu;

@@ -34,6 +34,9 @@ impl EditorApp {
         if pressed(Modifiers::COMMAND, Key::Q) {
             self.request(FileAction::Quit);
         }
+        if !ui.ctx().egui_wants_keyboard_input() && pressed(Modifiers::SHIFT, Key::F) {
+            self.frame_solid();
+        }
         if ui.ctx().egui_wants_keyboard_input() {
             return;
         }
@@ -94,6 +97,9 @@ impl EditorApp {
             ui.menu_button("View", |ui| {
                 if ui.button("Fit canvas (Home)").clicked() {
                     self.panel.fit();
+                }
+                if ui.button("Frame solid (Shift+F)").clicked() {
+                    self.frame_solid();
                 }
                 if ui.button("Reset 3-D view").clicked() {
                     self.orbit = OrbitCamera::from_camera(&self.doc.project.camera);

@@ -231,6 +231,11 @@ impl EditorApp {
         self.meter.latest.clone()
     }
 
+    /// The 3-D view's camera.
+    pub fn view_camera(&self) -> renderer::Camera {
+        self.orbit.camera()
+    }
+
     /// The variant parameters now.
     pub fn params(&self) -> Params {
         self.doc.project.params

@@ -4,6 +4,25 @@
 use super::*;
 
 impl EditorApp {
+    /// Frame (Shift+F): the 3-D view turned the same way, aimed and moved to show the whole
+    /// solid of the current parameters ([`renderer::Camera::fitted`]).
+    pub(super) fn frame_solid(&mut self) {
+        let Some((generation, maps)) = self.bake.maps.clone() else { return };
+        let params = self.doc.project.params;
+        if params.validate().is_err() {
+            return;
+        }
+        let shape_box = match self.bake.shape_box {
+            Some((key, shape_box)) if key == (generation, params) => shape_box,
+            _ => maps.shape_box(&params),
+        };
+        let aspect = self.viewport_rect.map_or(1.0, |rect| rect.width() / rect.height().max(1.0));
+        let fitted = self.orbit.camera().fitted(&shape_box, aspect);
+        if fitted.validate().is_ok() {
+            self.orbit = OrbitCamera::from_camera(&fitted);
+        }
+    }
+
     pub(super) fn canvas_ui(&mut self, ui: &mut egui::Ui) {
         self.canvas_toolbar(ui);
         let texture = self.update_profile_texture(ui.ctx());

@@ -63,7 +63,7 @@ enum BackendArg {
 }
 
 /// Largest rendered side, pixels.
-const MAX_IMAGE_SIDE: u32 = 16_384;
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
 
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("{text:?} is not WxH, e.g. 800x600"))?;
@@ -105,6 +105,44 @@ fn encode_png(width: u32, height: u32, rgba: &[u8]) -> anyhow::Result<Vec<u8>> {
 }
 
 use image::ImageEncoder as _;
+
+/// Renders `project` through `camera` at `size` into the PNG `path` as `revbump render` does
+/// with no flags but `--camera` and `--size` (the editor's File → Render image…); returns a
+/// one-line summary.
+pub fn render_to_png(
+    project: &projects::Project,
+    camera: Camera,
+    size: [u32; 2],
+    path: &Path,
+) -> anyhow::Result<String> {
+    if size.iter().any(|&side| side == 0 || side > MAX_IMAGE_SIDE) {
+        anyhow::bail!("each side must be 1 to {MAX_IMAGE_SIDE} pixels, got {} × {}", size[0], size[1]);
+    }
+    camera.validate().context("invalid camera")?;
+    let maps = RenderMaps::bake(
+        &project.profile,
+        project.height_map.as_ref(),
+        &project.params,
+        project.quality.precision,
+    )
+    .context("the project's profile has no solid pixel, so there is nothing to render")?;
+    let settings = FrameSettings {
+        params: project.params,
+        camera,
+        light: project.light,
+        quality: project.quality,
+        size,
+        write_misses: true,
+    };
+    let outcome = Renderer::new().render(&maps, &settings, Backend::Gpu);
+    let image = &outcome.image;
+    let png = encode_png(image.width, image.height, image.colour.as_flattened())?;
+    std::fs::write(path, png).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(match outcome.adapter {
+        Some(adapter) => format!("{} × {} on {adapter}", size[0], size[1]),
+        None => format!("{} × {} on the CPU", size[0], size[1]),
+    })
+}
 
 /// Runs `revbump render`.
 pub fn render(args: &RenderArgs) -> anyhow::Result<()> {

@@ -535,3 +535,58 @@ fn frame_shows_the_whole_solid_after_zooming_in() {
         lit_pixels(&pixels)
     );
 }
+
+#[test]
+fn render_image_writes_the_pixels_revbump_render_makes() {
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let dir = tempfile::tempdir().unwrap();
+    let from_editor = dir.path().join("editor.png");
+    harness.state_mut().set_render_size([160, 90]);
+    harness.state_mut().request(editor::app::FileAction::RenderImage(from_editor.clone()));
+    let started = Instant::now();
+    while harness.state().exporting() {
+        harness.step();
+        assert!(started.elapsed() < Duration::from_secs(120), "the render never finished");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    harness.step();
+    assert!(harness.state().status().starts_with("rendered "), "{}", harness.state().status());
+    let camera = harness.state().view_camera();
+    let [e, t] = [camera.eye, camera.target];
+    let from_cli = dir.path().join("cli.png");
+    let project = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/vase.revbump");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_revbump"))
+        .arg("render")
+        .arg(project)
+        .args(["--size", "160x90", "--out"])
+        .arg(&from_cli)
+        .arg("--camera")
+        .arg(format!("{},{},{},{},{},{},{}", e[0], e[1], e[2], t[0], t[1], t[2], camera.fovy_degrees))
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let a = image::open(&from_editor).unwrap().to_rgba8();
+    let b = image::open(&from_cli).unwrap().to_rgba8();
+    assert_eq!(a.dimensions(), (160, 90));
+    assert!(a == b, "File → Render image… and revbump render differ");
+    assert!(lit_pixels(a.as_raw()) > 500, "the rendered image shows no object");
+}
+
+#[test]
+fn the_turntable_turns_the_view_about_the_axis() {
+    let mut harness = harness();
+    wait_for_bake(&mut harness);
+    let before = harness.state().view_camera();
+    harness.get_by_label("View").click();
+    harness.run_steps(2);
+    harness.get_by_label("Turntable").click();
+    harness.run_steps(30);
+    let after = harness.state().view_camera();
+    assert_eq!(before.target, after.target, "the turntable moved the target");
+    let radius = |c: &renderer::Camera| (c.eye[0] - c.target[0]).hypot(c.eye[2] - c.target[2]);
+    assert!((radius(&before) - radius(&after)).abs() < 1e-3 * radius(&before), "the distance changed");
+    assert!((before.eye[1] - after.eye[1]).abs() < 1e-4, "the height changed");
+    let moved = (before.eye[0] - after.eye[0]).hypot(before.eye[2] - after.eye[2]);
+    assert!(moved > 1e-3 * radius(&before), "the view did not turn: moved {moved}");
+}

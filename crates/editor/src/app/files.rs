@@ -33,6 +33,9 @@ pub enum FileAction {
     LoadHeightMap(PathBuf),
     /// Export maps, shape box, shaders and manifest into this folder (`revbump export`).
     Export(PathBuf),
+    /// Render the 3-D view's camera at the Render image size into this PNG (the pixels
+    /// `revbump render` makes of the same project and camera).
+    RenderImage(PathBuf),
     /// Close the window.
     Quit,
 }
@@ -63,6 +66,8 @@ pub enum DialogKind {
     LoadHeightMap,
     /// Pick the export folder.
     Export,
+    /// Pick where to write a rendered image.
+    RenderImage,
 }
 
 /// Opens a native dialog on its own thread.
@@ -75,6 +80,7 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
         DialogKind::ImportProfile => FileAction::ImportProfile,
         DialogKind::LoadHeightMap => FileAction::LoadHeightMap,
         DialogKind::Export => FileAction::Export,
+        DialogKind::RenderImage => FileAction::RenderImage,
     };
     std::thread::spawn(move || {
         let mut dialog = rfd::FileDialog::new();
@@ -92,6 +98,11 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
                 dialog.add_filter("PNG image", &["png"]).pick_file()
             }
             DialogKind::Export => dialog.set_title("Export for engines into…").pick_folder(),
+            DialogKind::RenderImage => dialog
+                .add_filter("PNG image", &["png"])
+                .set_file_name("render.png")
+                .save_file()
+                .map(|path| if path.extension().is_none() { path.with_extension("png") } else { path }),
         };
         let _ = send.send(path);
     });
@@ -172,6 +183,10 @@ impl EditorApp {
             }
             FileAction::Export(directory) => {
                 self.start_export(directory);
+                return;
+            }
+            FileAction::RenderImage(path) => {
+                self.start_render_image(path);
                 return;
             }
             FileAction::Quit => {
@@ -352,6 +367,15 @@ impl EditorApp {
         if ui.add_enabled(!exporting, egui::Button::new("Export for engines…")).clicked() {
             self.dialog = Some(open_dialog(DialogKind::Export, directory.as_deref()));
         }
+        ui.horizontal(|ui| {
+            if ui.add_enabled(!exporting, egui::Button::new("Render image…")).clicked() {
+                self.dialog = Some(open_dialog(DialogKind::RenderImage, directory.as_deref()));
+            }
+            let largest = crate::render_cmd::MAX_IMAGE_SIDE;
+            ui.add(egui::DragValue::new(&mut self.render_size[0]).range(1..=largest).suffix(" px"));
+            ui.label("×");
+            ui.add(egui::DragValue::new(&mut self.render_size[1]).range(1..=largest).suffix(" px"));
+        });
         ui.separator();
         if ui.button("Quit (Ctrl+Q)").clicked() {
             self.request(FileAction::Quit);
@@ -399,6 +423,24 @@ impl EditorApp {
                 format!("exported {} files ({bytes} bytes) into {}", files.len(), directory.display())
             })
             .map_err(|error| format!("export failed: {error}"));
+            let _ = send.send(ExportMessage::Done(result));
+        });
+    }
+
+    /// Renders the project as it is now through the 3-D view's camera at `render_size` into
+    /// the PNG `path`, on a thread, as `revbump render` does (the same bake, renderer and
+    /// encoder); progress and the result show in the status bar.
+    pub fn start_render_image(&mut self, path: PathBuf) {
+        let project = self.current_project();
+        let camera = self.orbit.camera();
+        let size = self.render_size;
+        let (send, receive) = channel();
+        self.export_job = Some(receive);
+        std::thread::spawn(move || {
+            let _ = send.send(ExportMessage::Stage(format!("rendering {} × {}", size[0], size[1])));
+            let result = crate::render_cmd::render_to_png(&project, camera, size, &path)
+                .map(|summary| format!("rendered {} ({summary})", path.display()))
+                .map_err(|error| format!("render failed: {error:#}"));
             let _ = send.send(ExportMessage::Done(result));
         });
     }

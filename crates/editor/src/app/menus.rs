@@ -101,6 +101,7 @@ impl EditorApp {
                 if ui.button("Frame solid (Shift+F)").clicked() {
                     self.frame_solid();
                 }
+                ui.checkbox(&mut self.turntable, "Turntable");
                 if ui.button("Reset 3-D view").clicked() {
                     self.orbit = OrbitCamera::from_camera(&self.doc.project.camera);
                 }

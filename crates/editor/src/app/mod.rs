@@ -117,6 +117,10 @@ pub struct EditorApp {
     export_job: Option<std::sync::mpsc::Receiver<files::ExportMessage>>,
     quit_confirmed: bool,
     resample_side: u32,
+    /// File → Render image…'s size, pixels.
+    render_size: [u32; 2],
+    /// View → Turntable: the 3-D view turns about the axis.
+    turntable: bool,
     title: String,
     viewport_rect: Option<egui::Rect>,
 }
@@ -231,6 +235,11 @@ impl EditorApp {
         self.meter.latest.clone()
     }
 
+    /// Sets File → Render image…'s size, pixels.
+    pub fn set_render_size(&mut self, size: [u32; 2]) {
+        self.render_size = size;
+    }
+
     /// The 3-D view's camera.
     pub fn view_camera(&self) -> renderer::Camera {
         self.orbit.camera()
@@ -301,6 +310,8 @@ impl EditorApp {
             dialog: None,
             export_job: None,
             quit_confirmed: false,
+            render_size: [1920, 1080],
+            turntable: false,
             title: String::new(),
             viewport_rect: None,
         };

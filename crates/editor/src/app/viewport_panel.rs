@@ -3,6 +3,9 @@
 
 use super::*;
 
+/// View → Turntable's period, seconds.
+const TURNTABLE_PERIOD_S: f32 = 12.0;
+
 impl EditorApp {
     /// Frame (Shift+F): the 3-D view turned the same way, aimed and moved to show the whole
     /// solid of the current parameters ([`renderer::Camera::fitted`]).
@@ -41,6 +44,12 @@ impl EditorApp {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
         self.viewport_rect = Some(rect);
         self.orbit.handle(ui, &response);
+        if self.turntable {
+            // A turn every 12 seconds, whatever the frame rate.
+            let dt = ui.input(|i| i.stable_dt).min(0.1);
+            self.orbit.yaw += dt * std::f32::consts::TAU / TURNTABLE_PERIOD_S;
+            ui.ctx().request_repaint();
+        }
         ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(38, 40, 46));
         let Some((generation, maps)) = self.bake.maps.clone() else { return };
         let ppp = ui.ctx().pixels_per_point();

@@ -56,14 +56,10 @@ fn median(values: &mut [f64]) -> f64 {
     values[values.len() / 2]
 }
 
-fn variants() -> [(&'static str, Params); 4] {
+/// The four variant presets with the example's bump, named with their parameters.
+fn variants() -> [(String, Params); 4] {
     let base = Params { bump: 0.01, ..Params::default() };
-    [
-        ("revolution (e=0, b=0)", base),
-        ("extended (e=0.05)", Params { extension: 0.05, ..base }),
-        ("beveled (b=0.3)", Params { bevel: 0.3, ..base }),
-        ("chamfered (b=0.6, c=0.1)", Params { bevel: 0.6, chamfer: Some(0.1), ..base }),
-    ]
+    renderer::presets::VARIANT_PRESETS.map(|preset| (preset.label(), preset.params(base)))
 }
 
 /// The pixels a proxy was rasterized on (every fragment takes at least one step).
@@ -343,11 +339,10 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     );
     println!("|---|---|---:|---:|---:|---:|---:|");
     let texel = project.profile.texel_size() as f64;
-    for (name, params) in [
-        ("beveled (b=0.3)", variants()[2].1),
-        ("chamfered (b=0.6, c=0.1)", variants()[3].1),
-        ("steep bevel (b=2)", Params { bevel: 2.0, ..variants()[0].1 }),
-    ] {
+    let [_, _, beveled, chamfered] = variants();
+    for (name, params) in
+        [beveled, chamfered, ("steep bevel (b = 2)".to_owned(), Params { bevel: 2.0, ..variants()[0].1 })]
+    {
         let maps =
             RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, Default::default())
                 .context("the profile is empty")?;

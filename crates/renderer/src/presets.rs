@@ -5,7 +5,60 @@
 
 use serde::Deserialize;
 
-use crate::scene::Quality;
+use crate::scene::{Params, Quality};
+
+/// One of the contract's four variants at the parameters revbump offers it with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VariantPreset {
+    /// "revolution", "extended", "beveled" or "chamfered".
+    pub name: &'static str,
+    /// Extension e, object units.
+    pub extension: f32,
+    /// Bevel slope b.
+    pub bevel: f32,
+    /// Chamfer depth c, object units (`None`: unlimited).
+    pub chamfer: Option<f32>,
+}
+
+/// The four variants, one list for the editor's preset buttons, `bench render`, `bench
+/// accuracy` and the analytic tests.
+pub const VARIANT_PRESETS: [VariantPreset; 4] = [
+    VariantPreset { name: "revolution", extension: 0.0, bevel: 0.0, chamfer: None },
+    VariantPreset { name: "extended", extension: 0.05, bevel: 0.0, chamfer: None },
+    VariantPreset { name: "beveled", extension: 0.0, bevel: 0.3, chamfer: None },
+    VariantPreset { name: "chamfered", extension: 0.0, bevel: 0.6, chamfer: Some(0.1) },
+];
+
+impl VariantPreset {
+    /// `base` with this variant's e, b and c.
+    pub fn params(&self, base: Params) -> Params {
+        Params { extension: self.extension, bevel: self.bevel, chamfer: self.chamfer, ..base }
+    }
+
+    /// Whether `params` has this variant's e, b and c.
+    pub fn matches(&self, params: &Params) -> bool {
+        params.extension == self.extension && params.bevel == self.bevel && params.chamfer == self.chamfer
+    }
+
+    /// The name with its non-zero parameters, e.g. "chamfered (b = 0.6, c = 0.1)".
+    pub fn label(&self) -> String {
+        let mut values = Vec::new();
+        if self.extension != 0.0 {
+            values.push(format!("e = {}", self.extension));
+        }
+        if self.bevel != 0.0 {
+            values.push(format!("b = {}", self.bevel));
+        }
+        if let Some(c) = self.chamfer {
+            values.push(format!("c = {c}"));
+        }
+        if values.is_empty() {
+            format!("{} (e = 0, b = 0)", self.name)
+        } else {
+            format!("{} ({})", self.name, values.join(", "))
+        }
+    }
+}
 
 /// One preset and what it measured.
 #[derive(Clone, Debug, PartialEq, Deserialize)]

@@ -12,14 +12,9 @@ use tests::analytic::{Agreement, ExactCamera, ExactSolid, Shape, compare};
 const SIDE: u32 = 512;
 const IMAGE: [u32; 2] = [320, 240];
 
-/// The four variants of the contract.
+/// The four variants of the contract, at the presets' parameters.
 pub fn variants() -> [(&'static str, Params); 4] {
-    [
-        ("basic", Params::default()),
-        ("extended", Params { extension: 0.06, ..Params::default() }),
-        ("beveled", Params { bevel: 0.35, ..Params::default() }),
-        ("chamfered", Params { bevel: 0.8, chamfer: Some(0.12), ..Params::default() }),
-    ]
+    renderer::presets::VARIANT_PRESETS.map(|preset| (preset.name, preset.params(Params::default())))
 }
 
 /// Names of the test cameras.
@@ -88,8 +83,8 @@ pub fn measure(
     (agreement, outcome.image)
 }
 
-// Bounds about twice the worst measured case (docs/rendering.md: mismatch 0.128 % for the 3 × 2
-// sphere and 0.089 % otherwise, position median 0.032 texel, normal median 0.85°).
+// Bounds about twice the worst measured case (docs/rendering.md: mismatch 0.129 % for the cone
+// and 0.128 % for the 3 × 2 sphere, position median 0.032 texel, normal median 0.85°).
 const MISMATCH_BOUND: f64 = 0.0025;
 const POSITION_MEDIAN_BOUND_TEXELS: f64 = 0.06;
 const NORMAL_MEDIAN_BOUND_DEGREES: f64 = 1.5;

@@ -18,22 +18,14 @@ pub struct ParameterChange {
 /// Sides offered for resampling the profile (the map size), texels.
 pub const MAP_SIDES: [u32; 6] = [128, 256, 512, 1024, 2048, 4096];
 
-/// The variant presets: (name, e, b, c).
-pub const PRESETS: [(&str, f32, f32, Option<f32>); 4] = [
-    ("Revolution", 0.0, 0.0, None),
-    ("Extended", 0.05, 0.0, None),
-    ("Beveled", 0.0, 0.3, None),
-    ("Chamfered", 0.0, 0.6, Some(0.1)),
-];
-
 /// The variant and its sliders.
 pub fn variant_ui(ui: &mut egui::Ui, params: &mut Params) {
     ui.horizontal_wrapped(|ui| {
-        for (name, extension, bevel, chamfer) in PRESETS {
-            let selected =
-                params.extension == extension && params.bevel == bevel && params.chamfer == chamfer;
-            if ui.selectable_label(selected, name).clicked() {
-                *params = Params { extension, bevel, chamfer, ..*params };
+        for preset in renderer::presets::VARIANT_PRESETS {
+            let mut name = preset.name.to_owned();
+            name[..1].make_ascii_uppercase();
+            if ui.selectable_label(preset.matches(params), name).clicked() {
+                *params = preset.params(*params);
             }
         }
     });

@@ -53,7 +53,10 @@ pub(super) fn charts(
     })?;
     let stepping = in_sweep("iterations × stepping");
     let steps = crate::chart_png::ui_to_png(context, size, |ui| {
-        ui.label("Chamfered (b = 0.8, c = 0.12), 8 refinement steps: mismatch against march iterations, safe and paper stepping");
+        ui.label(format!(
+            "{}, 8 refinement steps: mismatch against march iterations, safe and paper stepping",
+            renderer::presets::VARIANT_PRESETS[3].label()
+        ));
         Plot::new("stepping")
             .legend(Legend::default())
             .x_axis_label("log2 iterations")

@@ -73,12 +73,7 @@ struct Measured {
 }
 
 fn variants() -> [(&'static str, Params); 4] {
-    [
-        ("revolution", Params::default()),
-        ("extended", Params { extension: 0.06, ..Params::default() }),
-        ("beveled", Params { bevel: 0.35, ..Params::default() }),
-        ("chamfered", Params { bevel: 0.8, chamfer: Some(0.12), ..Params::default() }),
-    ]
+    renderer::presets::VARIANT_PRESETS.map(|preset| (preset.name, preset.params(Params::default())))
 }
 
 fn base() -> Config {
@@ -111,7 +106,9 @@ fn sweeps(quick: bool) -> Vec<(&'static str, Vec<Config>)> {
         stepping
             .push(Config { quality: Quality { iterations: 32, refinement: m, ..base.quality }, ..chamfered });
     }
-    list.push(("iterations × stepping (chamfered b = 0.8, c = 0.12)", stepping));
+    // Sweep names live as long as the run (one string).
+    let name = format!("iterations × stepping ({})", renderer::presets::VARIANT_PRESETS[3].label());
+    list.push((&*name.leak(), stepping));
     list.push((
         "refinement steps",
         refinements.iter().map(|&m| with(Quality { refinement: m, ..base.quality })).collect(),

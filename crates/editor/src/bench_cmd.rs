@@ -101,21 +101,21 @@ enum PreviewPath {
 }
 
 /// Edit → preview latency, the editor's loop without the window: a stroke step on the canvas
-/// (with undo tiles), the snapshot the UI sends the bake thread, the bake (a live patch or a
-/// full re-bake), the patch applied to the UI's copy of the maps, and the changed texels
-/// written into the GPU texture with the queue waited on. Both paths run on the same stroke,
-/// side by side, in one run.
+/// (with undo tiles), the changed pixels sent to the editor's own bake thread
+/// ([`BakeWorker`](crate::app::bake_worker::BakeWorker), which patches its live maps as it
+/// does for the window), the patch applied to the UI's copy of the maps, and the changed
+/// texels written into the GPU texture with the queue waited on. The baseline re-bakes the
+/// whole map per step instead. Both paths run on the same stroke, side by side, in one run.
 /// The editor's viewport panel at the default window size, pixels.
 const VIEWPORT: [u32; 2] = [553, 734];
 
 fn bench_edit(steps: u32) -> anyhow::Result<()> {
-    use crate::app::bake_worker::ProfileUpdate;
+    use crate::app::bake_worker::{BakeJob, BakeWorker, Baked, ProfileUpdate};
     use crate::app::preview;
-    use profile_painter::{Brush, Canvas, PaintMode};
+    use profile_painter::{Brush, Canvas, DirtyRect, PaintMode};
     use renderer::MapPrecision;
     use renderer::gpu::{FrameResources, ViewportPipeline};
     use renderer::gpu_preview::ScaledViewport;
-    use renderer::live::LiveMaps;
 
     let context = GpuContext::new().context("the edit benchmark needs a GPU adapter")?;
     let pipeline = ViewportPipeline::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
@@ -158,11 +158,25 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 continue; // the baseline at 4096² takes seconds per step
             }
             let profile = profile_painter::demo::vase(side, side).context("the demo profile")?;
-            let mut worker_profile = Some(profile.clone());
             let mut canvas = Canvas::new(profile);
-            let mut live = LiveMaps::bake(canvas.profile(), None, &params, MapPrecision::Float)
-                .context("the demo profile is empty")?;
-            let mut ui_maps = live.maps().clone();
+            // The editor's bake thread, started on the whole profile as the editor starts it.
+            let worker = BakeWorker::start(|| {}, None);
+            let job = |generation, profile, changed, live| BakeJob {
+                generation,
+                profile,
+                changed,
+                live,
+                height_map: None,
+                params,
+                precision: MapPrecision::Float,
+                overlay: crate::app::Overlay::None,
+            };
+            worker.request(job(1, ProfileUpdate::Whole(canvas.profile().clone()), DirtyRect::EMPTY, false));
+            let mut ui_maps = match worker.wait_for(1).map(|result| result.baked) {
+                Some(Baked::Full { maps: Some(maps), .. }) => maps,
+                _ => anyhow::bail!("the bake thread did not bake the demo profile"),
+            };
+            let mut worker_profile = Some(canvas.profile().clone());
             let shape_box = ui_maps.shape_box(&params);
             let settings = FrameSettings {
                 params,
@@ -191,23 +205,33 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 let started = Instant::now();
                 let changed = canvas.stroke_to([(0.55 + 0.2 * t) * scale, (0.2 + 0.6 * t) * scale]);
                 // What the UI sends the bake thread: the changed pixels only.
-                ProfileUpdate::region(canvas.profile(), changed).apply(&mut worker_profile);
-                let snapshot = worker_profile.as_ref().expect("set above");
+                let update = ProfileUpdate::region(canvas.profile(), changed);
                 let stroked = Instant::now();
                 let dirty = match path {
-                    PreviewPath::LivePatch => match live.patch(snapshot, changed, &params) {
-                        Some(patch) => {
-                            ui_maps.apply_patch(&patch);
-                            Some(patch.rect)
+                    PreviewPath::LivePatch => {
+                        let generation = 2 + step as u64;
+                        worker.request(job(generation, update, changed, true));
+                        let result = worker.wait_for(generation).context("the bake thread stopped")?;
+                        // As the editor takes a result in (`EditorApp::receive`).
+                        match result.baked {
+                            Baked::Patch(patch) => {
+                                std::sync::Arc::make_mut(&mut ui_maps).apply_patch(&patch);
+                                Some(patch.rect)
+                            }
+                            Baked::Full { maps: Some(maps), .. } => {
+                                ui_maps = maps;
+                                None
+                            }
+                            _ => anyhow::bail!("the bake thread returned no maps"),
                         }
-                        None => {
-                            ui_maps = live.maps().clone();
-                            None
-                        }
-                    },
+                    }
                     PreviewPath::FullBake => {
-                        ui_maps = RenderMaps::bake(snapshot, None, &params, MapPrecision::Float)
-                            .context("the profile is empty")?;
+                        update.apply(&mut worker_profile);
+                        let snapshot = worker_profile.as_ref().expect("set above");
+                        ui_maps = std::sync::Arc::new(
+                            RenderMaps::bake(snapshot, None, &params, MapPrecision::Float)
+                                .context("the profile is empty")?,
+                        );
                         None
                     }
                 };

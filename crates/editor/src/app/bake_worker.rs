@@ -253,4 +253,16 @@ impl BakeWorker {
     pub fn finished(&self) -> Vec<BakeResult> {
         self.results.try_iter().collect()
     }
+
+    /// Waits for the maps or patch of job `generation`, dropping the extras of earlier full
+    /// bakes (`bench edit`, which drives this thread as the editor does, one step at a time).
+    /// `None` if the thread has stopped.
+    pub fn wait_for(&self, generation: u64) -> Option<BakeResult> {
+        loop {
+            let result = self.results.recv().ok()?;
+            if result.generation >= generation && !matches!(result.baked, Baked::Extras { .. }) {
+                return Some(result);
+            }
+        }
+    }
 }

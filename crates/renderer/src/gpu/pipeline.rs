@@ -1,0 +1,195 @@
+//! The ray-march pipelines: the bind group and vertex layouts, the proxy's two cull modes,
+//! the depth state, and the offscreen and viewport pipelines built from `revolution.wgsl`.
+
+use super::*;
+
+/// One pipeline's two ways of drawing the proxy: its front faces (the eye outside the box; each
+/// ray starts where it enters the proxy) and its back faces (the eye inside the box).
+pub struct ProxyPipelines {
+    /// Back faces culled.
+    pub front_faces: wgpu::RenderPipeline,
+    /// Front faces culled.
+    pub back_faces: wgpu::RenderPipeline,
+}
+
+impl ProxyPipelines {
+    /// The pipeline for `front_faces` ([`FrameUniforms::front_faces_drawn`]).
+    pub fn pick(&self, front_faces: bool) -> &wgpu::RenderPipeline {
+        if front_faces { &self.front_faces } else { &self.back_faces }
+    }
+}
+
+fn texture_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages, size: usize) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: wgpu::BufferSize::new(size as u64),
+        },
+        count: None,
+    }
+}
+
+/// The bind group layout of the ray-march shader: the view and solid uniforms, the shape map,
+/// the depth map.
+pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("revbump frame"),
+        entries: &[
+            uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT, size_of::<ViewUniforms>()),
+            uniform_entry(1, wgpu::ShaderStages::FRAGMENT, size_of::<SolidUniforms>()),
+            texture_entry(2),
+            texture_entry(3),
+        ],
+    })
+}
+
+/// The vertex layout of the shape box: positions only (object space).
+pub fn box_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
+    wgpu::VertexBufferLayout {
+        array_stride: 12,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRIBUTES,
+    }
+}
+
+/// The per-instance vertex layout of `vs_instanced`: one column-major model matrix per
+/// instance (locations 1–4), applied after `view.world_from_object`.
+pub fn instance_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+        wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4];
+    wgpu::VertexBufferLayout {
+        array_stride: 64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &ATTRIBUTES,
+    }
+}
+
+/// Triangles of the proxy, counter-clockwise outward, `culled` faces dropped: the front faces
+/// for drawing back faces (the proxy is seen from inside as well as from outside), or the back.
+pub fn proxy_primitive(culled: wgpu::Face) -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: Some(culled),
+        ..Default::default()
+    }
+}
+
+/// Depth state: reversed Z, the shader's `frag_depth` tested and written.
+pub fn depth_state() -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(true),
+        depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
+}
+
+/// A depth attachment cleared to 0, the far plane of reversed Z, and kept.
+pub fn reversed_z_depth(view: &wgpu::TextureView) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+    wgpu::RenderPassDepthStencilAttachment {
+        view,
+        depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(0.0), store: wgpu::StoreOp::Store }),
+        stencil_ops: None,
+    }
+}
+
+/// The editor viewport's pipeline: `fs_viewport` (colour only, misses discarded) into one
+/// target of `format`, no depth, for drawing inside another render pass (egui's).
+pub struct ViewportPipeline {
+    /// The pipeline, both ways of drawing the proxy.
+    pub pipelines: ProxyPipelines,
+    /// Its bind group layout, for [`FrameResources::new`].
+    pub layout: wgpu::BindGroupLayout,
+}
+
+impl ViewportPipeline {
+    /// Compiles the pipeline for colour targets of `format`.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let (pipelines, layout) =
+            build_pipelines(device, "revbump viewport", "fs_viewport", &[format], None, false);
+        Self { pipelines, layout }
+    }
+
+    /// The same for instances anywhere (`vs_instanced`, [`FrameResources::draw_instanced`]),
+    /// with the reversed-Z depth test so that instances hide each other.
+    pub fn instanced(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let (pipelines, layout) =
+            build_pipelines(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
+        Self { pipelines, layout }
+    }
+}
+
+/// The proxy pipelines of `revolution.wgsl` with fragment entry `fragment_entry`, one colour
+/// target per format (no blending), an optional depth state, and `vs_instanced` with its
+/// instance buffer where `instanced`; with their bind group layout.
+pub(super) fn build_pipelines(
+    device: &wgpu::Device,
+    label: &str,
+    fragment_entry: &str,
+    formats: &[wgpu::TextureFormat],
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    instanced: bool,
+) -> (ProxyPipelines, wgpu::BindGroupLayout) {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("revolution.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+    });
+    let layout = bind_group_layout(device);
+    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(&layout)],
+        immediate_size: 0,
+    });
+    let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
+    let targets: Vec<_> = formats
+        .iter()
+        .map(|&format| {
+            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+        })
+        .collect();
+    let pipeline = |culled| {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(if instanced { "vs_instanced" } else { "vs_main" }),
+                compilation_options: Default::default(),
+                buffers: &vertex_buffers[..if instanced { 2 } else { 1 }],
+            },
+            primitive: proxy_primitive(culled),
+            depth_stencil: depth_stencil.clone(),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fragment_entry),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let pipelines =
+        ProxyPipelines { front_faces: pipeline(wgpu::Face::Back), back_faces: pipeline(wgpu::Face::Front) };
+    (pipelines, layout)
+}

@@ -590,3 +590,41 @@ fn the_turntable_turns_the_view_about_the_axis() {
     let moved = (before.eye[0] - after.eye[0]).hypot(before.eye[2] - after.eye[2]);
     assert!(moved > 1e-3 * radius(&before), "the view did not turn: moved {moved}");
 }
+
+#[test]
+fn a_real_size_draws_rulers_and_is_saved_with_the_project() {
+    // Tall enough that the parameter panel's Size section is on screen.
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 1400.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    let canvas = harness.state().canvas_rect().expect("the canvas was drawn");
+    let before = harness.render().expect("the wgpu test renderer renders");
+    harness.get_by_label("real size").click();
+    harness.run_steps(2);
+    let project = harness.state().current_project();
+    assert_eq!(project.real_height_m, Some(0.3), "the real size starts at 30 cm");
+    assert!(harness.state().is_modified(), "a real size is a change to save");
+    // The rulers darken a band along the canvas panel's left edge.
+    let after = harness.render().expect("the wgpu test renderer renders");
+    let x = (canvas.left() - 0.0).max(0.0) as u32;
+    let column_changed = (canvas.top() as u32..canvas.bottom() as u32)
+        .filter(|&y| {
+            (0..12).any(|dx| {
+                before.get_pixel(x.saturating_sub(dx) + 8, y) != after.get_pixel(x.saturating_sub(dx) + 8, y)
+            })
+        })
+        .count();
+    assert!(
+        column_changed > 20,
+        "no ruler appeared at the canvas' left edge ({column_changed} rows changed)"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sized.revbump");
+    harness.state_mut().request(editor::app::FileAction::SaveAs(path.clone()));
+    harness.step();
+    let reopened = projects::load(&path).unwrap();
+    assert_eq!(reopened.real_height_m, Some(0.3));
+    assert_eq!(reopened, harness.state().current_project());
+}

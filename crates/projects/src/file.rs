@@ -15,7 +15,7 @@ use crate::{Project, ProjectError};
 pub const FORMAT_NAME: &str = "revbump-project";
 
 /// The format version this build writes, and the newest it reads.
-pub const CURRENT_VERSION: u32 = 1;
+pub const CURRENT_VERSION: u32 = 2;
 
 /// Most members a project archive may hold (it has three at most today).
 pub const MAX_MEMBERS: usize = 16;
@@ -37,10 +37,18 @@ const PROFILE: &str = "profile.png";
 const HEIGHT: &str = "height.png";
 
 /// The steps from each older format version to the next: `MIGRATIONS[k]` turns the
-/// `project.json` of version k + 1 into version k + 2. Version 1 is the first format, so there
-/// are none yet. A format change adds its step here, bumps [`CURRENT_VERSION`], and keeps a
-/// file of the old version under `tests/fixtures/` that must go on loading.
-const MIGRATIONS: [fn(serde_json::Value) -> Result<serde_json::Value, ProjectError>; 0] = [];
+/// `project.json` of version k + 1 into version k + 2. A format change adds its step here,
+/// bumps [`CURRENT_VERSION`], and keeps a file of the old version under `tests/fixtures/` that
+/// must go on loading.
+const MIGRATIONS: [fn(serde_json::Value) -> Result<serde_json::Value, ProjectError>; 1] = [version_1_to_2];
+
+/// Version 2 adds the object's real height; a version 1 project is unitless.
+fn version_1_to_2(mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
+    let object =
+        value.as_object_mut().ok_or_else(|| ProjectError::BadJson("it is not a JSON object".into()))?;
+    object.insert("real_height_m".into(), serde_json::Value::Null);
+    Ok(value)
+}
 
 /// `project.json` of format `version` brought to [`CURRENT_VERSION`].
 fn migrate(version: u32, mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
@@ -79,6 +87,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
             width: h.width(),
             height: h.height(),
         }),
+        real_height_m: project.real_height_m,
     };
     let json = serde_json::to_vec_pretty(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
@@ -243,6 +252,7 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
         camera: document.camera,
         light: document.light,
         quality: document.quality,
+        real_height_m: document.real_height_m,
     };
     project.validate()?;
     Ok(project)

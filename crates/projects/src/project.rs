@@ -20,7 +20,14 @@ pub struct Project {
     pub light: Light,
     /// Speed/accuracy settings.
     pub quality: Quality,
+    /// The object's real height, metres: the solid's height from its lowest to its highest
+    /// point (e and b included). `None` keeps the project unitless. Exports write the scale it
+    /// gives; the canvas shows rulers in it.
+    pub real_height_m: Option<f32>,
 }
+
+/// The largest real height a project may have, metres.
+pub const MAX_REAL_HEIGHT_M: f32 = 1000.0;
 
 impl Project {
     /// A project for `profile` with default parameters and a camera framing the solid.
@@ -36,6 +43,7 @@ impl Project {
             camera,
             light: Light::default(),
             quality: Quality::default(),
+            real_height_m: None,
         }
     }
 
@@ -48,12 +56,24 @@ impl Project {
         project
     }
 
+    /// Metres per object unit where the real height is set: the real height over the solid's
+    /// height in object units (from y_bot − e to y_top + e).
+    pub fn metres_per_unit(&self) -> Option<f32> {
+        let height = self.real_height_m?;
+        let (y_top, y_bot) = self.profile.y_extent()?;
+        let solid_height = y_top - y_bot + 2.0 * self.params.extension;
+        (solid_height > 0.0).then(|| height / solid_height)
+    }
+
     /// Checks every setting against what the renderer handles.
     pub fn validate(&self) -> Result<(), ProjectError> {
         self.params.validate()?;
         self.camera.validate()?;
         self.light.validate()?;
         self.quality.validate()?;
+        if let Some(height) = self.real_height_m {
+            renderer::scene::check("real height (metres)", height, 1e-6, MAX_REAL_HEIGHT_M)?;
+        }
         Ok(())
     }
 }

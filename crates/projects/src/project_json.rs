@@ -15,7 +15,7 @@ pub struct LayerEntry {
     pub height: u32,
 }
 
-/// The contents of `project.json`, format version 1.
+/// The contents of `project.json`, format version 2 (version 1 lacks `real_height_m`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProjectJson {
@@ -35,6 +35,8 @@ pub struct ProjectJson {
     pub profile: LayerEntry,
     /// The optional height-map layer.
     pub height_map: Option<LayerEntry>,
+    /// The object's real height in metres, `null` when unitless.
+    pub real_height_m: Option<f32>,
 }
 
 /// Only the format name and version, read first so that a newer file is reported as such even

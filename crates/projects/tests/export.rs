@@ -211,3 +211,34 @@ fn an_empty_profile_is_refused_and_nothing_is_written() {
     assert!(matches!(error, ExportError::EmptyProfile), "{error}");
     assert!(!out.exists());
 }
+
+#[test]
+fn the_real_height_scales_the_gltf_node_and_is_in_the_manifest() {
+    for real_height_m in [None, Some(0.3f32)] {
+        let dir = tempfile::tempdir().unwrap();
+        let project = Project { real_height_m, ..Project::example() };
+        export_project(&project, "example", dir.path(), &mut |_| {}).unwrap();
+        let (document, _, _) = gltf::import(dir.path().join("shape_box.gltf")).unwrap();
+        let node = document.nodes().next().unwrap();
+        let (_, _, scale) = node.transform().decomposed();
+        let manifest: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+        match real_height_m {
+            None => {
+                assert_eq!(scale, [1.0; 3]);
+                assert!(manifest["real_size"].is_null());
+            }
+            Some(height) => {
+                // The solid spans y_bot - e .. y_top + e; scaled, that is the real height.
+                let (y_top, y_bot) = project.profile.y_extent().unwrap();
+                let expected = height / (y_top - y_bot + 2.0 * project.params.extension);
+                for s in scale {
+                    assert!((s - expected).abs() < 1e-6 * expected, "node scale {s}, expected {expected}");
+                }
+                assert!((manifest["real_size"]["height_m"].as_f64().unwrap() - height as f64).abs() < 1e-6);
+                let per_unit = manifest["real_size"]["metres_per_unit"].as_f64().unwrap();
+                assert!((per_unit - expected as f64).abs() < 1e-6);
+            }
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Files written by earlier revbump versions keep loading to the same project. Each format
 //! version has a fixture here (`fixtures/vN_*.revbump`), written once by that version and never
-//! regenerated; version 1 is the first format.
+//! regenerated; version 1 is the first format, version 2 adds the real height.
 
 use projects::{Project, load};
 use renderer::{Camera, Light, MapPrecision, Params, Quality, Stepping};
@@ -28,4 +28,43 @@ fn version_1_files_load_unchanged() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v1_small.revbump");
     let loaded = load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     assert_eq!(loaded, v1_project());
+}
+
+/// The project `fixtures/v2_small.revbump` was saved from (format 2): version 1's with a real
+/// height of 30 cm.
+fn v2_project() -> Project {
+    Project { real_height_m: Some(0.3), ..v1_project() }
+}
+
+#[test]
+fn version_1_files_open_as_unitless_version_2_projects() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v1_small.revbump");
+    let loaded = load(&path).unwrap();
+    assert_eq!(loaded.real_height_m, None);
+    // Saved again, it is a version 2 file that reopens as the same project.
+    let bytes = projects::to_bytes(&loaded).unwrap();
+    assert_eq!(projects::load_bytes(&bytes).unwrap(), loaded);
+    let json = zip_member(&bytes, "project.json");
+    let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    assert_eq!(value["version"], 2);
+    assert!(value["real_height_m"].is_null());
+}
+
+#[test]
+fn version_2_files_load_unchanged() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v2_small.revbump");
+    let loaded = load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(loaded, v2_project());
+    let json = zip_member(&std::fs::read(&path).unwrap(), "project.json");
+    let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    assert_eq!(value["version"], 2, "the fixture is a version 2 file");
+}
+
+fn zip_member(bytes: &[u8], name: &str) -> Vec<u8> {
+    use std::io::Read as _;
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+    let mut member = archive.by_name(name).unwrap();
+    let mut out = Vec::new();
+    member.read_to_end(&mut out).unwrap();
+    out
 }

@@ -50,7 +50,8 @@ pub enum SceneError {
     DegenerateLight,
 }
 
-fn check(name: &'static str, value: f32, min: f32, max: f32) -> Result<(), SceneError> {
+/// Checks that `value` (named `name` in the error) is finite and within `min..=max`.
+pub fn check(name: &'static str, value: f32, min: f32, max: f32) -> Result<(), SceneError> {
     if !value.is_finite() {
         return Err(SceneError::NotFinite { name, value });
     }

@@ -12,6 +12,8 @@ pub(super) struct Document {
     pub(super) height_map: Option<Arc<HeightMap>>,
     /// The parameters, light and quality as last saved.
     pub(super) saved_settings: (Params, Light, Quality),
+    /// The real height as last saved.
+    pub(super) saved_real_height_m: Option<f32>,
     /// Profile or height-map edits since the last save (undo counts as an edit).
     pub(super) edits_since_save: u64,
     /// Increases with every edit and parameter change (what an autosave has written).
@@ -26,6 +28,7 @@ impl Document {
             canvas: Canvas::new(project.profile.clone()),
             height_map: project.height_map.clone().map(Arc::new),
             saved_settings: (project.params, project.light, project.quality),
+            saved_real_height_m: project.real_height_m,
             project,
             path,
             edits_since_save: 0,

@@ -142,6 +142,7 @@ impl EditorApp {
         self.doc.edits_since_save > 0
             || (self.doc.project.params, self.doc.project.light, self.doc.project.quality)
                 != self.doc.saved_settings
+            || self.doc.project.real_height_m != self.doc.saved_real_height_m
     }
 
     fn perform(&mut self, action: FileAction) {
@@ -209,6 +210,7 @@ impl EditorApp {
         self.doc.path = Some(path.to_path_buf());
         self.doc.edits_since_save = 0;
         self.doc.saved_settings = (project.params, project.light, project.quality);
+        self.doc.saved_real_height_m = project.real_height_m;
         remember(&mut self.prefs.recent, path);
         Ok(format!("saved {}", path.display()))
     }

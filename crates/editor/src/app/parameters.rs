@@ -90,6 +90,10 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
     ui.separator();
     ui.heading("Light");
     light_ui(ui, &mut project.light);
+    ui.separator();
+    ui.heading("Size");
+    let real_height_before = project.real_height_m;
+    size_ui(ui, &mut project.real_height_m);
 
     let after = (project.params, project.light, project.quality);
     let params_ok = project.params.validate().is_ok();
@@ -98,9 +102,30 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
         || project.params.chamfer != before.0.chamfer
         || project.params.repeat != before.0.repeat;
     ParameterChange {
-        render: after != before,
+        render: after != before || project.real_height_m != real_height_before,
         rebake: params_ok && (padding_changed || project.quality.precision != before.2.precision),
     }
+}
+
+/// The object's real height (rulers on the canvas, the exports' scale), or unitless.
+fn size_ui(ui: &mut egui::Ui, real_height_m: &mut Option<f32>) {
+    let mut real = real_height_m.is_some();
+    ui.checkbox(&mut real, "real size").on_hover_text(
+        "The object's height from its lowest to its highest point: rulers on the canvas, scale in the exports",
+    );
+    *real_height_m = if real {
+        let mut centimetres = real_height_m.unwrap_or(0.3) * 100.0;
+        ui.add(
+            egui::DragValue::new(&mut centimetres)
+                .range(0.01..=projects::MAX_REAL_HEIGHT_M * 100.0)
+                .speed(0.5)
+                .suffix(" cm")
+                .prefix("height "),
+        );
+        Some(centimetres / 100.0)
+    } else {
+        None
+    };
 }
 
 /// Light direction as azimuth and elevation, ambient, shadows.

@@ -26,12 +26,28 @@ impl EditorApp {
         }
     }
 
+    /// The canvas rulers for the project's real height (`None` while unitless or empty).
+    fn ruler(&self) -> Option<canvas_panel::Ruler> {
+        let height_m = self.doc.project.real_height_m?;
+        let profile = self.doc.canvas.profile();
+        let (y_top, y_bot) = profile.y_extent()?;
+        let e = self.doc.project.params.extension;
+        let solid_height = y_top - y_bot + 2.0 * e;
+        let texels_per_unit = profile.width() as f32;
+        let metres_per_texel = height_m / solid_height / texels_per_unit;
+        // Object y of row r's top edge: (height − r) / W, so y_bot − e sits at this row.
+        let zero_row = profile.height() as f32 - (y_bot - e) * texels_per_unit;
+        (metres_per_texel.is_finite() && metres_per_texel > 0.0)
+            .then_some(canvas_panel::Ruler { metres_per_texel, zero_row })
+    }
+
     pub(super) fn canvas_ui(&mut self, ui: &mut egui::Ui) {
         self.canvas_toolbar(ui);
         let texture = self.update_profile_texture(ui.ctx());
         let was_stroking = self.doc.canvas.stroke_in_progress();
         let overlay = self.overlay_texture.clone();
-        let edit = self.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref());
+        let ruler = self.ruler();
+        let edit = self.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref(), ruler);
         if !edit.changed.is_empty() {
             self.profile_changed(edit.changed);
         } else if was_stroking && !edit.stroking {

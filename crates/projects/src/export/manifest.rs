@@ -26,9 +26,23 @@ pub fn gltf_extras(project: &Project) -> Value {
             "shape_map": "shape_rgba8.png (or shape_rgba16.png / shape.exr / shape_f32.bin), see manifest.json",
             "depth_map": project.height_map.as_ref().map(|_| "depth_rgba8.png (or depth_rgba16.png / depth.exr / depth_f32.bin)"),
             "object_space": "the _REVBUMP_OBJECT attribute: revbump object space, profile width = 1, +Y up, axis = Y",
-            "shader": "revolution.wgsl / .glsl / .hlsl, see USAGE.md"
+            "shader": "revolution.wgsl / .glsl / .hlsl, see USAGE.md",
+            "real_size": real_size(project)
         }
     })
+}
+
+/// The object's real size: its height in metres and the metres per object unit that the glTF
+/// node's scale applies; `null` for a unitless project.
+pub fn real_size(project: &Project) -> Value {
+    match (project.real_height_m, project.metres_per_unit()) {
+        (Some(height_m), Some(metres_per_unit)) => json!({
+            "height_m": height_m,
+            "metres_per_unit": metres_per_unit,
+            "what": "height_m is the solid's height from its lowest to its highest point (y_bot - e to y_top + e); metres_per_unit = height_m / that height in object units, the scale from object units to metres"
+        }),
+        _ => Value::Null,
+    }
 }
 
 /// What the manifest describes.
@@ -143,6 +157,7 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
             "depth_map_layout": "u around the axis (one turn = 1), v down the profile (its height = 1); derivatives per unit of u and v"
         },
         "params": input.project.params,
+        "real_size": real_size(input.project),
         "light": input.project.light,
         "quality": input.project.quality,
         "camera": input.project.camera,

@@ -52,7 +52,12 @@ pub fn obj_and_mtl(shape_box: &ShapeBox, material_file: &str, shape_map: &str) -
 
 /// The glTF JSON (referencing `bin_file`) and the binary buffer. `extras` is stored on the
 /// mesh and the node (the variant parameters and how to bind the maps).
-pub fn gltf(shape_box: &ShapeBox, bin_file: &str, extras: serde_json::Value) -> (String, Vec<u8>) {
+pub fn gltf(
+    shape_box: &ShapeBox,
+    bin_file: &str,
+    extras: serde_json::Value,
+    metres_per_unit: Option<f32>,
+) -> (String, Vec<u8>) {
     let corners = shape_box.corners();
     let mut bin = Vec::new();
     for c in &corners {
@@ -72,7 +77,13 @@ pub fn gltf(shape_box: &ShapeBox, bin_file: &str, extras: serde_json::Value) -> 
         "asset": { "version": "2.0", "generator": concat!("revbump ", env!("CARGO_PKG_VERSION")) },
         "scene": 0,
         "scenes": [{ "nodes": [0] }],
-        "nodes": [{ "mesh": 0, "name": "revbump_shape_box", "extras": extras.clone() }],
+        "nodes": [match metres_per_unit {
+            // glTF's unit is the metre: the node's scale gives the object its real size.
+            Some(scale) => json!({
+                "mesh": 0, "name": "revbump_shape_box", "scale": [scale, scale, scale], "extras": extras.clone()
+            }),
+            None => json!({ "mesh": 0, "name": "revbump_shape_box", "extras": extras.clone() }),
+        }],
         "meshes": [{
             "name": "revbump_shape_box",
             "primitives": [{

@@ -129,7 +129,7 @@ pub fn export_project(
         obj.into_bytes(),
     );
     add(&mut files, "shape_box.mtl", "shape box material".into(), mtl.into_bytes());
-    let (gltf, bin) = mesh::gltf(&shape_box, "shape_box.bin", extras);
+    let (gltf, bin) = mesh::gltf(&shape_box, "shape_box.bin", extras, project.metres_per_unit());
     add(&mut files, "shape_box.gltf", "shape box, glTF 2.0 (parameters in extras)".into(), gltf.into_bytes());
     add(&mut files, "shape_box.bin", "shape box, glTF buffer".into(), bin);
 

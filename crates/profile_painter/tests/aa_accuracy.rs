@@ -65,7 +65,8 @@ fn report(name: &str, errors: Errors) -> [(f32, f32); 4] {
 fn check(cases: Vec<(String, Errors)>) -> f32 {
     let results: Vec<_> = cases.into_iter().map(|(name, errors)| (report(&name, errors), name)).collect();
     for ([aa, _, angle, length], name) in &results {
-        assert!(aa.0 <= 0.05, "{name}: AA median error {} texel", aa.0);
+        // About twice the worst median measured (0.0226 texel, docs/bake.md).
+        assert!(aa.0 <= 0.04, "{name}: AA median error {} texel", aa.0);
         assert!(aa.1 <= 0.3, "{name}: AA max error {} texel", aa.1);
         assert!(length.1 < 1e-4, "{name}: gradient not unit length ({})", length.1);
         assert!(angle.0 < 1.0, "{name}: gradient angle median {}°", angle.0);

@@ -62,7 +62,7 @@ impl Camera {
 
 #[cfg(test)]
 mod tests {
-    use glam::{Mat4, Vec4};
+    use glam::Vec4;
     use profile_painter::Profile;
 
     use super::*;
@@ -123,7 +123,6 @@ mod tests {
                     // The same direction and field of view.
                     let dir = |c: &Camera| (Vec3::from(c.target) - Vec3::from(c.eye)).normalize();
                     assert!(dir(&fitted).dot(dir(&camera)) > 0.9999);
-                    let _ = Mat4::IDENTITY;
                 }
             }
         }

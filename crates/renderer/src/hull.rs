@@ -373,7 +373,6 @@ mod tests {
         ] {
             let (hull, extent) = hull_of(&profile, &params);
             let shape_box = extent.shape_box(&params);
-            let texel = extent.texel_size;
             let e = params.extension;
             // Every point of the solid's brute-force reach: for each height, the farthest r within
             // ρ(y) of a solid pixel's square, at eight angles about each copy's axis.
@@ -426,20 +425,14 @@ mod tests {
             let (hull_volume, box_volume) = (volume(&hull), volume(&box_hull));
             assert!(box_volume > 0.99, "{params:?}: the box hull fills {box_volume} of the box");
             assert!(hull_volume < 0.9 * box_volume, "{params:?}: hull {hull_volume} of the box's volume");
-            let _ = texel;
         }
     }
 
     #[test]
     fn a_ray_interval_matches_point_containment() {
         let (hull, _) = hull_of(&vase(32), &Params { bevel: 0.3, ..Params::default() });
-        let mut seed = 7u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut random = profile_painter::stress::Xorshift::new(7);
+        let mut next = || (random.next_u64() >> 40) as f32 / (1u64 << 24) as f32;
         for _ in 0..200 {
             let origin = Vec3::new(4.0 * next() - 2.0, 4.0 * next() - 1.0, 4.0 * next() - 2.0);
             let dir = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();

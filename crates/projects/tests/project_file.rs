@@ -91,7 +91,10 @@ fn damaged_files_give_typed_errors() {
 
     let newer = with_manifest(&good, |json| json["version"] = serde_json::json!(CURRENT_VERSION + 1));
     let error = load_bytes(&newer).unwrap_err();
-    assert!(matches!(error, ProjectError::NewerVersion { found: 2, supported: 1 }), "{error}");
+    assert!(
+        matches!(error, ProjectError::NewerVersion { found, supported } if found == CURRENT_VERSION + 1 && supported == CURRENT_VERSION),
+        "{error}"
+    );
     assert!(error.to_string().contains("newer revbump"), "{error}");
 
     let wrong_format = with_manifest(&good, |json| json["format"] = serde_json::json!("blender"));

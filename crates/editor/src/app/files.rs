@@ -131,7 +131,7 @@ impl EditorApp {
     /// Runs `action`, first asking about unsaved changes when it would drop them.
     pub fn request(&mut self, action: FileAction) {
         if action.drops_project() && self.is_modified() {
-            self.guarded = Some(action);
+            self.files.guarded = Some(action);
             return;
         }
         self.perform(action);
@@ -160,7 +160,7 @@ impl EditorApp {
             FileAction::Save => match self.doc.path.clone() {
                 Some(path) => self.save_to(&path),
                 None => {
-                    self.dialog = Some(open_dialog(DialogKind::SaveAs, None));
+                    self.files.dialog = Some(open_dialog(DialogKind::SaveAs, None));
                     return;
                 }
             },
@@ -191,7 +191,7 @@ impl EditorApp {
                 return;
             }
             FileAction::Quit => {
-                self.quit_confirmed = true;
+                self.files.quit_confirmed = true;
                 return;
             }
         };
@@ -205,8 +205,8 @@ impl EditorApp {
         let project = self.current_project();
         projects::save(&project, path)?;
         // The work is safe in the file now: its recovery slot (and the untitled one) go.
-        self.autosave.clear(self.doc.path.as_deref());
-        self.autosave.clear(Some(path));
+        self.files.autosave.clear(self.doc.path.as_deref());
+        self.files.autosave.clear(Some(path));
         self.doc.path = Some(path.to_path_buf());
         self.doc.edits_since_save = 0;
         self.doc.saved_settings = (project.params, project.light, project.quality);
@@ -223,7 +223,7 @@ impl EditorApp {
             let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
             match extension.as_deref() {
                 Some("revbump") => self.request(FileAction::Open(path)),
-                Some("png") => self.dropped_png = Some(path),
+                Some("png") => self.files.dropped_png = Some(path),
                 _ => self.status = format!("cannot open {}: not a .revbump project or a PNG", path.display()),
             }
         }
@@ -231,7 +231,7 @@ impl EditorApp {
 
     /// The modal windows: unsaved changes, what a dropped PNG is for, the size of a new profile.
     pub(super) fn file_modals(&mut self, ui: &egui::Ui) {
-        if let Some(action) = self.guarded.clone() {
+        if let Some(action) = self.files.guarded.clone() {
             let modal = egui::Modal::new(egui::Id::unique("unsaved changes")).show(ui.ctx(), |ui| {
                 ui.heading("Unsaved changes");
                 ui.label("The project has changes that are not saved.");
@@ -243,32 +243,32 @@ impl EditorApp {
                         return Some(false);
                     }
                     if ui.button("Cancel").clicked() {
-                        self.guarded = None;
+                        self.files.guarded = None;
                     }
                     None
                 })
                 .inner
             });
             if modal.should_close() {
-                self.guarded = None;
+                self.files.guarded = None;
             }
             match modal.inner {
                 Some(true) => {
-                    self.guarded = None;
+                    self.files.guarded = None;
                     self.perform(FileAction::Save);
                     if !self.is_modified() {
                         self.perform(action);
                     }
                 }
                 Some(false) => {
-                    self.guarded = None;
-                    self.autosave.clear(self.doc.path.as_deref());
+                    self.files.guarded = None;
+                    self.files.autosave.clear(self.doc.path.as_deref());
                     self.perform(action);
                 }
                 None => {}
             }
         }
-        if let Some(path) = self.dropped_png.clone() {
+        if let Some(path) = self.files.dropped_png.clone() {
             let modal = egui::Modal::new(egui::Id::unique("dropped png")).show(ui.ctx(), |ui| {
                 ui.label(format!("Use {} as", path.display()));
                 ui.horizontal(|ui| {
@@ -279,21 +279,21 @@ impl EditorApp {
                         return Some(FileAction::LoadHeightMap(path.clone()));
                     }
                     if ui.button("Cancel").clicked() {
-                        self.dropped_png = None;
+                        self.files.dropped_png = None;
                     }
                     None
                 })
                 .inner
             });
             if modal.should_close() {
-                self.dropped_png = None;
+                self.files.dropped_png = None;
             }
             if let Some(action) = modal.inner {
-                self.dropped_png = None;
+                self.files.dropped_png = None;
                 self.request(action);
             }
         }
-        if let Some(mut size) = self.new_size {
+        if let Some(mut size) = self.files.new_size {
             let modal = egui::Modal::new(egui::Id::unique("new profile")).show(ui.ctx(), |ui| {
                 ui.heading("New profile");
                 ui.horizontal(|ui| {
@@ -306,20 +306,20 @@ impl EditorApp {
                 ui.horizontal(|ui| {
                     let create = ui.button("Create").clicked();
                     if ui.button("Cancel").clicked() {
-                        self.new_size = None;
+                        self.files.new_size = None;
                     }
                     create
                 })
                 .inner
             });
-            if self.new_size.is_some() {
-                self.new_size = Some(size);
+            if self.files.new_size.is_some() {
+                self.files.new_size = Some(size);
             }
             if modal.should_close() {
-                self.new_size = None;
+                self.files.new_size = None;
             }
             if modal.inner {
-                self.new_size = None;
+                self.files.new_size = None;
                 self.request(FileAction::New(size));
             }
         }
@@ -330,10 +330,10 @@ impl EditorApp {
         let directory = self.doc.path.as_deref().and_then(Path::parent).map(Path::to_path_buf);
         if ui.button("New…").clicked() {
             let profile = self.doc.canvas.profile();
-            self.new_size = Some([profile.width(), profile.height()]);
+            self.files.new_size = Some([profile.width(), profile.height()]);
         }
         if ui.button("Open…").clicked() {
-            self.dialog = Some(open_dialog(DialogKind::Open, directory.as_deref()));
+            self.files.dialog = Some(open_dialog(DialogKind::Open, directory.as_deref()));
         }
         ui.menu_button("Open recent", |ui| {
             if self.prefs.recent.is_empty() {
@@ -350,14 +350,14 @@ impl EditorApp {
             self.request(FileAction::Save);
         }
         if ui.button("Save As… (Ctrl+Shift+S)").clicked() {
-            self.dialog = Some(open_dialog(DialogKind::SaveAs, directory.as_deref()));
+            self.files.dialog = Some(open_dialog(DialogKind::SaveAs, directory.as_deref()));
         }
         ui.separator();
         if ui.button("Import profile PNG…").clicked() {
-            self.dialog = Some(open_dialog(DialogKind::ImportProfile, directory.as_deref()));
+            self.files.dialog = Some(open_dialog(DialogKind::ImportProfile, directory.as_deref()));
         }
         if ui.button("Load height map PNG…").clicked() {
-            self.dialog = Some(open_dialog(DialogKind::LoadHeightMap, directory.as_deref()));
+            self.files.dialog = Some(open_dialog(DialogKind::LoadHeightMap, directory.as_deref()));
         }
         if ui.add_enabled(self.doc.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
             self.doc.height_map = None;
@@ -365,18 +365,18 @@ impl EditorApp {
             self.request_bake();
         }
         ui.separator();
-        let exporting = self.export_job.is_some();
+        let exporting = self.files.export_job.is_some();
         if ui.add_enabled(!exporting, egui::Button::new("Export for engines…")).clicked() {
-            self.dialog = Some(open_dialog(DialogKind::Export, directory.as_deref()));
+            self.files.dialog = Some(open_dialog(DialogKind::Export, directory.as_deref()));
         }
         ui.horizontal(|ui| {
             if ui.add_enabled(!exporting, egui::Button::new("Render image…")).clicked() {
-                self.dialog = Some(open_dialog(DialogKind::RenderImage, directory.as_deref()));
+                self.files.dialog = Some(open_dialog(DialogKind::RenderImage, directory.as_deref()));
             }
             let largest = crate::render_cmd::MAX_IMAGE_SIDE;
-            ui.add(egui::DragValue::new(&mut self.render_size[0]).range(1..=largest).suffix(" px"));
+            ui.add(egui::DragValue::new(&mut self.files.render_size[0]).range(1..=largest).suffix(" px"));
             ui.label("×");
-            ui.add(egui::DragValue::new(&mut self.render_size[1]).range(1..=largest).suffix(" px"));
+            ui.add(egui::DragValue::new(&mut self.files.render_size[1]).range(1..=largest).suffix(" px"));
         });
         ui.separator();
         if ui.button("Quit (Ctrl+Q)").clicked() {
@@ -386,8 +386,8 @@ impl EditorApp {
 
     /// Picks up the answer of an open native dialog.
     pub(super) fn poll_dialog(&mut self) {
-        if let Some(answer) = self.dialog.as_ref().and_then(PendingDialog::poll) {
-            self.dialog = None;
+        if let Some(answer) = self.files.dialog.as_ref().and_then(PendingDialog::poll) {
+            self.files.dialog = None;
             if let Some(action) = answer {
                 self.request(action);
             }
@@ -415,7 +415,7 @@ impl EditorApp {
             .and_then(Path::file_name)
             .map_or("untitled".into(), |n| n.to_string_lossy().into_owned());
         let (send, receive) = channel();
-        self.export_job = Some(receive);
+        self.files.export_job = Some(receive);
         std::thread::spawn(move || {
             let result = projects::export::export_project(&project, &name, &directory, &mut |stage| {
                 let _ = send.send(ExportMessage::Stage(stage.to_owned()));
@@ -435,9 +435,9 @@ impl EditorApp {
     pub fn start_render_image(&mut self, path: PathBuf) {
         let project = self.current_project();
         let camera = self.orbit.camera();
-        let size = self.render_size;
+        let size = self.files.render_size;
         let (send, receive) = channel();
-        self.export_job = Some(receive);
+        self.files.export_job = Some(receive);
         std::thread::spawn(move || {
             let _ = send.send(ExportMessage::Stage(format!("rendering {} × {}", size[0], size[1])));
             let result = crate::render_cmd::render_to_png(&project, camera, size, &path)
@@ -449,7 +449,7 @@ impl EditorApp {
 
     /// Picks up an export's progress; returns whether it is still running.
     pub(super) fn poll_export(&mut self) -> bool {
-        let Some(job) = &self.export_job else { return false };
+        let Some(job) = &self.files.export_job else { return false };
         let mut finished = false;
         for message in job.try_iter() {
             match message {
@@ -461,7 +461,7 @@ impl EditorApp {
             }
         }
         if finished {
-            self.export_job = None;
+            self.files.export_job = None;
         }
         !finished
     }

@@ -18,18 +18,18 @@ impl EditorApp {
         }
         if pressed(shift_command, Key::S) {
             let directory = self.doc.path.as_deref().and_then(std::path::Path::parent);
-            self.dialog = Some(files::open_dialog(files::DialogKind::SaveAs, directory));
+            self.files.dialog = Some(files::open_dialog(files::DialogKind::SaveAs, directory));
         }
         if pressed(Modifiers::COMMAND, Key::S) {
             self.request(FileAction::Save);
         }
         if pressed(Modifiers::COMMAND, Key::O) {
             let directory = self.doc.path.as_deref().and_then(std::path::Path::parent);
-            self.dialog = Some(files::open_dialog(files::DialogKind::Open, directory));
+            self.files.dialog = Some(files::open_dialog(files::DialogKind::Open, directory));
         }
         if pressed(Modifiers::COMMAND, Key::N) {
             let profile = self.doc.canvas.profile();
-            self.new_size = Some([profile.width(), profile.height()]);
+            self.files.new_size = Some([profile.width(), profile.height()]);
         }
         if pressed(Modifiers::COMMAND, Key::Q) {
             self.request(FileAction::Quit);

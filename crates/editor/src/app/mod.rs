@@ -108,21 +108,48 @@ pub struct EditorApp {
     srgb_target: bool,
     status: String,
     prefs: Prefs,
-    autosave: recovery::Autosave,
-    recovery_offer: Option<recovery::RecoveryOffer>,
-    guarded: Option<FileAction>,
-    dropped_png: Option<PathBuf>,
-    new_size: Option<[u32; 2]>,
-    dialog: Option<PendingDialog>,
-    export_job: Option<std::sync::mpsc::Receiver<files::ExportMessage>>,
-    quit_confirmed: bool,
+    /// Dialogs, background file jobs, autosave and the unsaved-changes guard.
+    files: FileState,
     resample_side: u32,
-    /// File → Render image…'s size, pixels.
-    render_size: [u32; 2],
     /// View → Turntable: the 3-D view turns about the axis.
     turntable: bool,
     title: String,
     viewport_rect: Option<egui::Rect>,
+}
+
+/// The file layer's state between frames: open dialogs and modals, the background export or
+/// render, the autosave and its recovery offer, the unsaved-changes guard.
+struct FileState {
+    autosave: recovery::Autosave,
+    recovery_offer: Option<recovery::RecoveryOffer>,
+    /// An action waiting for the unsaved-changes question.
+    guarded: Option<FileAction>,
+    /// A PNG dropped on the window, waiting for "profile or height map?".
+    dropped_png: Option<PathBuf>,
+    /// The New dialog's size while it is open.
+    new_size: Option<[u32; 2]>,
+    dialog: Option<PendingDialog>,
+    /// The running export or render image job.
+    export_job: Option<std::sync::mpsc::Receiver<files::ExportMessage>>,
+    quit_confirmed: bool,
+    /// File → Render image…'s size, pixels.
+    render_size: [u32; 2],
+}
+
+impl Default for FileState {
+    fn default() -> Self {
+        Self {
+            autosave: recovery::Autosave::new(None),
+            recovery_offer: None,
+            guarded: None,
+            dropped_png: None,
+            new_size: None,
+            dialog: None,
+            export_job: None,
+            quit_confirmed: false,
+            render_size: [1920, 1080],
+        }
+    }
 }
 
 impl EditorApp {
@@ -152,8 +179,8 @@ impl EditorApp {
     /// Autosaves into `dir` (`None`: no autosave) and looks there for work a previous session
     /// left unsaved, to offer it back.
     pub fn with_recovery_dir(mut self, dir: Option<PathBuf>) -> Self {
-        self.autosave = recovery::Autosave::new(dir);
-        self.recovery_offer = self.autosave.offer(self.doc.path.as_deref());
+        self.files.autosave = recovery::Autosave::new(dir);
+        self.files.recovery_offer = self.files.autosave.offer(self.doc.path.as_deref());
         self
     }
 
@@ -161,14 +188,14 @@ impl EditorApp {
     /// and waits for it.
     pub fn autosave_now(&mut self) {
         self.autosave_tick(true);
-        self.autosave.finish();
+        self.files.autosave.finish();
     }
 
     fn autosave_tick(&mut self, force: bool) {
         let revision = if self.is_modified() { self.doc.revision.max(1) } else { 0 };
-        if self.autosave.due(revision, force) {
+        if self.files.autosave.due(revision, force) {
             let project = self.current_project();
-            self.autosave.write(project, self.doc.path.as_deref(), revision);
+            self.files.autosave.write(project, self.doc.path.as_deref(), revision);
         }
     }
 
@@ -219,15 +246,15 @@ impl EditorApp {
 
     /// Whether an export started from the editor is still running.
     pub fn exporting(&self) -> bool {
-        self.export_job.is_some()
+        self.files.export_job.is_some()
     }
 
     /// Whether a modal question (unsaved changes, dropped PNG, new size, recovery) is open.
     pub fn asks(&self) -> bool {
-        self.guarded.is_some()
-            || self.dropped_png.is_some()
-            || self.new_size.is_some()
-            || self.recovery_offer.is_some()
+        self.files.guarded.is_some()
+            || self.files.dropped_png.is_some()
+            || self.files.new_size.is_some()
+            || self.files.recovery_offer.is_some()
     }
 
     /// The newest frame-cost measurement (an error says why the frame could not be measured).
@@ -237,7 +264,7 @@ impl EditorApp {
 
     /// Sets File → Render image…'s size, pixels.
     pub fn set_render_size(&mut self, size: [u32; 2]) {
-        self.render_size = size;
+        self.files.render_size = size;
     }
 
     /// The 3-D view's camera.
@@ -302,15 +329,7 @@ impl EditorApp {
             srgb_target,
             status: String::new(),
             prefs,
-            autosave: recovery::Autosave::new(None),
-            recovery_offer: None,
-            guarded: None,
-            dropped_png: None,
-            new_size: None,
-            dialog: None,
-            export_job: None,
-            quit_confirmed: false,
-            render_size: [1920, 1080],
+            files: FileState::default(),
             turntable: false,
             title: String::new(),
             viewport_rect: None,
@@ -442,15 +461,15 @@ impl eframe::App for EditorApp {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
         }
         self.handle_dropped_files(ui);
-        if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quit_confirmed {
+        if ui.ctx().input(|i| i.viewport().close_requested()) && !self.files.quit_confirmed {
             if self.is_modified() {
                 ui.ctx().send_viewport_cmd(egui::ViewportCommand::CancelClose);
-                self.guarded = Some(FileAction::Quit);
+                self.files.guarded = Some(FileAction::Quit);
             } else {
-                self.quit_confirmed = true;
+                self.files.quit_confirmed = true;
             }
         }
-        if self.quit_confirmed {
+        if self.files.quit_confirmed {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
         }
         let title = self.title();

@@ -5,7 +5,7 @@ use super::*;
 impl EditorApp {
     /// The offer to recover unsaved work from a previous session, answered by the user.
     pub(super) fn recovery_modal(&mut self, ui: &egui::Ui) {
-        let Some(offer) = self.recovery_offer.clone() else { return };
+        let Some(offer) = self.files.recovery_offer.clone() else { return };
         let modal = egui::Modal::new(egui::Id::unique("recover")).show(ui.ctx(), |ui| {
             ui.heading("Recover unsaved work?");
             let name = offer.note.project.as_deref().map_or("an untitled project".into(), |p| p.display().to_string());
@@ -29,7 +29,7 @@ impl EditorApp {
         });
         match modal.inner {
             Some(true) => {
-                self.recovery_offer = None;
+                self.files.recovery_offer = None;
                 match projects::load(&offer.file) {
                     Ok(project) => {
                         let path = self.doc.path.clone();
@@ -43,8 +43,8 @@ impl EditorApp {
                 }
             }
             Some(false) => {
-                self.recovery_offer = None;
-                self.autosave.clear(self.doc.path.as_deref());
+                self.files.recovery_offer = None;
+                self.files.autosave.clear(self.doc.path.as_deref());
             }
             None => {}
         }

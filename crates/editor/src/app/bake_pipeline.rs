@@ -64,7 +64,7 @@ impl EditorApp {
             height_map: self.doc.height_map.clone(),
             params: self.doc.project.params,
             precision: self.doc.project.quality.precision,
-            overlay: self.panel.overlay,
+            overlay: self.view.panel.overlay,
         });
     }
 
@@ -88,14 +88,14 @@ impl EditorApp {
                 }
             }
             Baked::Extras { overlay, lathe } => {
-                self.lathe = lathe;
+                self.view.lathe = lathe;
                 if let Some(image) = overlay {
-                    match &mut self.overlay_texture {
+                    match &mut self.view.overlay_texture {
                         Some(texture) if texture.size() == image.size => {
                             texture.set(image, egui::TextureOptions::NEAREST)
                         }
                         _ => {
-                            self.overlay_texture =
+                            self.view.overlay_texture =
                                 Some(ctx.load_texture("overlay", image, egui::TextureOptions::NEAREST))
                         }
                     }

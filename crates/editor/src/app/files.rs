@@ -434,7 +434,7 @@ impl EditorApp {
     /// encoder); progress and the result show in the status bar.
     pub fn start_render_image(&mut self, path: PathBuf) {
         let project = self.current_project();
-        let camera = self.orbit.camera();
+        let camera = self.view.orbit.camera();
         let size = self.files.render_size;
         let (send, receive) = channel();
         self.files.export_job = Some(receive);

@@ -48,12 +48,16 @@ impl EditorApp {
         });
         for key in keys {
             if let Some((tool, _, _)) = Tool::ALL.iter().find(|(_, _, k)| *k == key) {
-                self.panel.tool = *tool;
+                self.view.panel.tool = *tool;
             }
             match key {
-                Key::OpenBracket => self.panel.brush.radius = (self.panel.brush.radius / 1.25).max(0.5),
-                Key::CloseBracket => self.panel.brush.radius = (self.panel.brush.radius * 1.25).min(512.0),
-                Key::Home => self.panel.fit(),
+                Key::OpenBracket => {
+                    self.view.panel.brush.radius = (self.view.panel.brush.radius / 1.25).max(0.5)
+                }
+                Key::CloseBracket => {
+                    self.view.panel.brush.radius = (self.view.panel.brush.radius * 1.25).min(512.0)
+                }
+                Key::Home => self.view.panel.fit(),
                 _ => {}
             }
         }
@@ -87,23 +91,23 @@ impl EditorApp {
                 ui.label("Map size (profile width, texels)");
                 ui.horizontal(|ui| {
                     for side in parameters::MAP_SIDES {
-                        ui.selectable_value(&mut self.resample_side, side, side.to_string());
+                        ui.selectable_value(&mut self.view.resample_side, side, side.to_string());
                     }
                 });
                 if ui.button("Resample").clicked() {
-                    self.resample(self.resample_side);
+                    self.resample(self.view.resample_side);
                 }
             });
             ui.menu_button("View", |ui| {
                 if ui.button("Fit canvas (Home)").clicked() {
-                    self.panel.fit();
+                    self.view.panel.fit();
                 }
                 if ui.button("Frame solid (Shift+F)").clicked() {
                     self.frame_solid();
                 }
-                ui.checkbox(&mut self.turntable, "Turntable");
+                ui.checkbox(&mut self.view.turntable, "Turntable");
                 if ui.button("Reset 3-D view").clicked() {
-                    self.orbit = OrbitCamera::from_camera(&self.doc.project.camera);
+                    self.view.orbit = OrbitCamera::from_camera(&self.doc.project.camera);
                 }
             });
         });
@@ -112,29 +116,28 @@ impl EditorApp {
     pub(super) fn canvas_toolbar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             for (tool, label, _) in Tool::ALL {
-                ui.selectable_value(&mut self.panel.tool, tool, label);
+                ui.selectable_value(&mut self.view.panel.tool, tool, label);
             }
         });
         ui.horizontal_wrapped(|ui| {
-            let brush = &mut self.panel.brush;
+            let brush = &mut self.view.panel.brush;
             ui.add(egui::Slider::new(&mut brush.radius, 0.5..=256.0).logarithmic(true).text("size"))
                 .on_hover_text("Brush radius in texels ([ and ] change it)");
             ui.add(egui::Slider::new(&mut brush.hardness, 0.0..=1.0).text("hardness"));
-            ui.checkbox(&mut self.panel.shapes_erase, "shapes erase")
+            ui.checkbox(&mut self.view.panel.shapes_erase, "shapes erase")
                 .on_hover_text("Line, rectangle, ellipse and fill remove instead of add (Alt inverts)");
         });
         ui.horizontal(|ui| {
-            let before = self.panel.overlay;
-            egui::ComboBox::from_label("overlay").selected_text(format!("{:?}", self.panel.overlay)).show_ui(
-                ui,
-                |ui| {
-                    ui.selectable_value(&mut self.panel.overlay, Overlay::None, "None");
-                    ui.selectable_value(&mut self.panel.overlay, Overlay::Distance, "Distance");
-                    ui.selectable_value(&mut self.panel.overlay, Overlay::Gradient, "Gradient");
-                },
-            );
-            if self.panel.overlay != before && self.panel.overlay != Overlay::None {
-                self.overlay_texture = None;
+            let before = self.view.panel.overlay;
+            egui::ComboBox::from_label("overlay")
+                .selected_text(format!("{:?}", self.view.panel.overlay))
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.view.panel.overlay, Overlay::None, "None");
+                    ui.selectable_value(&mut self.view.panel.overlay, Overlay::Distance, "Distance");
+                    ui.selectable_value(&mut self.view.panel.overlay, Overlay::Gradient, "Gradient");
+                });
+            if self.view.panel.overlay != before && self.view.panel.overlay != Overlay::None {
+                self.view.overlay_texture = None;
                 self.request_bake();
             }
             if ui.button("Undo").clicked() {
@@ -144,9 +147,9 @@ impl EditorApp {
                 self.redo();
             }
             if ui.button("Fit").clicked() {
-                self.panel.fit();
+                self.view.panel.fit();
             }
-            if let Some(zoom) = self.panel.zoom() {
+            if let Some(zoom) = self.view.panel.zoom() {
                 ui.label(format!("{:.0} %", zoom * 100.0));
             }
         });

@@ -95,6 +95,18 @@ impl Default for Prefs {
 pub struct EditorApp {
     doc: Document,
     bake: BakePipeline,
+    /// The panels' state: canvas view, 3-D camera, textures, measurements.
+    view: ViewState,
+    /// Dialogs, background file jobs, autosave and the unsaved-changes guard.
+    files: FileState,
+    /// The last action's message for the status bar.
+    status: String,
+    prefs: Prefs,
+}
+
+/// What the panels show and remember between frames, apart from the document.
+struct ViewState {
+    /// The canvas: tool, brush, zoom and pan.
     panel: CanvasPanel,
     orbit: OrbitCamera,
     meter: FrameMeter,
@@ -106,13 +118,11 @@ pub struct EditorApp {
     /// Pixels of the profile texture that are out of date.
     profile_dirty: DirtyRect,
     srgb_target: bool,
-    status: String,
-    prefs: Prefs,
-    /// Dialogs, background file jobs, autosave and the unsaved-changes guard.
-    files: FileState,
+    /// The Profile menu's resample side, texels.
     resample_side: u32,
     /// View → Turntable: the 3-D view turns about the axis.
     turntable: bool,
+    /// The window title last set.
     title: String,
     viewport_rect: Option<egui::Rect>,
 }
@@ -209,7 +219,7 @@ impl EditorApp {
         Project {
             profile: self.doc.canvas.profile().clone(),
             height_map: self.doc.height_map.as_deref().cloned(),
-            camera: self.orbit.camera(),
+            camera: self.view.orbit.camera(),
             ..self.doc.project.clone()
         }
     }
@@ -226,7 +236,7 @@ impl EditorApp {
 
     /// Where the whole profile was last drawn (points), for driving it with pointer events.
     pub fn canvas_rect(&self) -> Option<egui::Rect> {
-        self.panel.profile_rect()
+        self.view.panel.profile_rect()
     }
 
     /// The file the project is saved to.
@@ -259,7 +269,7 @@ impl EditorApp {
 
     /// The newest frame-cost measurement (an error says why the frame could not be measured).
     pub fn frame_cost(&self) -> Option<Result<measure::FrameCost, String>> {
-        self.meter.latest.clone()
+        self.view.meter.latest.clone()
     }
 
     /// Sets File → Render image…'s size, pixels.
@@ -269,7 +279,7 @@ impl EditorApp {
 
     /// The 3-D view's camera.
     pub fn view_camera(&self) -> renderer::Camera {
-        self.orbit.camera()
+        self.view.orbit.camera()
     }
 
     /// The variant parameters now.
@@ -279,22 +289,22 @@ impl EditorApp {
 
     /// Where the 3-D viewport was last drawn (points).
     pub fn viewport_rect(&self) -> Option<egui::Rect> {
-        self.viewport_rect
+        self.view.viewport_rect
     }
 
     /// The canvas zoom, screen points per texel (`None` while the profile is fitted).
     pub fn canvas_zoom(&self) -> Option<f32> {
-        self.panel.zoom()
+        self.view.panel.zoom()
     }
 
     /// Whether an overlay image of the newest bake is ready to draw.
     pub fn has_overlay(&self) -> bool {
-        self.overlay_texture.is_some()
+        self.view.overlay_texture.is_some()
     }
 
     /// Selects a tool (as its shortcut does).
     pub fn select_tool(&mut self, tool: Tool) {
-        self.panel.tool = tool;
+        self.view.panel.tool = tool;
     }
 
     fn new(
@@ -314,11 +324,9 @@ impl EditorApp {
         panel.overlay = prefs.overlay;
         panel.brush.radius = prefs.brush_radius;
         panel.brush.hardness = prefs.brush_hardness;
-        let mut app = Self {
+        let view = ViewState {
             orbit: OrbitCamera::from_camera(&project.camera),
             resample_side: project.profile.width(),
-            doc: Document::open(project, path, 0),
-            bake: BakePipeline::new(worker),
             panel,
             meter,
             preview: Default::default(),
@@ -327,12 +335,17 @@ impl EditorApp {
             overlay_texture: None,
             profile_dirty: DirtyRect::EMPTY,
             srgb_target,
-            status: String::new(),
-            prefs,
-            files: FileState::default(),
             turntable: false,
             title: String::new(),
             viewport_rect: None,
+        };
+        let mut app = Self {
+            doc: Document::open(project, path, 0),
+            bake: BakePipeline::new(worker),
+            view,
+            files: FileState::default(),
+            status: String::new(),
+            prefs,
         };
         app.request_bake();
         app
@@ -343,11 +356,11 @@ impl EditorApp {
         if let Some(path) = &path {
             files::remember(&mut self.prefs.recent, path);
         }
-        self.orbit = OrbitCamera::from_camera(&project.camera);
-        self.resample_side = project.profile.width();
+        self.view.orbit = OrbitCamera::from_camera(&project.camera);
+        self.view.resample_side = project.profile.width();
         self.doc = Document::open(project, path, self.doc.revision);
-        self.profile_texture = None;
-        self.overlay_texture = None;
+        self.view.profile_texture = None;
+        self.view.overlay_texture = None;
         self.bake.restart();
         self.request_bake();
     }
@@ -357,7 +370,7 @@ impl EditorApp {
         if rect.is_empty() {
             return;
         }
-        self.profile_dirty = self.profile_dirty.union(rect);
+        self.view.profile_dirty = self.view.profile_dirty.union(rect);
         self.bake.unbaked = self.bake.unbaked.union(rect);
         self.doc.edits_since_save += 1;
         self.doc.revision += 1;
@@ -390,7 +403,7 @@ impl EditorApp {
                 let (w, h) = (resampled.width(), resampled.height());
                 let same = w == profile.width() && h == profile.height();
                 let rect = self.doc.canvas.replace(resampled);
-                self.profile_texture = None;
+                self.view.profile_texture = None;
                 self.profile_changed(rect);
                 self.status = if same {
                     format!("profile kept at {w} × {h}")
@@ -419,16 +432,18 @@ impl EditorApp {
         let profile = self.doc.canvas.profile();
         let full = DirtyRect::full(profile.width(), profile.height());
         let size_matches = self
+            .view
             .profile_texture
             .as_ref()
             .is_some_and(|t| t.size() == [full.width() as usize, full.height() as usize]);
         if !size_matches {
             let image = self.profile_image(full);
-            self.profile_texture = Some(ctx.load_texture("profile", image, egui::TextureOptions::NEAREST));
-        } else if !self.profile_dirty.is_empty() {
-            let rect = self.profile_dirty;
+            self.view.profile_texture =
+                Some(ctx.load_texture("profile", image, egui::TextureOptions::NEAREST));
+        } else if !self.view.profile_dirty.is_empty() {
+            let rect = self.view.profile_dirty;
             let image = self.profile_image(rect);
-            if let Some(texture) = &mut self.profile_texture {
+            if let Some(texture) = &mut self.view.profile_texture {
                 texture.set_partial(
                     [rect.x0 as usize, rect.y0 as usize],
                     image,
@@ -436,8 +451,8 @@ impl EditorApp {
                 );
             }
         }
-        self.profile_dirty = DirtyRect::EMPTY;
-        self.profile_texture.clone().expect("made above")
+        self.view.profile_dirty = DirtyRect::EMPTY;
+        self.view.profile_texture.clone().expect("made above")
     }
 
     fn title(&self) -> String {
@@ -473,9 +488,9 @@ impl eframe::App for EditorApp {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
         }
         let title = self.title();
-        if title != self.title {
+        if title != self.view.title {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
-            self.title = title;
+            self.view.title = title;
         }
         if !self.asks() {
             self.shortcuts(ui);
@@ -501,10 +516,10 @@ impl eframe::App for EditorApp {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        self.prefs.tool = self.panel.tool;
-        self.prefs.overlay = self.panel.overlay;
-        self.prefs.brush_radius = self.panel.brush.radius;
-        self.prefs.brush_hardness = self.panel.brush.hardness;
+        self.prefs.tool = self.view.panel.tool;
+        self.prefs.overlay = self.view.panel.overlay;
+        self.prefs.brush_radius = self.view.panel.brush.radius;
+        self.prefs.brush_hardness = self.view.panel.brush.hardness;
         eframe::set_value(storage, eframe::APP_KEY, &self.prefs);
     }
 }

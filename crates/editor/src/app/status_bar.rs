@@ -13,7 +13,7 @@ impl EditorApp {
             ui.separator();
             ui.label(format!("bake {:.0} ms", self.bake.bake_ms));
             ui.separator();
-            match &self.meter.latest {
+            match &self.view.meter.latest {
                 Some(Ok(cost)) => {
                     ui.label(format!(
                         "frame {:.1} ms · {:.1} steps/px (at {} × {})",
@@ -31,7 +31,7 @@ impl EditorApp {
             let copies = self.doc.project.params.repeat[0] as u64 * self.doc.project.params.repeat[1] as u64;
             // One hull holds every copy of the grid.
             let boxes = format!("{} triangles", renderer::hull::HULL_TRIANGLES);
-            match self.lathe {
+            match self.view.lathe {
                 Some(lathe) => ui.label(format!(
                     "{boxes} (lathe mesh at ½-texel error: {}, {} × {})",
                     lathe.triangles * copies,

@@ -19,10 +19,10 @@ impl EditorApp {
             Some((key, shape_box)) if key == (generation, params) => shape_box,
             _ => maps.shape_box(&params),
         };
-        let aspect = self.viewport_rect.map_or(1.0, |rect| rect.width() / rect.height().max(1.0));
-        let fitted = self.orbit.camera().fitted(&shape_box, aspect);
+        let aspect = self.view.viewport_rect.map_or(1.0, |rect| rect.width() / rect.height().max(1.0));
+        let fitted = self.view.orbit.camera().fitted(&shape_box, aspect);
         if fitted.validate().is_ok() {
-            self.orbit = OrbitCamera::from_camera(&fitted);
+            self.view.orbit = OrbitCamera::from_camera(&fitted);
         }
     }
 
@@ -45,9 +45,9 @@ impl EditorApp {
         self.canvas_toolbar(ui);
         let texture = self.update_profile_texture(ui.ctx());
         let was_stroking = self.doc.canvas.stroke_in_progress();
-        let overlay = self.overlay_texture.clone();
+        let overlay = self.view.overlay_texture.clone();
         let ruler = self.ruler();
-        let edit = self.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref(), ruler);
+        let edit = self.view.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref(), ruler);
         if !edit.changed.is_empty() {
             self.profile_changed(edit.changed);
         } else if was_stroking && !edit.stroking {
@@ -58,12 +58,12 @@ impl EditorApp {
 
     pub(super) fn viewport_ui(&mut self, ui: &mut egui::Ui) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), egui::Sense::drag());
-        self.viewport_rect = Some(rect);
-        self.orbit.handle(ui, &response);
-        if self.turntable {
+        self.view.viewport_rect = Some(rect);
+        self.view.orbit.handle(ui, &response);
+        if self.view.turntable {
             // A turn every 12 seconds, whatever the frame rate.
             let dt = ui.input(|i| i.stable_dt).min(0.1);
-            self.orbit.yaw += dt * std::f32::consts::TAU / TURNTABLE_PERIOD_S;
+            self.view.orbit.yaw += dt * std::f32::consts::TAU / TURNTABLE_PERIOD_S;
             ui.ctx().request_repaint();
         }
         ui.painter().rect_filled(rect, 0.0, egui::Color32::from_rgb(38, 40, 46));
@@ -71,7 +71,7 @@ impl EditorApp {
         let ppp = ui.ctx().pixels_per_point();
         let size =
             [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
-        let camera = self.orbit.camera();
+        let camera = self.view.orbit.camera();
         if camera.validate().is_err() || self.doc.project.params.validate().is_err() {
             return;
         }
@@ -93,7 +93,8 @@ impl EditorApp {
             }
         };
         // Not while painting: a measurement holds the maps, and a patch would then copy them.
-        if !self.doc.canvas.stroke_in_progress() && self.meter.watch(generation, &maps, shape_box, &settings)
+        if !self.doc.canvas.stroke_in_progress()
+            && self.view.meter.watch(generation, &maps, shape_box, &settings)
         {
             ui.ctx().request_repaint_after(measure::SETTLE);
         }
@@ -105,18 +106,18 @@ impl EditorApp {
             quality: self.doc.project.quality,
             size,
         };
-        let measured = match &self.meter.latest {
+        let measured = match &self.view.meter.latest {
             Some(Ok(cost)) => Some((cost.frame_ms, cost.size)),
             _ => None,
         };
         let (now, last_frame_ms) = ui.input(|i| (i.time, i.unstable_dt as f64 * 1e3));
-        let (preview_size, refine_in) = self.preview.size(key, now, measured, last_frame_ms);
+        let (preview_size, refine_in) = self.view.preview.size(key, now, measured, last_frame_ms);
         if let Some(delay) = refine_in {
             ui.ctx().request_repaint_after(delay);
         }
         let gpu_state = (self.bake.ready.clone(), self.bake.upload.clone());
         let callback =
-            ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.srgb_target, preview_size);
+            ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.view.srgb_target, preview_size);
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 }

@@ -24,6 +24,23 @@ impl Build {
     }
 }
 
+/// Runs `$portable` (a call of a loop's build for any CPU) or `$avx2` (the same call of its
+/// `#[target_feature(enable = "avx2")]` twin), as `$build` picks: the one place the AVX2 builds
+/// are entered.
+macro_rules! in_build {
+    ($build:expr, $portable:expr, $avx2:expr $(,)?) => {
+        match $build {
+            $crate::bake::build::Build::Portable => $portable,
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2 (`Build::for_this_cpu`,
+            // or a test that checked `avx2_here` first).
+            #[allow(unsafe_code)]
+            $crate::bake::build::Build::Avx2 => unsafe { $avx2 },
+        }
+    };
+}
+pub(super) use in_build;
+
 /// Whether this CPU runs the AVX2 builds, for a test comparing them with the builds for any
 /// CPU; where it does not, says loudly that `comparison` is not tested here.
 #[cfg(all(test, target_arch = "x86_64"))]

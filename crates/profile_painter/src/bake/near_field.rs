@@ -10,6 +10,7 @@
 //! follows the edge's length. The stamps run on one thread while the other extracts the
 //! triangulation and builds the walk's tables; the texel pass only looks a texel up.
 
+use crate::bake::build::in_build;
 use rayon::prelude::*;
 
 use super::build::Build;
@@ -160,12 +161,11 @@ impl NearField {
                 let first = sites.partition_point(|site| (site.pixel.1 as usize) + reach < rows.start);
                 let last = sites.partition_point(|site| (site.pixel.1 as usize) < rows.end + reach);
                 let mut stamps = BandStamps { rows, tile_of, tiles: Vec::new(), tiles_wide };
-                match build {
-                    Build::Portable => stamps.stamp_sites(sites, first..last, width),
-                    #[cfg(target_arch = "x86_64")]
-                    // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-                    Build::Avx2 => unsafe { stamps.stamp_sites_avx2(sites, first..last, width) },
-                }
+                in_build!(
+                    build,
+                    stamps.stamp_sites(sites, first..last, width),
+                    stamps.stamp_sites_avx2(sites, first..last, width)
+                );
                 stamps.tiles
             })
             .collect();

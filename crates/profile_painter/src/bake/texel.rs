@@ -7,6 +7,7 @@ use super::build::Build;
 use super::near_field::EdgeSearch;
 use super::pack::{byte_in_range, rg_a_word};
 use super::voronoi::{NearestRow, ROW_CHUNK};
+use crate::bake::build::in_build;
 use crate::profile::{Profile, SOLID_THRESHOLD};
 
 /// Step 4: the sub-texel distance and gradient of any texel, from the site with its nearest
@@ -146,12 +147,11 @@ impl TexelSolver<'_> {
         out: &mut [[u8; 4]],
         range: [&mut [f32; RANGE_LANES]; 2],
     ) {
-        match Build::for_this_cpu() {
-            Build::Portable => self.pack_row_portable(y, nearest, scratch, blue, out, range),
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-            Build::Avx2 => unsafe { self.pack_row_avx2(y, nearest, scratch, blue, out, range) },
-        }
+        in_build!(
+            Build::for_this_cpu(),
+            self.pack_row_portable(y, nearest, scratch, blue, out, range),
+            self.pack_row_avx2(y, nearest, scratch, blue, out, range)
+        )
     }
 
     /// [`Self::pack_row`] compiled for AVX2.

@@ -2,6 +2,7 @@
 //! around it (the coverage gradient is a poor normal where a pixel is barely touched, while that
 //! first distance estimate is smooth).
 
+use crate::bake::build::in_build;
 use rayon::prelude::*;
 
 use super::super::build::Build;
@@ -112,14 +113,11 @@ impl DomainCoverage<'_> {
         let refined: Vec<([f32; 2], [f32; 2])> = all
             .par_iter()
             .map_init(AroundSegments::default, |around, site| {
-                let refined = match build {
-                    Build::Portable => self.refined_site(around, site, all, rows, [width, height]),
-                    #[cfg(target_arch = "x86_64")]
-                    // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-                    Build::Avx2 => unsafe {
-                        self.refined_site_avx2(around, site, all, rows, [width, height])
-                    },
-                };
+                let refined = in_build!(
+                    build,
+                    self.refined_site(around, site, all, rows, [width, height]),
+                    self.refined_site_avx2(around, site, all, rows, [width, height])
+                );
                 (refined.foot, refined.normal)
             })
             .collect();

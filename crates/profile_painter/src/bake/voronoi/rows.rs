@@ -5,6 +5,7 @@ use super::super::build::Build;
 use super::super::edt::NO_SITE;
 use super::tables::GROUP;
 use super::{FILL, FootVoronoi, NearestRow};
+use crate::bake::build::in_build;
 
 impl FootVoronoi {
     /// Where the row at height `centre_y` leaves the cell of the site of x-order rank `rank`:
@@ -123,13 +124,11 @@ impl FootVoronoi {
     pub(super) fn walk_row_with(&self, y: usize, first: u32, walk: &mut RowWalk, build: Build) {
         let RowWalk { nearest, above, cells, ends } = walk;
         self.cross_row(y, first, above, cells);
-        match build {
-            Build::Portable => self.fill(cells, y as f32 + 0.5, ends, nearest),
-            #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Build::Avx2` is chosen only where the CPU has AVX2.
-            #[allow(unsafe_code)]
-            Build::Avx2 => unsafe { self.fill_avx2(cells, y as f32 + 0.5, ends, nearest) },
-        }
+        in_build!(
+            build,
+            self.fill(cells, y as f32 + 0.5, ends, nearest),
+            self.fill_avx2(cells, y as f32 + 0.5, ends, nearest)
+        );
         std::mem::swap(above, cells);
     }
 

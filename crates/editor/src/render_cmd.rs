@@ -5,7 +5,9 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use clap::{Args, ValueEnum};
-use renderer::{Backend, Camera, FrameSettings, RenderMaps, Renderer};
+use renderer::{
+    Backend, Camera, FrameSettings, Params, Quality, RenderImage, RenderMaps, RenderOutcome, Renderer,
+};
 
 /// `revbump render` arguments.
 #[derive(Args, Debug)]
@@ -106,6 +108,46 @@ fn encode_png(width: u32, height: u32, rgba: &[u8]) -> anyhow::Result<Vec<u8>> {
 
 use image::ImageEncoder as _;
 
+/// The shape and depth maps `revbump render` bakes of `project` for `params` and `quality`,
+/// and the bake's milliseconds.
+fn bake_maps(
+    project: &projects::Project,
+    params: &Params,
+    quality: &Quality,
+) -> anyhow::Result<(RenderMaps, f64)> {
+    let started = Instant::now();
+    let maps = RenderMaps::bake(&project.profile, project.height_map.as_ref(), params, quality.precision)
+        .context("the project's profile has no solid pixel, so there is nothing to render")?;
+    Ok((maps, started.elapsed().as_secs_f64() * 1e3))
+}
+
+/// One frame of `maps` as `revbump render` makes it (misses written, the project's light), and
+/// its milliseconds.
+fn render_frame(
+    maps: &RenderMaps,
+    project: &projects::Project,
+    (params, quality): (Params, Quality),
+    camera: Camera,
+    size: [u32; 2],
+    backend: Backend,
+) -> (RenderOutcome, f64) {
+    let settings = FrameSettings { params, camera, light: project.light, quality, size, write_misses: true };
+    let started = Instant::now();
+    let outcome = Renderer::new().render(maps, &settings, backend);
+    (outcome, started.elapsed().as_secs_f64() * 1e3)
+}
+
+/// Writes the colour PNG to `out` and, if asked, the AOVs to `aov`, atomically together.
+fn write_outputs(image: &RenderImage, out: &Path, aov: Option<&Path>) -> anyhow::Result<()> {
+    let png = encode_png(image.width, image.height, image.colour.as_flattened())?;
+    let npy = aov.map(|_| image.aov_npy_bytes());
+    let mut files: Vec<(&Path, &[u8])> = vec![(out, &png)];
+    if let (Some(path), Some(bytes)) = (aov, &npy) {
+        files.push((path, bytes));
+    }
+    projects::write_files_atomically(&files).context("cannot write the output files")
+}
+
 /// Renders `project` through `camera` at `size` into the PNG `path` as `revbump render` does
 /// with no flags but `--camera` and `--size` (the editor's File → Render image…); returns a
 /// one-line summary.
@@ -119,25 +161,10 @@ pub fn render_to_png(
         anyhow::bail!("each side must be 1 to {MAX_IMAGE_SIDE} pixels, got {} × {}", size[0], size[1]);
     }
     camera.validate().context("invalid camera")?;
-    let maps = RenderMaps::bake(
-        &project.profile,
-        project.height_map.as_ref(),
-        &project.params,
-        project.quality.precision,
-    )
-    .context("the project's profile has no solid pixel, so there is nothing to render")?;
-    let settings = FrameSettings {
-        params: project.params,
-        camera,
-        light: project.light,
-        quality: project.quality,
-        size,
-        write_misses: true,
-    };
-    let outcome = Renderer::new().render(&maps, &settings, Backend::Gpu);
-    let image = &outcome.image;
-    let png = encode_png(image.width, image.height, image.colour.as_flattened())?;
-    std::fs::write(path, png).with_context(|| format!("cannot write {}", path.display()))?;
+    let (maps, _) = bake_maps(project, &project.params, &project.quality)?;
+    let variant = (project.params, project.quality);
+    let (outcome, _) = render_frame(&maps, project, variant, camera, size, Backend::Gpu);
+    write_outputs(&outcome.image, path, None)?;
     Ok(match outcome.adapter {
         Some(adapter) => format!("{} × {} on {adapter}", size[0], size[1]),
         None => format!("{} × {} on the CPU", size[0], size[1]),
@@ -176,10 +203,7 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let camera = args.camera.unwrap_or(project.camera);
     check_outputs(&args.out, args.aov.as_deref())?;
 
-    let started = Instant::now();
-    let maps = RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, quality.precision)
-        .context("the project's profile has no solid pixel, so there is nothing to render")?;
-    let bake_ms = started.elapsed().as_secs_f64() * 1e3;
+    let (maps, bake_ms) = bake_maps(&project, &params, &quality)?;
     if maps.pad_texels < maps.pad_wanted {
         eprintln!(
             "revbump: warning: the solid reaches {} texels beyond the profile but the shape map is capped at {}; beyond it the surface is approximate",
@@ -197,26 +221,16 @@ pub fn render(args: &RenderArgs) -> anyhow::Result<()> {
     } else {
         camera
     };
-    let settings =
-        FrameSettings { params, camera, light: project.light, quality, size: args.size, write_misses: true };
     let backend = match args.backend {
         BackendArg::Gpu => Backend::Gpu,
         BackendArg::Cpu => Backend::Cpu,
     };
-    let started = Instant::now();
-    let outcome = Renderer::new().render(&maps, &settings, backend);
-    let render_ms = started.elapsed().as_secs_f64() * 1e3;
+    let (outcome, render_ms) = render_frame(&maps, &project, (params, quality), camera, args.size, backend);
     if let Some(reason) = &outcome.fallback_reason {
         eprintln!("revbump: the GPU backend is unavailable ({reason}); rendering on the CPU instead");
     }
     let image = &outcome.image;
-    let png = encode_png(image.width, image.height, image.colour.as_flattened())?;
-    let npy = args.aov.as_ref().map(|_| image.aov_npy_bytes());
-    let mut files: Vec<(&Path, &[u8])> = vec![(&args.out, &png)];
-    if let (Some(path), Some(bytes)) = (&args.aov, &npy) {
-        files.push((path, bytes));
-    }
-    projects::write_files_atomically(&files).context("cannot write the output files")?;
+    write_outputs(image, &args.out, args.aov.as_deref())?;
     let device = match (&outcome.backend, &outcome.adapter) {
         (Backend::Gpu, Some(adapter)) => format!("GPU {adapter}"),
         _ => "CPU".to_owned(),

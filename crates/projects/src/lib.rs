@@ -14,4 +14,4 @@ pub use file::{
     CURRENT_VERSION, FORMAT_NAME, MAX_LAYER_BYTES, MAX_MEMBERS, load, load_bytes, save, to_bytes,
     write_files_atomically,
 };
-pub use project::{MAX_REAL_HEIGHT_M, Project};
+pub use project::{MAX_REAL_HEIGHT_M, Project, metres_per_unit};

@@ -29,6 +29,14 @@ pub struct Project {
 /// The largest real height a project may have, metres.
 pub const MAX_REAL_HEIGHT_M: f32 = 1000.0;
 
+/// Metres per object unit of `profile`'s solid under `params` when it is `real_height_m` tall
+/// (from y_bot − e to y_top + e); `None` for an empty profile.
+pub fn metres_per_unit(profile: &Profile, params: &Params, real_height_m: f32) -> Option<f32> {
+    let (y_top, y_bot) = profile.y_extent()?;
+    let solid_height = y_top - y_bot + 2.0 * params.extension;
+    (solid_height > 0.0).then(|| real_height_m / solid_height)
+}
+
 impl Project {
     /// A project for `profile` with default parameters and a camera framing the solid.
     pub fn new(profile: Profile, height_map: Option<HeightMap>) -> Self {
@@ -59,10 +67,7 @@ impl Project {
     /// Metres per object unit where the real height is set: the real height over the solid's
     /// height in object units (from y_bot − e to y_top + e).
     pub fn metres_per_unit(&self) -> Option<f32> {
-        let height = self.real_height_m?;
-        let (y_top, y_bot) = self.profile.y_extent()?;
-        let solid_height = y_top - y_bot + 2.0 * self.params.extension;
-        (solid_height > 0.0).then(|| height / solid_height)
+        metres_per_unit(&self.profile, &self.params, self.real_height_m?)
     }
 
     /// Checks every setting against what the renderer handles.

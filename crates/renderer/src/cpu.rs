@@ -57,9 +57,8 @@ pub struct CpuShader<'a> {
     eye: Vec4,
     footprint: Vec2,
     object_from_view: Mat4,
-    /// The proxy the GPU rasterizes, and whether its front faces are drawn.
+    /// The proxy the GPU rasterizes (by its front faces where `steps.w` = 1).
     hull: ShapeHull,
-    front_faces: bool,
 }
 
 fn lerp2(a: Vec2, b: Vec2, t: f32) -> Vec2 {
@@ -115,7 +114,6 @@ impl<'a> CpuShader<'a> {
             footprint: pixel_footprint(&frame.view, frame.solid.steps[1]),
             object_from_view: frame.view.view_from_object().inverse(),
             hull,
-            front_faces: drawn.front_faces_drawn(),
         }
     }
 
@@ -454,7 +452,7 @@ impl<'a> CpuShader<'a> {
             (a - back * dir, dir)
         };
         let (enter, exit) = self.hull.ray_interval(origin, dir)?;
-        if self.front_faces {
+        if self.front_faces_drawn() {
             (enter > 0.0).then(|| origin + enter * dir)
         } else {
             (exit >= enter.max(0.0)).then(|| origin + exit * dir)
@@ -466,10 +464,15 @@ impl<'a> CpuShader<'a> {
     fn march_origin(&self, point: Vec3) -> (Vec3, Vec3) {
         let (through, dir) = self.ray_through(point);
         let mut t_start = self.box_interval(through, dir).x;
-        if self.steps.w == 1.0 {
+        if self.front_faces_drawn() {
             t_start = t_start.max((point - through).dot(dir));
         }
         (through + t_start * dir, dir)
+    }
+
+    /// Whether the proxy's front faces are drawn (`steps.w` = 1, [`FrameUniforms::drawing_proxy`]).
+    fn front_faces_drawn(&self) -> bool {
+        self.steps.w == 1.0
     }
 
     /// The ray through an object-space point; see the shader's `ray_through`.

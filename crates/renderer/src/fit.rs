@@ -34,7 +34,7 @@ impl Camera {
                     let offset = corner - target;
                     let across = offset.dot(basis.right).abs() / tan_x;
                     let along = offset.dot(basis.up).abs() / tan_y;
-                    (across.max(along) - offset.dot(basis.forward)).max(1e-3 - offset.dot(basis.forward))
+                    across.max(along).max(1e-3) - offset.dot(basis.forward)
                 })
                 .fold(0.0f32, f32::max)
         };
@@ -42,7 +42,8 @@ impl Camera {
         // solid is lopsided), a few times.
         let mut target = 0.5 * (low + high);
         for _ in 0..4 {
-            let eye = target - distance_around(target) * basis.forward;
+            let distance = distance_around(target);
+            let eye = target - distance * basis.forward;
             let (mut x_range, mut y_range) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
             for &corner in &corners {
                 let offset = corner - eye;
@@ -51,8 +52,7 @@ impl Camera {
                 x_range = (x_range.0.min(x), x_range.1.max(x));
                 y_range = (y_range.0.min(y), y_range.1.max(y));
             }
-            let depth = (target - eye).length();
-            target += depth
+            target += distance
                 * (0.5 * (x_range.0 + x_range.1) * basis.right + 0.5 * (y_range.0 + y_range.1) * basis.up);
         }
         let eye = target - distance_around(target) * basis.forward;

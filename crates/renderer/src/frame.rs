@@ -17,7 +17,8 @@ pub const UNLIMITED_CHAMFER: f32 = 1.0e30;
 /// texels.
 pub const HIT_EPSILON_TEXELS: f32 = 0.01;
 /// Refinement ends at an evaluation within this fraction of the hit tolerance of the surface:
-/// a thousandth of it, far below the maps' reconstruction error (the shader's `REFINE_SETTLED`).
+/// a hundredth of it (10⁻⁴ texel), far below the maps' reconstruction error (the shader's
+/// `REFINE_SETTLED`).
 pub const REFINE_SETTLED: f32 = 0.01;
 
 /// The smallest march step, texels: bounds the iterations spent on grazing rays; a step through

@@ -278,13 +278,15 @@ impl RenderMaps {
     /// or the conservative estimate where that is unknown), the box half a texel beyond the
     /// outermost copies' R_max (the bilinear field may bulge between rows), the slab in y.
     pub fn shape_box(&self, params: &Params) -> ShapeBox {
-        let conservative = self.extent.shape_box(params);
-        let Some(radius) = self.solid_radius(params) else { return conservative };
+        let (conservative_half, y_bot, conservative_radius) = self.extent.box_bounds(params);
+        let Some(radius) = self.solid_radius(params) else {
+            return ShapeBox::new(&self.extent, params, conservative_half, y_bot, conservative_radius);
+        };
         let margin = 0.5 * self.extent.texel_size;
         let half_x = radius * params.repeat[0] as f32 + margin;
         let half_z = radius * params.repeat[1] as f32 + margin;
-        let half = glam::Vec3::new(half_x, conservative.max.y, half_z);
-        ShapeBox::new(&self.extent, params, half, conservative.min.y, radius)
+        let half = glam::Vec3::new(half_x, conservative_half.y, half_z);
+        ShapeBox::new(&self.extent, params, half, y_bot, radius)
     }
 
     /// Whether the shape map holds 32-bit floats (the layout patches and exports use).

@@ -120,11 +120,17 @@ impl SolidExtent {
     /// grid of pitch 2 R_max centred on the origin, between the slab faces y_bot − e and
     /// y_top + e.
     pub fn shape_box(&self, params: &Params) -> ShapeBox {
+        let (half, y_bot, cell_radius) = self.box_bounds(params);
+        ShapeBox::new(self, params, half, y_bot, cell_radius)
+    }
+
+    /// The conservative box's `(half, y_bot, R_max)` for [`ShapeBox::new`], without its hull.
+    pub fn box_bounds(&self, params: &Params) -> (Vec3, f32, f32) {
         let cell_radius = self.cell_radius(params);
         let half_x = cell_radius * params.repeat[0] as f32;
         let half_z = cell_radius * params.repeat[1] as f32;
         let e = params.extension;
-        ShapeBox::new(self, params, Vec3::new(half_x, self.y_top + e, half_z), self.y_bot - e, cell_radius)
+        (Vec3::new(half_x, self.y_top + e, half_z), self.y_bot - e, cell_radius)
     }
 
     /// Texels of padding the shape map needs so that its domain covers the whole solid of one

@@ -37,6 +37,24 @@ impl BakePipeline {
         }
     }
 
+    /// The shape box of bake `generation`'s `maps` for `params`: R_max is measured on the field
+    /// and the hull fitted, once per bake and parameter change.
+    pub(super) fn shape_box_of(
+        &mut self,
+        generation: u64,
+        maps: &RenderMaps,
+        params: Params,
+    ) -> renderer::ShapeBox {
+        match self.shape_box {
+            Some((key, shape_box)) if key == (generation, params) => shape_box,
+            _ => {
+                let shape_box = maps.shape_box(&params);
+                self.shape_box = Some(((generation, params), shape_box));
+                shape_box
+            }
+        }
+    }
+
     /// Forgets the maps of a replaced document (the next request sends the whole profile).
     pub(super) fn restart(&mut self) {
         self.maps = None;

@@ -384,6 +384,12 @@ fn length_label(metres: f32, step: f32) -> String {
     }
 }
 
+/// The multiples of `step` from `low` to `high`, at most 400 of them.
+fn ticks(low: f32, high: f32, step: f32) -> impl Iterator<Item = f32> {
+    let first = (low / step).ceil() as i64;
+    (first..first + 400).map(move |k| k as f32 * step).take_while(move |&value| value <= high)
+}
+
 /// Heights up the left edge from the solid's bottom, radii along the bottom edge from the axis.
 fn draw_rulers(painter: &egui::Painter, panel: Rect, view: View, ruler: Ruler) {
     const WIDTH: f32 = 18.0;
@@ -408,9 +414,7 @@ fn draw_rulers(painter: &egui::Painter, panel: Rect, view: View, ruler: Ruler) {
     // Heights: row = zero_row − h / metres_per_texel.
     let height_at = |y: f32| (ruler.zero_row - view.to_texel(pos2(0.0, y))[1]) * ruler.metres_per_texel;
     let (low, high) = (height_at(panel.bottom()), height_at(panel.top()));
-    let mut k = (low / step).ceil() as i64;
-    while (k as f32) * step <= high && k < (low / step).ceil() as i64 + 400 {
-        let h = k as f32 * step;
+    for h in ticks(low, high, step) {
         let y = view.to_screen([0.0, ruler.zero_row - h / ruler.metres_per_texel]).y;
         painter.line_segment(
             [pos2(panel.left() + WIDTH - 6.0, y), pos2(panel.left() + WIDTH, y)],
@@ -423,14 +427,11 @@ fn draw_rulers(painter: &egui::Painter, panel: Rect, view: View, ruler: Ruler) {
             font.clone(),
             ink,
         );
-        k += 1;
     }
     // Radii: column = r / metres_per_texel from the axis.
     let radius_at = |x: f32| view.to_texel(pos2(x, 0.0))[0] * ruler.metres_per_texel;
     let (left, right) = (radius_at(panel.left() + WIDTH), radius_at(panel.right()));
-    let mut k = (left.max(0.0) / step).ceil() as i64;
-    while (k as f32) * step <= right && k < (left.max(0.0) / step).ceil() as i64 + 400 {
-        let r = k as f32 * step;
+    for r in ticks(left.max(0.0), right, step) {
         let x = view.to_screen([r / ruler.metres_per_texel, 0.0]).x;
         painter.line_segment(
             [pos2(x, panel.bottom() - WIDTH), pos2(x, panel.bottom() - WIDTH + 6.0)],
@@ -443,7 +444,6 @@ fn draw_rulers(painter: &egui::Painter, panel: Rect, view: View, ruler: Ruler) {
             font.clone(),
             ink,
         );
-        k += 1;
     }
 }
 

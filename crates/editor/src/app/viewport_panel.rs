@@ -15,10 +15,7 @@ impl EditorApp {
         if params.validate().is_err() {
             return;
         }
-        let shape_box = match self.bake.shape_box {
-            Some((key, shape_box)) if key == (generation, params) => shape_box,
-            _ => maps.shape_box(&params),
-        };
+        let shape_box = self.bake.shape_box_of(generation, &maps, params);
         let aspect = self.view.viewport_rect.map_or(1.0, |rect| rect.width() / rect.height().max(1.0));
         let fitted = self.view.orbit.camera().fitted(&shape_box, aspect);
         if fitted.validate().is_ok() {
@@ -29,12 +26,13 @@ impl EditorApp {
     /// The canvas rulers for the project's real height (`None` while unitless or empty).
     fn ruler(&self) -> Option<canvas_panel::Ruler> {
         let height_m = self.doc.project.real_height_m?;
+        // The canvas' profile: the project's is the one last opened or saved.
         let profile = self.doc.canvas.profile();
-        let (y_top, y_bot) = profile.y_extent()?;
-        let e = self.doc.project.params.extension;
-        let solid_height = y_top - y_bot + 2.0 * e;
+        let params = &self.doc.project.params;
+        let (_, y_bot) = profile.y_extent()?;
+        let e = params.extension;
         let texels_per_unit = profile.width() as f32;
-        let metres_per_texel = height_m / solid_height / texels_per_unit;
+        let metres_per_texel = projects::metres_per_unit(profile, params, height_m)? / texels_per_unit;
         // Object y of row r's top edge: (height − r) / W, so y_bot − e sits at this row.
         let zero_row = profile.height() as f32 - (y_bot - e) * texels_per_unit;
         (metres_per_texel.is_finite() && metres_per_texel > 0.0)
@@ -83,15 +81,7 @@ impl EditorApp {
             size,
             write_misses: false,
         };
-        // The box needs R_max measured on the field: once per bake and parameter change.
-        let shape_box = match self.bake.shape_box {
-            Some((key, shape_box)) if key == (generation, self.doc.project.params) => shape_box,
-            _ => {
-                let shape_box = maps.shape_box(&self.doc.project.params);
-                self.bake.shape_box = Some(((generation, self.doc.project.params), shape_box));
-                shape_box
-            }
-        };
+        let shape_box = self.bake.shape_box_of(generation, &maps, self.doc.project.params);
         // Not while painting: a measurement holds the maps, and a patch would then copy them.
         if !self.doc.canvas.stroke_in_progress()
             && self.view.meter.watch(generation, &maps, shape_box, &settings)

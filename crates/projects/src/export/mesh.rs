@@ -73,17 +73,16 @@ pub fn gltf(
     }
     let indices_bytes = bin.len() - positions_bytes;
     let (min, max) = (shape_box.min, shape_box.max);
+    let mut node = json!({ "mesh": 0, "name": "revbump_shape_box", "extras": extras.clone() });
+    if let Some(scale) = metres_per_unit {
+        // glTF's unit is the metre: the node's scale gives the object its real size.
+        node["scale"] = json!([scale, scale, scale]);
+    }
     let document = json!({
         "asset": { "version": "2.0", "generator": concat!("revbump ", env!("CARGO_PKG_VERSION")) },
         "scene": 0,
         "scenes": [{ "nodes": [0] }],
-        "nodes": [match metres_per_unit {
-            // glTF's unit is the metre: the node's scale gives the object its real size.
-            Some(scale) => json!({
-                "mesh": 0, "name": "revbump_shape_box", "scale": [scale, scale, scale], "extras": extras.clone()
-            }),
-            None => json!({ "mesh": 0, "name": "revbump_shape_box", "extras": extras.clone() }),
-        }],
+        "nodes": [node],
         "meshes": [{
             "name": "revbump_shape_box",
             "primitives": [{

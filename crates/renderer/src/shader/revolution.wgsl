@@ -6,12 +6,13 @@
 //
 // A convex proxy of the solid is drawn: the 12-triangle shape box by its back faces (the
 // camera may be inside it), or the renderer's low-polygon hull inside the box (`hull.rs`), by
-// its front faces from outside the box (`steps.w` says which); the vertex stage hands each fragment the proxy point it
-// covers and the eye, both in object space, so the ray needs no window coordinates: no viewport
-// origin, no y direction. The fragment clips the ray to the box, starts it at the proxy where
-// front faces are drawn, and marches. `cpu.rs` is the CPU twin: the same steps
-// in the same f32 arithmetic, most under the same names; `tests/gpu_vs_cpu.rs` holds the two
-// renders' hit masks, positions, normals and colours together.
+// its front faces from outside the box (`steps.w` says which); the vertex stage hands each
+// fragment the proxy point it covers and the eye, both in object space, so the ray needs no
+// window coordinates: no viewport origin, no y direction. The fragment clips the ray to the
+// box, starts it at the proxy where front faces are drawn, and marches. `cpu.rs` is the CPU
+// twin: the same steps in the same f32 arithmetic, most under the same names;
+// `tests/gpu_vs_cpu.rs` holds the two renders' hit masks, positions, normals and colours
+// together.
 //
 // Inputs: `view` is what an engine already has each frame (model, view and projection
 // matrices, the viewport size, its depth convention); `solid` holds constants of the project.
@@ -303,7 +304,7 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
 // secant there may land far from the surface), regula falsi (Illinois rule) once it is narrow,
 // where the field is nearly linear; then the secant root of the last bracket, which alone is as
 // accurate as eight bisections on a bracket one minimum step wide. An evaluation within
-// REFINE_SETTLED hit tolerances of 0 is the surface (a thousandth of the hit tolerance: far
+// REFINE_SETTLED hit tolerances of 0 is the surface (a hundredth of the hit tolerance: far
 // below the map's reconstruction error) and ends the search. Returns (t, evaluations).
 fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>) -> vec2<f32> {
     var lo = bracket.x;

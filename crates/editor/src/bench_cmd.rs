@@ -319,9 +319,13 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     let mut cpu = Renderer::new();
     for size in [[800u32, 600], [1366, 706]] {
         for (name, params) in variants() {
-            let maps =
-                RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, Default::default())
-                    .context("the profile is empty")?;
+            let maps = RenderMaps::bake(
+                &project.solid_profile(),
+                project.height_map.as_ref(),
+                &params,
+                Default::default(),
+            )
+            .context("the profile is empty")?;
             let settings = FrameSettings {
                 params,
                 camera: project.camera,
@@ -367,9 +371,13 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     for (name, params) in
         [beveled, chamfered, ("steep bevel (b = 2)".to_owned(), Params { bevel: 2.0, ..variants()[0].1 })]
     {
-        let maps =
-            RenderMaps::bake(&project.profile, project.height_map.as_ref(), &params, Default::default())
-                .context("the profile is empty")?;
+        let maps = RenderMaps::bake(
+            &project.solid_profile(),
+            project.height_map.as_ref(),
+            &params,
+            Default::default(),
+        )
+        .context("the profile is empty")?;
         let settings = |quality| FrameSettings {
             params,
             camera: project.camera,

@@ -116,8 +116,9 @@ fn bake_maps(
     quality: &Quality,
 ) -> anyhow::Result<(RenderMaps, f64)> {
     let started = Instant::now();
-    let maps = RenderMaps::bake(&project.profile, project.height_map.as_ref(), params, quality.precision)
-        .context("the project's profile has no solid pixel, so there is nothing to render")?;
+    let maps =
+        RenderMaps::bake(&project.solid_profile(), project.height_map.as_ref(), params, quality.precision)
+            .context("the project's profile has no solid pixel, so there is nothing to render")?;
     Ok((maps, started.elapsed().as_secs_f64() * 1e3))
 }
 

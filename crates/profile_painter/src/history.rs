@@ -1,9 +1,16 @@
 //! Undo/redo for painting, one step per operation (a whole stroke is one step), memory-bounded:
 //! a step keeps only the 64 × 64 tiles it changed, never whole images.
+//!
+//! The canvas has two layers: the painted **pixels** and the vector **paths** above them
+//! ([`crate::path`]). What it shows and bakes, [`Canvas::profile`], is the pixels with the paths
+//! composited exactly ([`crate::coverage::composite`]); painting changes the pixels, the pen tool
+//! the paths, and one undo step may hold both (converting paths to pixels).
 
 use std::collections::VecDeque;
 
+use crate::coverage::{composite, flatten_paths, path_rect};
 use crate::paint::{Brush, PaintMode, PaintOp};
+use crate::path::ProfilePath;
 use crate::profile::Profile;
 use crate::rect::DirtyRect;
 
@@ -21,20 +28,27 @@ struct TileRecord {
     texels: Box<[u16]>,
 }
 
-/// The tiles one step changed.
+/// The tiles one step changed, and the path list before (or after) it if it changed the paths.
 #[derive(Clone, Default)]
 struct Step {
     tiles: Vec<TileRecord>,
+    paths: Option<Vec<ProfilePath>>,
 }
 
 impl Step {
     fn bytes(&self) -> usize {
-        self.tiles.iter().map(|t| t.texels.len() * 2).sum()
+        let path_bytes = self.paths.iter().flatten().map(|p| p.nodes.len() * 48 + 32).sum::<usize>();
+        self.tiles.iter().map(|t| t.texels.len() * 2).sum::<usize>() + path_bytes
     }
 
-    /// Exchanges the stored tiles with the profile's: undo turns a step into its redo and back.
-    fn swap_into(&mut self, profile: &mut Profile) -> DirtyRect {
+    /// Exchanges the stored tiles and paths with the canvas's: undo turns a step into its redo
+    /// and back. Returns the texels whose composited value may have changed.
+    fn swap_into(&mut self, profile: &mut Profile, paths: &mut Vec<ProfilePath>) -> DirtyRect {
         let mut rect = DirtyRect::EMPTY;
+        if let Some(stored) = &mut self.paths {
+            rect = changed_paths_rect(stored, paths, profile.width(), profile.height());
+            std::mem::swap(stored, paths);
+        }
         for tile in &mut self.tiles {
             let bounds = tile_bounds(profile, tile.tile_x, tile.tile_y);
             let mut offset = 0;
@@ -48,6 +62,19 @@ impl Step {
         }
         rect
     }
+}
+
+/// The texels where two path lists may composite differently.
+fn changed_paths_rect(a: &[ProfilePath], b: &[ProfilePath], width: u32, height: u32) -> DirtyRect {
+    let mut rect = DirtyRect::EMPTY;
+    for k in 0..a.len().max(b.len()) {
+        if a.get(k) != b.get(k) {
+            for path in [a.get(k), b.get(k)].into_iter().flatten() {
+                rect = rect.union(path_rect(path, width, height));
+            }
+        }
+    }
+    rect
 }
 
 fn tile_bounds(profile: &Profile, tile_x: u32, tile_y: u32) -> DirtyRect {
@@ -111,7 +138,7 @@ impl OpenStep {
     /// The finished step without the tiles that ended up unchanged; `None` if nothing changed.
     fn finish(mut self, profile: &Profile) -> Option<Step> {
         self.step.tiles.retain(|before| !tile_equals(profile, before));
-        (!self.step.tiles.is_empty()).then_some(self.step)
+        (!self.step.tiles.is_empty() || self.step.paths.is_some()).then_some(self.step)
     }
 }
 
@@ -138,12 +165,20 @@ impl History {
     }
 }
 
-/// A profile being painted, with its undo history.
+/// A profile being painted: pixels and paths, their composite, and the undo history.
 pub struct Canvas {
-    profile: Profile,
+    /// The painted pixel layer.
+    pixels: Profile,
+    paths: Vec<ProfilePath>,
+    /// Each path flattened at the pixels' width.
+    flattened: Vec<Vec<[f64; 2]>>,
+    /// The pixels with the paths composited; `None` while there are no paths.
+    composed: Option<Profile>,
     history: History,
     open: Option<OpenStep>,
     stroke: Option<(Brush, PaintMode, [f32; 2])>,
+    /// The paths before the open path edit.
+    path_edit: Option<Vec<ProfilePath>>,
 }
 
 impl Canvas {
@@ -152,62 +187,109 @@ impl Canvas {
         Self::with_history_budget(profile, DEFAULT_HISTORY_BYTES)
     }
 
+    /// A canvas of painted `pixels` with `paths` above them.
+    pub fn with_paths(pixels: Profile, paths: Vec<ProfilePath>) -> Self {
+        let mut canvas = Self::new(pixels);
+        canvas.flattened = flatten_paths(&paths, canvas.pixels.width());
+        canvas.paths = paths;
+        canvas.recomposite(DirtyRect::full(canvas.pixels.width(), canvas.pixels.height()));
+        canvas
+    }
+
     /// A canvas whose undo history holds at most about `budget_bytes` of tiles (the newest step
     /// is kept even when it alone is larger).
     pub fn with_history_budget(profile: Profile, budget_bytes: usize) -> Self {
         Self {
-            profile,
+            pixels: profile,
+            paths: Vec::new(),
+            flattened: Vec::new(),
+            composed: None,
             history: History { undo: VecDeque::new(), redo: Vec::new(), budget_bytes, bytes: 0 },
             open: None,
             stroke: None,
+            path_edit: None,
         }
     }
 
-    /// The current profile.
+    /// The current profile: the pixels with the paths composited (what is shown and baked).
     pub fn profile(&self) -> &Profile {
-        &self.profile
+        self.composed.as_ref().unwrap_or(&self.pixels)
     }
 
-    /// Takes the profile out, dropping the history.
+    /// The painted pixel layer alone (what the project file stores beside the paths).
+    pub fn pixels(&self) -> &Profile {
+        &self.pixels
+    }
+
+    /// The vector paths, in compositing order.
+    pub fn paths(&self) -> &[ProfilePath] {
+        &self.paths
+    }
+
+    /// Takes the composited profile out, dropping the history.
     pub fn into_profile(self) -> Profile {
-        self.profile
+        self.composed.unwrap_or(self.pixels)
+    }
+
+    /// Brings the composite up to date over `rect` after the pixels or paths changed there.
+    fn recomposite(&mut self, rect: DirtyRect) {
+        if self.paths.is_empty() {
+            self.composed = None;
+            return;
+        }
+        let (rect, composed) = match self.composed.take() {
+            Some(composed) => (rect, composed),
+            None => (DirtyRect::full(self.pixels.width(), self.pixels.height()), self.pixels.clone()),
+        };
+        let mut composed = composed;
+        composite(&self.pixels, &self.paths, &self.flattened, rect, &mut composed);
+        self.composed = Some(composed);
     }
 
     /// Applies one operation as one undo step; returns the rectangle it may have changed.
     /// An unfinished stroke is finished first.
     pub fn apply(&mut self, op: &PaintOp) -> DirtyRect {
         self.end_stroke();
-        let mut open = OpenStep::new(&self.profile);
-        let rect = op.apply(&mut self.profile, &mut |profile, rect| open.snapshot(profile, rect));
-        if let Some(step) = open.finish(&self.profile) {
+        let mut open = OpenStep::new(&self.pixels);
+        let rect = op.apply(&mut self.pixels, &mut |profile, rect| open.snapshot(profile, rect));
+        if let Some(step) = open.finish(&self.pixels) {
             self.history.push(step);
         }
+        self.recomposite(rect);
         rect
     }
 
-    /// Replaces the whole profile (an import, a resample). With the same size it is one undo
-    /// step; a new size starts a new history, since tiles of another size cannot be restored.
+    /// Replaces the whole pixel layer (an import, a resample); the paths stay and are
+    /// rasterized afresh at the new size. With the same size it is one undo step; a new size
+    /// starts a new history, since tiles of another size cannot be restored.
     pub fn replace(&mut self, profile: Profile) -> DirtyRect {
         self.end_stroke();
+        self.end_path_edit();
         let rect = DirtyRect::full(profile.width(), profile.height());
-        if profile.width() != self.profile.width() || profile.height() != self.profile.height() {
+        if profile.width() != self.pixels.width() || profile.height() != self.pixels.height() {
             let budget = self.history.budget_bytes;
+            let paths = std::mem::take(&mut self.paths);
             *self = Self::with_history_budget(profile, budget);
+            self.flattened = flatten_paths(&paths, self.pixels.width());
+            self.paths = paths;
+            self.recomposite(rect);
             return rect;
         }
-        let mut open = OpenStep::new(&self.profile);
-        open.snapshot(&self.profile, rect);
-        self.profile = profile;
-        if let Some(step) = open.finish(&self.profile) {
+        let mut open = OpenStep::new(&self.pixels);
+        open.snapshot(&self.pixels, rect);
+        self.pixels = profile;
+        if let Some(step) = open.finish(&self.pixels) {
             self.history.push(step);
         }
+        self.recomposite(rect);
         rect
     }
 
     /// Starts a brush stroke with a dab at `at` (texels); the stroke is one undo step.
     pub fn begin_stroke(&mut self, brush: Brush, mode: PaintMode, at: [f32; 2]) -> DirtyRect {
         self.end_stroke();
-        self.open = Some(OpenStep::new(&self.profile));
+        self.end_path_edit();
+        self.open = Some(OpenStep::new(&self.pixels));
         self.stroke = Some((brush, mode, at));
         self.paint_segment(at, at)
     }
@@ -234,7 +316,7 @@ impl Canvas {
     pub fn end_stroke(&mut self) {
         self.stroke = None;
         if let Some(open) = self.open.take()
-            && let Some(step) = open.finish(&self.profile)
+            && let Some(step) = open.finish(&self.pixels)
         {
             self.history.push(step);
         }
@@ -245,14 +327,95 @@ impl Canvas {
             return DirtyRect::EMPTY;
         };
         let op = PaintOp::Segment { from, to, brush, mode };
-        op.apply(&mut self.profile, &mut |profile, rect| open.snapshot(profile, rect))
+        let rect = op.apply(&mut self.pixels, &mut |profile, rect| open.snapshot(profile, rect));
+        self.recomposite(rect);
+        rect
+    }
+
+    /// Starts an edit of the paths (a drag of a node or handle) that [`Self::edit_paths`]
+    /// follows live and [`Self::end_path_edit`] records as one undo step.
+    pub fn begin_path_edit(&mut self) {
+        self.end_stroke();
+        if self.path_edit.is_none() {
+            self.path_edit = Some(self.paths.clone());
+        }
+    }
+
+    /// Sets the path list during an open path edit (or as a step of its own without one);
+    /// returns the texels that may have changed.
+    pub fn edit_paths(&mut self, paths: Vec<ProfilePath>) -> DirtyRect {
+        if self.path_edit.is_none() {
+            return self.set_paths(paths);
+        }
+        self.swap_paths(paths)
+    }
+
+    /// Ends the open path edit, recording it as one undo step if it changed anything.
+    pub fn end_path_edit(&mut self) {
+        if let Some(before) = self.path_edit.take()
+            && before != self.paths
+        {
+            self.history.push(Step { tiles: Vec::new(), paths: Some(before) });
+        }
+    }
+
+    /// Whether a path edit is open.
+    pub fn path_edit_in_progress(&self) -> bool {
+        self.path_edit.is_some()
+    }
+
+    /// Replaces the path list as one undo step; returns the texels that may have changed.
+    pub fn set_paths(&mut self, paths: Vec<ProfilePath>) -> DirtyRect {
+        self.end_stroke();
+        self.end_path_edit();
+        self.begin_path_edit();
+        let rect = self.swap_paths(paths);
+        self.end_path_edit();
+        rect
+    }
+
+    fn swap_paths(&mut self, paths: Vec<ProfilePath>) -> DirtyRect {
+        let (width, height) = (self.pixels.width(), self.pixels.height());
+        let rect = changed_paths_rect(&self.paths, &paths, width, height);
+        let flattened = paths
+            .iter()
+            .enumerate()
+            .map(|(k, path)| match self.paths.get(k) {
+                Some(old) if old == path => std::mem::take(&mut self.flattened[k]),
+                _ => path.flatten(f64::from(width)),
+            })
+            .collect();
+        self.paths = paths;
+        self.flattened = flattened;
+        self.recomposite(rect);
+        rect
+    }
+
+    /// Paints every path into the pixel layer and removes them, as one undo step: the profile
+    /// stays exactly as it was, and the pixels can be painted on. Returns the texels whose
+    /// pixels changed.
+    pub fn paths_to_pixels(&mut self) -> DirtyRect {
+        self.end_stroke();
+        self.end_path_edit();
+        let Some(composed) = self.composed.take() else { return DirtyRect::EMPTY };
+        let (width, height) = (self.pixels.width(), self.pixels.height());
+        let rect = changed_paths_rect(&self.paths, &[], width, height);
+        let mut open = OpenStep::new(&self.pixels);
+        open.snapshot(&self.pixels, rect);
+        self.pixels = composed;
+        let mut step = open.finish(&self.pixels).unwrap_or_default();
+        step.paths = Some(std::mem::take(&mut self.paths));
+        self.flattened.clear();
+        self.history.push(step);
+        rect
     }
 
     /// Undoes the newest step; returns the rectangle that changed, `None` if there is none.
     pub fn undo(&mut self) -> Option<DirtyRect> {
         self.end_stroke();
+        self.end_path_edit();
         let mut step = self.history.undo.pop_back()?;
-        let rect = step.swap_into(&mut self.profile);
+        let rect = self.swap_step(&mut step);
         self.history.redo.push(step);
         Some(rect)
     }
@@ -260,10 +423,20 @@ impl Canvas {
     /// Redoes the newest undone step; returns the rectangle that changed.
     pub fn redo(&mut self) -> Option<DirtyRect> {
         self.end_stroke();
+        self.end_path_edit();
         let mut step = self.history.redo.pop()?;
-        let rect = step.swap_into(&mut self.profile);
+        let rect = self.swap_step(&mut step);
         self.history.undo.push_back(step);
         Some(rect)
+    }
+
+    fn swap_step(&mut self, step: &mut Step) -> DirtyRect {
+        let rect = step.swap_into(&mut self.pixels, &mut self.paths);
+        if step.paths.is_some() {
+            self.flattened = flatten_paths(&self.paths, self.pixels.width());
+        }
+        self.recomposite(rect);
+        rect
     }
 
     /// Number of steps that can be undone.
@@ -276,7 +449,7 @@ impl Canvas {
         self.history.redo.len()
     }
 
-    /// Bytes of tile data the history holds now.
+    /// Bytes of tile and path data the history holds now.
     pub fn history_bytes(&self) -> usize {
         self.history.bytes
     }

@@ -6,11 +6,13 @@
 
 pub mod bake;
 pub mod contour;
+pub mod coverage;
 pub mod demo;
 pub mod height_map;
 pub mod history;
 pub mod image_io;
 pub mod paint;
+pub mod path;
 pub mod profile;
 pub mod rect;
 pub mod resample;
@@ -19,5 +21,6 @@ pub mod stress;
 pub use height_map::HeightMap;
 pub use history::Canvas;
 pub use paint::{Brush, PaintMode, PaintOp};
+pub use path::{PathMode, PathNode, ProfilePath};
 pub use profile::{MAX_SIDE, Profile, ProfileError};
 pub use rect::DirtyRect;

@@ -67,6 +67,17 @@ impl DirtyRect {
         }
     }
 
+    /// The pixels in both (empty when they do not meet).
+    pub fn intersect(self, other: Self) -> Self {
+        let rect = Self {
+            x0: self.x0.max(other.x0),
+            y0: self.y0.max(other.y0),
+            x1: self.x1.min(other.x1),
+            y1: self.y1.min(other.y1),
+        };
+        if rect.is_empty() { Self::EMPTY } else { rect }
+    }
+
     /// Whether pixel (x, y) lies inside.
     pub fn contains(&self, x: u32, y: u32) -> bool {
         x >= self.x0 && x < self.x1 && y >= self.y0 && y < self.y1

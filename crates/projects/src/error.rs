@@ -72,6 +72,9 @@ pub enum ProjectError {
     /// The version number is not one revbump ever wrote.
     #[error("format version {0} is not a revbump project version")]
     UnknownVersion(u32),
+    /// A vector path is malformed.
+    #[error("the project's paths are invalid: {0}")]
+    BadPaths(String),
     /// A parameter is out of range.
     #[error("the project's settings are invalid: {0}")]
     BadParameter(#[from] renderer::SceneError),

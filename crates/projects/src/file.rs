@@ -15,7 +15,7 @@ use crate::{Project, ProjectError};
 pub const FORMAT_NAME: &str = "revbump-project";
 
 /// The format version this build writes, and the newest it reads.
-pub const CURRENT_VERSION: u32 = 2;
+pub const CURRENT_VERSION: u32 = 3;
 
 /// Most members a project archive may hold (it has three at most today).
 pub const MAX_MEMBERS: usize = 16;
@@ -40,13 +40,22 @@ const HEIGHT: &str = "height.png";
 /// `project.json` of version k + 1 into version k + 2. A format change adds its step here,
 /// bumps [`CURRENT_VERSION`], and keeps a file of the old version under `tests/fixtures/` that
 /// must go on loading.
-const MIGRATIONS: [fn(serde_json::Value) -> Result<serde_json::Value, ProjectError>; 1] = [version_1_to_2];
+const MIGRATIONS: [fn(serde_json::Value) -> Result<serde_json::Value, ProjectError>; 2] =
+    [version_1_to_2, version_2_to_3];
 
 /// Version 2 adds the object's real height; a version 1 project is unitless.
 fn version_1_to_2(mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
     let object =
         value.as_object_mut().ok_or_else(|| ProjectError::BadJson("it is not a JSON object".into()))?;
     object.insert("real_height_m".into(), serde_json::Value::Null);
+    Ok(value)
+}
+
+/// Version 3 adds the vector paths; a version 2 project has none.
+fn version_2_to_3(mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
+    let object =
+        value.as_object_mut().ok_or_else(|| ProjectError::BadJson("it is not a JSON object".into()))?;
+    object.insert("paths".into(), serde_json::Value::Array(Vec::new()));
     Ok(value)
 }
 
@@ -88,6 +97,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
             height: h.height(),
         }),
         real_height_m: project.real_height_m,
+        paths: project.paths.iter().map(Into::into).collect(),
     };
     let json = serde_json::to_vec_pretty(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
@@ -253,6 +263,7 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
         light: document.light,
         quality: document.quality,
         real_height_m: document.real_height_m,
+        paths: document.paths.iter().map(Into::into).collect(),
     };
     project.validate()?;
     Ok(project)

@@ -1,6 +1,8 @@
 //! The project in memory: profile + height map + parameters + camera/light + quality.
 
-use profile_painter::{HeightMap, Profile, demo};
+use std::borrow::Cow;
+
+use profile_painter::{HeightMap, Profile, ProfilePath, demo};
 use renderer::{Camera, Light, Params, Quality};
 
 use crate::ProjectError;
@@ -8,8 +10,11 @@ use crate::ProjectError;
 /// Everything a scene needs, and nothing else.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Project {
-    /// The painted base profile.
+    /// The painted base profile (the pixel layer under [`Self::paths`]).
     pub profile: Profile,
+    /// Vector paths composited over the painted profile, in order
+    /// ([`profile_painter::coverage`]); see [`Self::solid_profile`].
+    pub paths: Vec<ProfilePath>,
     /// The micro-relief height map, if any.
     pub height_map: Option<HeightMap>,
     /// Variant parameters (e, b, c, a, repetition, relief tiling).
@@ -46,6 +51,7 @@ impl Project {
         };
         Self {
             profile,
+            paths: Vec::new(),
             height_map,
             params: Params::default(),
             camera,
@@ -67,7 +73,17 @@ impl Project {
     /// Metres per object unit where the real height is set: the real height over the solid's
     /// height in object units (from y_bot − e to y_top + e).
     pub fn metres_per_unit(&self) -> Option<f32> {
-        metres_per_unit(&self.profile, &self.params, self.real_height_m?)
+        metres_per_unit(&self.solid_profile(), &self.params, self.real_height_m?)
+    }
+
+    /// The profile the solid is made of: the painted profile with the paths composited exactly
+    /// (the painted profile itself when there are none). Bake this, not [`Self::profile`].
+    pub fn solid_profile(&self) -> Cow<'_, Profile> {
+        if self.paths.is_empty() {
+            Cow::Borrowed(&self.profile)
+        } else {
+            Cow::Owned(profile_painter::coverage::composed_profile(&self.profile, &self.paths))
+        }
     }
 
     /// Checks every setting against what the renderer handles.
@@ -76,6 +92,8 @@ impl Project {
         self.camera.validate()?;
         self.light.validate()?;
         self.quality.validate()?;
+        profile_painter::path::validate_paths(&self.paths)
+            .map_err(|e| ProjectError::BadPaths(e.to_string()))?;
         if let Some(height) = self.real_height_m {
             renderer::scene::check("real height (metres)", height, 1e-6, MAX_REAL_HEIGHT_M)?;
         }

@@ -1,5 +1,6 @@
 //! `project.json`: the serialized shape of everything but the layers' pixels.
 
+use profile_painter::{PathMode, PathNode, ProfilePath};
 use renderer::{Camera, Light, Params, Quality};
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +16,8 @@ pub struct LayerEntry {
     pub height: u32,
 }
 
-/// The contents of `project.json`, format version 2 (version 1 lacks `real_height_m`).
+/// The contents of `project.json`, format version 3 (version 1 lacks `real_height_m`, version 2
+/// `paths`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProjectJson {
@@ -37,6 +39,75 @@ pub struct ProjectJson {
     pub height_map: Option<LayerEntry>,
     /// The object's real height in metres, `null` when unitless.
     pub real_height_m: Option<f32>,
+    /// The profile's vector paths, composited over the profile layer in order.
+    pub paths: Vec<PathJson>,
+}
+
+/// One vector path in `project.json`: width units (x = column / W from the axis, y = row / W
+/// down from the top).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathJson {
+    /// `"add"` or `"cut"`.
+    pub mode: PathModeJson,
+    /// The nodes, in order; the path is closed.
+    pub nodes: Vec<NodeJson>,
+}
+
+/// What a path does: `"add"` or `"cut"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PathModeJson {
+    /// Adds coverage.
+    Add,
+    /// Cuts coverage.
+    Cut,
+}
+
+/// One node: its point and its two handles (offsets from the point).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeJson {
+    /// The point, width units.
+    pub point: [f64; 2],
+    /// Handle of the arriving segment, offset from the point.
+    #[serde(rename = "in")]
+    pub handle_in: [f64; 2],
+    /// Handle of the leaving segment, offset from the point.
+    #[serde(rename = "out")]
+    pub handle_out: [f64; 2],
+}
+
+impl From<&ProfilePath> for PathJson {
+    fn from(path: &ProfilePath) -> Self {
+        Self {
+            mode: match path.mode {
+                PathMode::Add => PathModeJson::Add,
+                PathMode::Cut => PathModeJson::Cut,
+            },
+            nodes: path
+                .nodes
+                .iter()
+                .map(|n| NodeJson { point: n.point, handle_in: n.handle_in, handle_out: n.handle_out })
+                .collect(),
+        }
+    }
+}
+
+impl From<&PathJson> for ProfilePath {
+    fn from(path: &PathJson) -> Self {
+        Self {
+            mode: match path.mode {
+                PathModeJson::Add => PathMode::Add,
+                PathModeJson::Cut => PathMode::Cut,
+            },
+            nodes: path
+                .nodes
+                .iter()
+                .map(|n| PathNode { point: n.point, handle_in: n.handle_in, handle_out: n.handle_out })
+                .collect(),
+        }
+    }
 }
 
 /// Only the format name and version, read first so that a newer file is reported as such even

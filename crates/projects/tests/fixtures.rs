@@ -37,17 +37,19 @@ fn v2_project() -> Project {
 }
 
 #[test]
-fn version_1_files_open_as_unitless_version_2_projects() {
+fn version_1_files_open_as_unitless_projects_of_the_current_version() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/v1_small.revbump");
     let loaded = load(&path).unwrap();
     assert_eq!(loaded.real_height_m, None);
-    // Saved again, it is a version 2 file that reopens as the same project.
+    assert!(loaded.paths.is_empty());
+    // Saved again, it is a current-version file that reopens as the same project.
     let bytes = projects::to_bytes(&loaded).unwrap();
     assert_eq!(projects::load_bytes(&bytes).unwrap(), loaded);
     let json = zip_member(&bytes, "project.json");
     let value: serde_json::Value = serde_json::from_slice(&json).unwrap();
-    assert_eq!(value["version"], 2);
+    assert_eq!(value["version"], projects::CURRENT_VERSION);
     assert!(value["real_height_m"].is_null());
+    assert_eq!(value["paths"], serde_json::json!([]));
 }
 
 #[test]

@@ -1,7 +1,8 @@
-//! Project file v1: exact round trips, atomic save, typed errors on damaged input.
+//! The project file: exact round trips, atomic save, typed errors on damaged input.
 
 use std::io::{Cursor, Write};
 
+use profile_painter::{PathMode, ProfilePath};
 use projects::{CURRENT_VERSION, Project, ProjectError, load, load_bytes, save, to_bytes};
 use proptest::prelude::*;
 use renderer::{MapPrecision, Stepping};
@@ -23,6 +24,10 @@ fn sample_project() -> Project {
     project.quality.refinement = 12;
     project.quality.stepping = Stepping::Paper;
     project.quality.precision = MapPrecision::Rgba8;
+    project.paths = vec![
+        ProfilePath::circle([0.0, 0.9], 0.2, PathMode::Add),
+        ProfilePath::polygon(&[[0.1, 0.2], [0.3, 0.25], [0.2, 0.4]], PathMode::Cut),
+    ];
     project
 }
 
@@ -163,4 +168,21 @@ proptest! {
         }
         let _ = load_bytes(&bytes);
     }
+}
+
+#[test]
+fn paths_are_kept_as_vectors_and_bad_paths_are_refused_with_a_reason() {
+    let project = sample_project();
+    let bytes = to_bytes(&project).unwrap();
+    let loaded = load_bytes(&bytes).unwrap();
+    assert_eq!(loaded.paths, project.paths);
+    assert_ne!(*loaded.solid_profile(), loaded.profile, "the paths change the solid");
+
+    let mut bad = sample_project();
+    bad.paths[1].nodes.truncate(1);
+    let error = to_bytes(&bad).unwrap_err().to_string();
+    assert!(error.contains("at least 2 nodes"), "{error}");
+    let edited = with_manifest(&bytes, |json| json["paths"][0]["nodes"][3]["point"][0] = 1e300.into());
+    let error = load_bytes(&edited).unwrap_err().to_string();
+    assert!(error.contains("node 3"), "{error}");
 }

@@ -5,8 +5,12 @@
 //! y down (image rows), as in [`profile_painter::paint`].
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2, vec2};
-use profile_painter::{Brush, Canvas, DirtyRect, PaintMode, PaintOp};
+use profile_painter::{Brush, Canvas, DirtyRect, PaintMode, PaintOp, PathMode};
 use serde::{Deserialize, Serialize};
+
+use super::pen_tool::PenTool;
+pub use super::rulers::Ruler;
+use super::rulers::draw_rulers;
 
 /// A painting tool.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -24,17 +28,20 @@ pub enum Tool {
     Ellipse,
     /// Flood fill of the clicked region.
     Fill,
+    /// Vector paths of Bézier curves ([`super::pen_tool`]).
+    Pen,
 }
 
 impl Tool {
     /// Every tool with its label and keyboard shortcut.
-    pub const ALL: [(Tool, &'static str, egui::Key); 6] = [
+    pub const ALL: [(Tool, &'static str, egui::Key); 7] = [
         (Tool::Brush, "Brush (B)", egui::Key::B),
         (Tool::Eraser, "Eraser (E)", egui::Key::E),
         (Tool::Line, "Line (L)", egui::Key::L),
         (Tool::Rectangle, "Rectangle (R)", egui::Key::R),
         (Tool::Ellipse, "Ellipse (O)", egui::Key::O),
         (Tool::Fill, "Fill (F)", egui::Key::F),
+        (Tool::Pen, "Pen (P)", egui::Key::P),
     ];
 
     fn uses_brush(self) -> bool {
@@ -68,6 +75,8 @@ pub struct CanvasPanel {
     pub shapes_erase: bool,
     /// The overlay shown.
     pub overlay: Overlay,
+    /// The pen tool's path being drawn and selection.
+    pub pen: PenTool,
     /// Screen points per texel; `None` fits the profile to the panel.
     zoom: Option<f32>,
     /// The texel at the panel's centre when zoomed.
@@ -85,6 +94,7 @@ impl Default for CanvasPanel {
             brush: Brush::default(),
             shapes_erase: false,
             overlay: Overlay::None,
+            pen: PenTool::default(),
             zoom: None,
             center: Vec2::ZERO,
             drag_from: None,
@@ -105,19 +115,21 @@ pub struct CanvasEdit {
 
 /// Where the profile lies on screen.
 #[derive(Clone, Copy)]
-struct View {
+pub(super) struct View {
     /// Screen position of texel (0, 0).
-    origin: Pos2,
+    pub(super) origin: Pos2,
     /// Screen points per texel.
-    zoom: f32,
+    pub(super) zoom: f32,
 }
 
 impl View {
-    fn to_texel(self, pos: Pos2) -> [f32; 2] {
+    /// The texel coordinates of a screen position.
+    pub(super) fn to_texel(self, pos: Pos2) -> [f32; 2] {
         [(pos.x - self.origin.x) / self.zoom, (pos.y - self.origin.y) / self.zoom]
     }
 
-    fn to_screen(self, texel: [f32; 2]) -> Pos2 {
+    /// The screen position of texel coordinates.
+    pub(super) fn to_screen(self, texel: [f32; 2]) -> Pos2 {
         pos2(self.origin.x + texel[0] * self.zoom, self.origin.y + texel[1] * self.zoom)
     }
 }
@@ -176,6 +188,8 @@ impl CanvasPanel {
             draw_rulers(&painter, panel, view, ruler);
         }
         let edit = self.apply_pointer(ui, &response, canvas, view);
+        let pointer = response.hover_pos();
+        self.pen.draw(&painter, canvas.paths(), view, f64::from(canvas.profile().width()), pointer);
         self.draw_cursor(ui, &painter, &response, view);
         edit
     }
@@ -262,6 +276,11 @@ impl CanvasPanel {
                     let seed = [at[0] as u32, at[1] as u32];
                     edit.changed = canvas.apply(&PaintOp::FloodFill { seed, mode });
                 }
+            }
+            Tool::Pen => {
+                let path_mode = if mode == PaintMode::Erase { PathMode::Cut } else { PathMode::Add };
+                edit.changed = self.pen.apply(ui, response, canvas, view, path_mode);
+                edit.stroking = canvas.path_edit_in_progress();
             }
             Tool::Line | Tool::Rectangle | Tool::Ellipse => {
                 if response.drag_started_by(egui::PointerButton::Primary) {
@@ -353,115 +372,5 @@ fn draw_grid(painter: &egui::Painter, panel: Rect, profile_rect: Rect, view: Vie
     for row in first[1] as i64..=last[1] as i64 {
         let y = view.to_screen([0.0, row as f32]).y;
         painter.line_segment([pos2(visible.left(), y), pos2(visible.right(), y)], stroke);
-    }
-}
-
-/// The real size on the canvas: metres per texel, and the texel row (from the top) of the
-/// solid's lowest point, where heights count from.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Ruler {
-    /// Metres per texel.
-    pub metres_per_texel: f32,
-    /// Texel row of height 0 (the solid's bottom, y_bot − e).
-    pub zero_row: f32,
-}
-
-/// The tick spacing, metres: 1, 2 or 5 × 10ⁿ, the smallest at least `min_points` apart.
-fn tick_step(metres_per_point: f32, min_points: f32) -> f32 {
-    let least = metres_per_point * min_points;
-    let decade = 10f32.powf(least.log10().floor());
-    [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * decade).find(|&step| step >= least).unwrap_or(10.0 * decade)
-}
-
-/// A length for a tick label: mm below a centimetre step, cm below a metre, m above.
-fn length_label(metres: f32, step: f32) -> String {
-    if step < 0.01 {
-        format!("{:.0} mm", metres * 1000.0)
-    } else if step < 1.0 {
-        format!("{:.0} cm", metres * 100.0)
-    } else {
-        format!("{metres:.0} m")
-    }
-}
-
-/// The multiples of `step` from `low` to `high`, at most 400 of them.
-fn ticks(low: f32, high: f32, step: f32) -> impl Iterator<Item = f32> {
-    let first = (low / step).ceil() as i64;
-    (first..first + 400).map(move |k| k as f32 * step).take_while(move |&value| value <= high)
-}
-
-/// Heights up the left edge from the solid's bottom, radii along the bottom edge from the axis.
-fn draw_rulers(painter: &egui::Painter, panel: Rect, view: View, ruler: Ruler) {
-    const WIDTH: f32 = 18.0;
-    let metres_per_point = ruler.metres_per_texel / view.zoom;
-    if !(metres_per_point.is_finite() && metres_per_point > 0.0) {
-        return;
-    }
-    let step = tick_step(metres_per_point, 48.0);
-    let band = Color32::from_black_alpha(150);
-    let ink = Color32::from_gray(220);
-    let font = egui::FontId::proportional(10.0);
-    painter.rect_filled(
-        Rect::from_min_max(panel.left_top(), pos2(panel.left() + WIDTH, panel.bottom())),
-        0.0,
-        band,
-    );
-    painter.rect_filled(
-        Rect::from_min_max(pos2(panel.left(), panel.bottom() - WIDTH), panel.right_bottom()),
-        0.0,
-        band,
-    );
-    // Heights: row = zero_row − h / metres_per_texel.
-    let height_at = |y: f32| (ruler.zero_row - view.to_texel(pos2(0.0, y))[1]) * ruler.metres_per_texel;
-    let (low, high) = (height_at(panel.bottom()), height_at(panel.top()));
-    for h in ticks(low, high, step) {
-        let y = view.to_screen([0.0, ruler.zero_row - h / ruler.metres_per_texel]).y;
-        painter.line_segment(
-            [pos2(panel.left() + WIDTH - 6.0, y), pos2(panel.left() + WIDTH, y)],
-            Stroke::new(1.0, ink),
-        );
-        painter.text(
-            pos2(panel.left() + 2.0, y - 1.0),
-            egui::Align2::LEFT_BOTTOM,
-            length_label(h, step),
-            font.clone(),
-            ink,
-        );
-    }
-    // Radii: column = r / metres_per_texel from the axis.
-    let radius_at = |x: f32| view.to_texel(pos2(x, 0.0))[0] * ruler.metres_per_texel;
-    let (left, right) = (radius_at(panel.left() + WIDTH), radius_at(panel.right()));
-    for r in ticks(left.max(0.0), right, step) {
-        let x = view.to_screen([r / ruler.metres_per_texel, 0.0]).x;
-        painter.line_segment(
-            [pos2(x, panel.bottom() - WIDTH), pos2(x, panel.bottom() - WIDTH + 6.0)],
-            Stroke::new(1.0, ink),
-        );
-        painter.text(
-            pos2(x + 2.0, panel.bottom() - 2.0),
-            egui::Align2::LEFT_BOTTOM,
-            length_label(r, step),
-            font.clone(),
-            ink,
-        );
-    }
-}
-
-#[cfg(test)]
-mod ruler_tests {
-    use super::*;
-
-    #[test]
-    fn ticks_are_one_two_or_five_times_a_power_of_ten_and_far_enough_apart() {
-        for metres_per_point in [1e-6f32, 3.7e-5, 1e-4, 0.0021, 0.5, 12.0] {
-            let step = tick_step(metres_per_point, 48.0);
-            assert!(step >= metres_per_point * 48.0, "{metres_per_point}: step {step} too close");
-            assert!(step < metres_per_point * 48.0 * 2.5 + 1e-12, "{metres_per_point}: step {step} too far");
-            let mantissa = step / 10f32.powf(step.log10().floor());
-            assert!([1.0, 2.0, 5.0, 10.0].iter().any(|m| (mantissa - m).abs() < 1e-3), "{step}");
-        }
-        assert_eq!(length_label(0.3, 0.05), "30 cm");
-        assert_eq!(length_label(0.004, 0.002), "4 mm");
-        assert_eq!(length_label(2.0, 1.0), "2 m");
     }
 }

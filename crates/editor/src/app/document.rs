@@ -25,7 +25,7 @@ impl Document {
     /// on from the document it replaces (autosaves compare revisions).
     pub(super) fn open(project: Project, path: Option<PathBuf>, revision: u64) -> Self {
         Self {
-            canvas: Canvas::new(project.profile.clone()),
+            canvas: Canvas::with_paths(project.profile.clone(), project.paths.clone()),
             height_map: project.height_map.clone().map(Arc::new),
             saved_settings: (project.params, project.light, project.quality),
             saved_real_height_m: project.real_height_m,

@@ -1,6 +1,8 @@
 //! The menu bar, the canvas toolbar and the keyboard shortcuts: every command the editor has,
 //! each reachable from a menu or a button and most from a key.
 
+use profile_painter::PathMode;
+
 use super::*;
 
 impl EditorApp {
@@ -86,6 +88,15 @@ impl EditorApp {
                 if ui.button("Clear profile").clicked() {
                     self.apply(&PaintOp::Clear);
                 }
+                if ui
+                    .add_enabled(
+                        !self.doc.canvas.paths().is_empty(),
+                        egui::Button::new("Convert paths to pixels"),
+                    )
+                    .clicked()
+                {
+                    self.convert_paths_to_pixels();
+                }
             });
             ui.menu_button("Profile", |ui| {
                 ui.label("Map size (profile width, texels)");
@@ -113,6 +124,54 @@ impl EditorApp {
         });
     }
 
+    /// The pen tool's row: the selected path's mode, deleting it, converting paths to pixels.
+    fn path_toolbar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            let paths = self.doc.canvas.paths();
+            let selected = self.view.panel.pen.selected.filter(|&k| k < paths.len());
+            if let Some(index) = selected {
+                let mut mode = paths[index].mode;
+                ui.label(format!("path {} of {}:", index + 1, paths.len()));
+                ui.selectable_value(&mut mode, PathMode::Add, "adds");
+                ui.selectable_value(&mut mode, PathMode::Cut, "cuts");
+                if mode != paths[index].mode {
+                    let mut paths = paths.to_vec();
+                    paths[index].mode = mode;
+                    let rect = self.doc.canvas.set_paths(paths);
+                    self.profile_changed(rect);
+                }
+                if ui.button("Delete path").on_hover_text("Delete (Del)").clicked() {
+                    let mut paths = self.doc.canvas.paths().to_vec();
+                    paths.remove(index);
+                    self.view.panel.pen.selected = None;
+                    let rect = self.doc.canvas.set_paths(paths);
+                    self.profile_changed(rect);
+                }
+            } else {
+                ui.label(format!(
+                    "{} paths · click: corner · drag: smooth · first node or Enter: close",
+                    paths.len()
+                ));
+            }
+            let any = !self.doc.canvas.paths().is_empty();
+            if ui
+                .add_enabled(any, egui::Button::new("Convert paths to pixels"))
+                .on_hover_text(
+                    "Paint every path into the pixels (the profile stays as it is) to paint over it",
+                )
+                .clicked()
+            {
+                self.convert_paths_to_pixels();
+            }
+        });
+    }
+
+    pub(super) fn convert_paths_to_pixels(&mut self) {
+        self.view.panel.pen.selected = None;
+        let rect = self.doc.canvas.paths_to_pixels();
+        self.profile_changed(rect);
+    }
+
     pub(super) fn canvas_toolbar(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
             for (tool, label, _) in Tool::ALL {
@@ -124,9 +183,13 @@ impl EditorApp {
             ui.add(egui::Slider::new(&mut brush.radius, 0.5..=256.0).logarithmic(true).text("size"))
                 .on_hover_text("Brush radius in texels ([ and ] change it)");
             ui.add(egui::Slider::new(&mut brush.hardness, 0.0..=1.0).text("hardness"));
-            ui.checkbox(&mut self.view.panel.shapes_erase, "shapes erase")
-                .on_hover_text("Line, rectangle, ellipse and fill remove instead of add (Alt inverts)");
+            ui.checkbox(&mut self.view.panel.shapes_erase, "shapes erase").on_hover_text(
+                "Line, rectangle, ellipse, fill and new paths remove instead of add (Alt inverts)",
+            );
         });
+        if self.view.panel.tool == Tool::Pen {
+            self.path_toolbar(ui);
+        }
         ui.horizontal(|ui| {
             let before = self.view.panel.overlay;
             egui::ComboBox::from_label("overlay")

@@ -11,9 +11,11 @@ pub mod measure;
 mod menus;
 mod overlay;
 mod parameters;
+mod pen_tool;
 pub mod preview;
 mod recovery;
 mod recovery_modal;
+mod rulers;
 mod status_bar;
 mod viewport;
 mod viewport_panel;
@@ -214,10 +216,21 @@ impl EditorApp {
         self.doc.canvas.profile()
     }
 
+    /// The profile's vector paths.
+    pub fn paths(&self) -> &[profile_painter::ProfilePath] {
+        self.doc.canvas.paths()
+    }
+
+    /// The painted pixel layer under the paths.
+    pub fn pixels(&self) -> &profile_painter::Profile {
+        self.doc.canvas.pixels()
+    }
+
     /// The project as it would be saved now.
     pub fn current_project(&self) -> Project {
         Project {
-            profile: self.doc.canvas.profile().clone(),
+            profile: self.doc.canvas.pixels().clone(),
+            paths: self.doc.canvas.paths().to_vec(),
             height_map: self.doc.height_map.as_deref().cloned(),
             camera: self.view.orbit.camera(),
             ..self.doc.project.clone()
@@ -395,7 +408,8 @@ impl EditorApp {
     }
 
     fn resample(&mut self, width: u32) {
-        let profile = self.doc.canvas.profile();
+        // The pixel layer: the paths are rasterized afresh at the new size.
+        let profile = self.doc.canvas.pixels();
         let height =
             ((profile.height() as u64 * width as u64) as f64 / profile.width() as f64).round().max(1.0);
         match profile_painter::resample::resample(profile, width, height as u32) {

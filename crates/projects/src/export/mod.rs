@@ -80,9 +80,13 @@ pub fn export_project(
     project.quality.validate()?;
 
     progress(STAGES[0]);
-    let maps =
-        RenderMaps::bake(&project.profile, project.height_map.as_ref(), &project.params, MapPrecision::Float)
-            .ok_or(ExportError::EmptyProfile)?;
+    let maps = RenderMaps::bake(
+        &project.solid_profile(),
+        project.height_map.as_ref(),
+        &project.params,
+        MapPrecision::Float,
+    )
+    .ok_or(ExportError::EmptyProfile)?;
     let shape_box = maps.shape_box(&project.params);
     let ShapeTexels::Float(texels) = &maps.shape else { unreachable!("baked in the float layout") };
     let ReliefTexels::Float(relief) = &maps.relief else { unreachable!("baked in the float layout") };

@@ -1,0 +1,139 @@
+//! The pen tool in the real editor (egui_kittest, wgpu on lavapipe): draw a closed path of a
+//! corner and smooth nodes, drag a handle, undo the drag, save, reopen, and get the same
+//! profile, texel for texel.
+
+use std::time::{Duration, Instant};
+
+use editor::app::EditorApp;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use profile_painter::coverage::composed_profile;
+
+fn wait_for_bake(harness: &mut Harness<'_, EditorApp>) {
+    let started = Instant::now();
+    loop {
+        harness.step();
+        let app = harness.state();
+        if app.baked_generation() == app.requested_generation() {
+            return;
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "the bake never arrived");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+fn event(harness: &mut Harness<'_, EditorApp>, event: egui::Event) {
+    harness.event(event);
+    harness.step();
+}
+
+fn button(harness: &mut Harness<'_, EditorApp>, pos: egui::Pos2, pressed: bool) {
+    event(
+        harness,
+        egui::Event::PointerButton {
+            pos,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        },
+    );
+}
+
+/// A click (press and release without moving) at `pos`.
+fn click(harness: &mut Harness<'_, EditorApp>, pos: egui::Pos2) {
+    event(harness, egui::Event::PointerMoved(pos));
+    button(harness, pos, true);
+    button(harness, pos, false);
+}
+
+/// A press at `from`, a drag in `steps` moves to `to`, a release there.
+fn drag(harness: &mut Harness<'_, EditorApp>, from: egui::Pos2, to: egui::Pos2, steps: u32) {
+    event(harness, egui::Event::PointerMoved(from));
+    button(harness, from, true);
+    for k in 1..=steps {
+        event(harness, egui::Event::PointerMoved(from.lerp(to, k as f32 / steps as f32)));
+    }
+    button(harness, to, false);
+}
+
+#[test]
+fn a_pen_path_is_drawn_its_handle_edited_and_undone_and_it_saves_and_reopens_as_the_same_profile() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("pen.revbump");
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    harness.get_by_label("Pen (P)").click();
+    harness.step();
+    let before = harness.state().profile().clone();
+    let rect = harness.state().canvas_rect().expect("the canvas was drawn");
+    let width = before.width() as f32;
+    let zoom = rect.width() / width;
+
+    // A corner, a smooth node dragged out, a corner, then a click on the first node closes it.
+    let a = rect.lerp_inside(egui::vec2(0.70, 0.10));
+    let b = rect.lerp_inside(egui::vec2(0.92, 0.22));
+    let c = rect.lerp_inside(egui::vec2(0.72, 0.36));
+    click(&mut harness, a);
+    drag(&mut harness, b, b + egui::vec2(0.0, 40.0), 4);
+    click(&mut harness, c);
+    assert!(harness.state().paths().is_empty(), "the path is not closed yet");
+    click(&mut harness, a);
+    let paths = harness.state().paths().to_vec();
+    assert_eq!(paths.len(), 1, "closing the path adds it");
+    let nodes = &paths[0].nodes;
+    assert_eq!(nodes.len(), 3);
+    assert_eq!(nodes[0].handle_out, [0.0, 0.0], "a click makes a corner");
+    let pulled = nodes[1].handle_out;
+    assert!(pulled[1] * width as f64 * zoom as f64 > 35.0, "the drag pulled the handle down: {pulled:?}");
+    assert_eq!(nodes[1].handle_in, [-pulled[0], -pulled[1]], "a dragged node is smooth");
+    let drawn = harness.state().profile().clone();
+    assert_ne!(drawn, before, "the closed path adds to the profile");
+    assert_eq!(&drawn, &composed_profile(harness.state().pixels(), &paths));
+    assert_eq!(harness.state().pixels(), &before, "the path leaves the pixels alone");
+
+    // Drag the smooth node's outgoing handle outwards (where the canvas is now: the pen's
+    // toolbar row may have changed with the selection).
+    let rect = harness.state().canvas_rect().unwrap();
+    let zoom = rect.width() / width;
+    // Texels (x right from the axis, y down) to screen points.
+    let screen = |texel: [f64; 2]| rect.min + egui::vec2(texel[0] as f32, texel[1] as f32) * zoom;
+    let scale = width as f64;
+    let tip = |n: &profile_painter::PathNode| {
+        screen([(n.point[0] + n.handle_out[0]) * scale, (n.point[1] + n.handle_out[1]) * scale])
+    };
+    let from = tip(&nodes[1]);
+    drag(&mut harness, from, from + egui::vec2(30.0, 10.0), 5);
+    let edited = harness.state().paths().to_vec();
+    assert_ne!(edited[0].nodes[1].handle_out, pulled, "the handle moved");
+    assert_eq!(edited[0].nodes[1].point, nodes[1].point, "the node stayed");
+    let incoming = edited[0].nodes[1].handle_in;
+    let outgoing = edited[0].nodes[1].handle_out;
+    let cross = incoming[0] * outgoing[1] - incoming[1] * outgoing[0];
+    assert!(cross.abs() < 1e-9, "the smooth node's other handle turned with it");
+    assert_ne!(harness.state().profile(), &drawn, "the edit reshaped the profile");
+
+    // Undo restores the drawn path and its exact profile.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.step();
+    assert_eq!(harness.state().paths(), paths.as_slice());
+    assert_eq!(harness.state().profile(), &drawn);
+
+    // Save, open something else, reopen: the same paths and profile.
+    harness.state_mut().request(editor::app::FileAction::SaveAs(path.clone()));
+    harness.step();
+    assert!(!harness.state().is_modified(), "{}", harness.state().status());
+    let saved = projects::load(&path).expect("the saved project loads");
+    assert_eq!(saved.paths, paths, "the file keeps the path as vectors");
+    harness.state_mut().request(editor::app::FileAction::New([64, 32]));
+    harness.step();
+    assert!(harness.state().paths().is_empty());
+    harness.state_mut().request(editor::app::FileAction::Open(path.clone()));
+    harness.step();
+    harness.step();
+    assert_eq!(harness.state().paths(), paths.as_slice(), "{}", harness.state().status());
+    assert_eq!(harness.state().profile(), &drawn);
+    wait_for_bake(&mut harness);
+}

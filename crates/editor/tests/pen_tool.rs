@@ -137,3 +137,48 @@ fn a_pen_path_is_drawn_its_handle_edited_and_undone_and_it_saves_and_reopens_as_
     assert_eq!(harness.state().profile(), &drawn);
     wait_for_bake(&mut harness);
 }
+
+#[test]
+fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
+    let dir = tempfile::tempdir().unwrap();
+    let picture = dir.path().join("photo.png");
+    let project_path = dir.path().join("traced.revbump");
+    // A pure red picture, half as tall as wide.
+    image::RgbaImage::from_pixel(64, 32, image::Rgba([255, 0, 0, 255])).save(&picture).unwrap();
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
+            let blank = projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None);
+            EditorApp::from_creation(creation, blank, None).unwrap()
+        });
+    harness.step();
+    let rect = harness.state().canvas_rect().unwrap();
+    let probe = rect.lerp_inside(egui::vec2(0.5, 0.25));
+    let pixel = |harness: &mut Harness<'_, EditorApp>| {
+        let image = harness.render().unwrap();
+        let p = image.get_pixel(probe.x as u32, probe.y as u32).0;
+        [p[0], p[1], p[2]]
+    };
+    assert_eq!(pixel(&mut harness), [255, 255, 255], "an empty canvas is white");
+
+    harness.state_mut().request(editor::app::FileAction::ImportReference(picture.clone()));
+    harness.step();
+    harness.step();
+    assert!(harness.state().is_modified(), "{}", harness.state().status());
+    let tinted = pixel(&mut harness);
+    // Half-opacity red over white, the whole width: pink at a quarter of the height.
+    assert!(tinted[0] > 240 && (100..=200).contains(&tinted[1]) && tinted[1] == tinted[2], "{tinted:?}");
+
+    harness.get_by_label("Remove").click();
+    harness.step();
+    harness.step();
+    assert_eq!(pixel(&mut harness), [255, 255, 255], "Remove takes it away");
+    harness.state_mut().request(editor::app::FileAction::ImportReference(picture.clone()));
+    harness.step();
+    harness.state_mut().request(editor::app::FileAction::SaveAs(project_path.clone()));
+    harness.step();
+    let saved = projects::load(&project_path).unwrap();
+    let reference = saved.reference.expect("the reference is saved");
+    assert_eq!(reference.image.dimensions(), (64, 32));
+    assert_eq!(reference.image.get_pixel(3, 3).0, [255, 0, 0, 255]);
+    assert_eq!((reference.origin, reference.width, reference.opacity), ([0.0, 0.0], 1.0, 0.5));
+}

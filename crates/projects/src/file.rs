@@ -8,8 +8,8 @@ use profile_painter::{HeightMap, Profile};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipArchive, ZipWriter};
 
-use crate::project_json::{LayerEntry, ProjectJson, VersionProbe};
-use crate::{Project, ProjectError};
+use crate::project_json::{LayerEntry, ProjectJson, ReferenceJson, VersionProbe};
+use crate::{Project, ProjectError, ReferenceImage};
 
 /// The format name in `project.json`.
 pub const FORMAT_NAME: &str = "revbump-project";
@@ -35,6 +35,7 @@ const MAX_PREALLOCATION: u64 = 64 << 20;
 const MANIFEST: &str = "project.json";
 const PROFILE: &str = "profile.png";
 const HEIGHT: &str = "height.png";
+const REFERENCE: &str = "reference.png";
 
 /// The steps from each older format version to the next: `MIGRATIONS[k]` turns the
 /// `project.json` of version k + 1 into version k + 2. A format change adds its step here,
@@ -51,11 +52,12 @@ fn version_1_to_2(mut value: serde_json::Value) -> Result<serde_json::Value, Pro
     Ok(value)
 }
 
-/// Version 3 adds the vector paths; a version 2 project has none.
+/// Version 3 adds the vector paths and the reference image; a version 2 project has neither.
 fn version_2_to_3(mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
     let object =
         value.as_object_mut().ok_or_else(|| ProjectError::BadJson("it is not a JSON object".into()))?;
     object.insert("paths".into(), serde_json::Value::Array(Vec::new()));
+    object.insert("reference".into(), serde_json::Value::Null);
     Ok(value)
 }
 
@@ -98,6 +100,16 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
         }),
         real_height_m: project.real_height_m,
         paths: project.paths.iter().map(Into::into).collect(),
+        reference: project.reference.as_ref().map(|r| ReferenceJson {
+            image: LayerEntry {
+                file: REFERENCE.to_owned(),
+                width: r.image.width(),
+                height: r.image.height(),
+            },
+            origin: r.origin,
+            width: r.width,
+            opacity: r.opacity,
+        }),
     };
     let json = serde_json::to_vec_pretty(&json).map_err(|e| ProjectError::BadJson(e.to_string()))?;
 
@@ -114,6 +126,10 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
     if let Some(png) = height_png {
         writer.start_file(HEIGHT, stored).map_err(zip_error)?;
         writer.write_all(&png).map_err(|e| zip_error(e.into()))?;
+    }
+    if let Some(reference) = &project.reference {
+        writer.start_file(REFERENCE, stored).map_err(zip_error)?;
+        writer.write_all(&reference.to_png_bytes()?).map_err(|e| zip_error(e.into()))?;
     }
     Ok(writer.finish().map_err(zip_error)?.into_inner())
 }
@@ -264,22 +280,39 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
         quality: document.quality,
         real_height_m: document.real_height_m,
         paths: document.paths.iter().map(Into::into).collect(),
+        reference: match &document.reference {
+            Some(placed) => {
+                let mut reference =
+                    read_layer(&mut archive, "reference image", REFERENCE, &placed.image, |bytes| {
+                        ReferenceImage::from_image_bytes(bytes).map_err(|e| match e {
+                            ProjectError::BadLayer { reason, .. } => reason,
+                            other => other.to_string(),
+                        })
+                    })?;
+                reference.origin = placed.origin;
+                reference.width = placed.width;
+                reference.opacity = placed.opacity;
+                Some(reference)
+            }
+            None => None,
+        },
     };
     project.validate()?;
     Ok(project)
 }
 
-fn read_layer<T>(
+fn read_layer<T, E: std::fmt::Display>(
     archive: &mut ZipArchive<Cursor<&[u8]>>,
     layer: &'static str,
     member: &'static str,
     entry: &LayerEntry,
-    decode: impl Fn(&[u8]) -> Result<T, profile_painter::ProfileError>,
+    decode: impl Fn(&[u8]) -> Result<T, E>,
 ) -> Result<T, ProjectError> {
     let bad = |reason: String| ProjectError::BadLayer { layer, reason };
     if entry.file != member {
         return Err(bad(format!("it must be stored as {member:?}, not {:?}", entry.file)));
     }
+    // Sizes are checked again by `decode`: a reference image has its own limit.
     profile_painter::profile::check_size(entry.width, entry.height).map_err(|e| bad(e.to_string()))?;
     let bytes = read_member(archive, member, MAX_LAYER_BYTES)?.ok_or(ProjectError::MissingMember(member))?;
     // Compare the header with the declaration before decoding any pixel.

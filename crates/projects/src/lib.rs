@@ -8,6 +8,7 @@ pub mod export;
 mod file;
 mod project;
 mod project_json;
+mod reference;
 
 pub use error::ProjectError;
 pub use file::{
@@ -15,3 +16,4 @@ pub use file::{
     write_files_atomically,
 };
 pub use project::{MAX_REAL_HEIGHT_M, Project, metres_per_unit};
+pub use reference::{MAX_REFERENCE_SIDE, ReferenceImage};

@@ -25,6 +25,8 @@ pub struct Project {
     pub light: Light,
     /// Speed/accuracy settings.
     pub quality: Quality,
+    /// A picture under the profile canvas to trace; not part of the solid.
+    pub reference: Option<crate::ReferenceImage>,
     /// The object's real height, metres: the solid's height from its lowest to its highest
     /// point (e and b included). `None` keeps the project unitless. Exports write the scale it
     /// gives; the canvas shows rulers in it.
@@ -58,6 +60,7 @@ impl Project {
             light: Light::default(),
             quality: Quality::default(),
             real_height_m: None,
+            reference: None,
         }
     }
 
@@ -94,6 +97,9 @@ impl Project {
         self.quality.validate()?;
         profile_painter::path::validate_paths(&self.paths)
             .map_err(|e| ProjectError::BadPaths(e.to_string()))?;
+        if let Some(reference) = &self.reference {
+            reference.validate()?;
+        }
         if let Some(height) = self.real_height_m {
             renderer::scene::check("real height (metres)", height, 1e-6, MAX_REAL_HEIGHT_M)?;
         }

@@ -17,7 +17,7 @@ pub struct LayerEntry {
 }
 
 /// The contents of `project.json`, format version 3 (version 1 lacks `real_height_m`, version 2
-/// `paths`).
+/// `paths` and `reference`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProjectJson {
@@ -41,6 +41,22 @@ pub struct ProjectJson {
     pub real_height_m: Option<f32>,
     /// The profile's vector paths, composited over the profile layer in order.
     pub paths: Vec<PathJson>,
+    /// The reference image under the canvas, `null` without one.
+    pub reference: Option<ReferenceJson>,
+}
+
+/// Where the reference image is stored and how it is placed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceJson {
+    /// Its PNG member and pixel size.
+    pub image: LayerEntry,
+    /// Top-left corner, width units (x from the axis, y down from the profile's top).
+    pub origin: [f32; 2],
+    /// Width, width units.
+    pub width: f32,
+    /// Opacity, 0 to 1.
+    pub opacity: f32,
 }
 
 /// One vector path in `project.json`: width units (x = column / W from the axis, y = row / W

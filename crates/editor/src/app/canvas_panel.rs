@@ -104,6 +104,19 @@ impl Default for CanvasPanel {
     }
 }
 
+/// What the canvas draws, bottom to top: white, the reference image, the profile's ink, the
+/// overlay; the rulers along the edges.
+pub(super) struct CanvasLayers {
+    /// The profile as ink with coverage alpha.
+    pub(super) profile: egui::TextureHandle,
+    /// The chosen overlay, when one has been baked.
+    pub(super) overlay: Option<egui::TextureHandle>,
+    /// The reference image, when the project has one.
+    pub(super) reference: Option<super::reference::ReferenceLayer>,
+    /// The real size, when the project has one.
+    pub(super) ruler: Option<Ruler>,
+}
+
 /// What the canvas did this frame.
 #[derive(Default)]
 pub struct CanvasEdit {
@@ -150,17 +163,8 @@ impl CanvasPanel {
         self.zoom
     }
 
-    /// Draws the canvas and applies the pointer to `canvas`. `profile_texture` shows the
-    /// profile, `overlay_texture` the chosen overlay (when one has been baked), `ruler` the real
-    /// size along the panel's left and bottom edges (when the project has one).
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        canvas: &mut Canvas,
-        profile_texture: &egui::TextureHandle,
-        overlay_texture: Option<&egui::TextureHandle>,
-        ruler: Option<Ruler>,
-    ) -> CanvasEdit {
+    /// Draws the canvas and applies the pointer to `canvas`.
+    pub(super) fn ui(&mut self, ui: &mut egui::Ui, canvas: &mut Canvas, layers: &CanvasLayers) -> CanvasEdit {
         let (panel, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         let size = vec2(canvas.profile().width() as f32, canvas.profile().height() as f32);
         let fit = (panel.width() / size.x).min(panel.height() / size.y);
@@ -170,9 +174,15 @@ impl CanvasPanel {
 
         let painter = ui.painter_at(panel);
         painter.rect_filled(panel, 0.0, Color32::from_gray(60));
+        painter.rect_filled(profile_rect, 0.0, Color32::WHITE);
         let uv = Rect::from_min_max(pos2(0.0, 0.0), pos2(1.0, 1.0));
-        painter.image(profile_texture.id(), profile_rect, uv, Color32::WHITE);
-        if let Some(overlay) = overlay_texture.filter(|_| self.overlay != Overlay::None) {
+        if let Some(reference) = &layers.reference {
+            let [a, b] = reference.texels.map(|t| view.to_screen(t));
+            let tint = Color32::from_white_alpha((reference.opacity.clamp(0.0, 1.0) * 255.0).round() as u8);
+            painter.image(reference.texture.id(), Rect::from_two_pos(a, b), uv, tint);
+        }
+        painter.image(layers.profile.id(), profile_rect, uv, Color32::WHITE);
+        if let Some(overlay) = layers.overlay.as_ref().filter(|_| self.overlay != Overlay::None) {
             painter.image(overlay.id(), profile_rect, uv, Color32::from_white_alpha(170));
         }
         if view.zoom >= GRID_ZOOM {
@@ -184,7 +194,7 @@ impl CanvasPanel {
             Stroke::new(1.5, Color32::from_rgb(90, 160, 255)),
         );
 
-        if let Some(ruler) = ruler {
+        if let Some(ruler) = layers.ruler {
             draw_rulers(&painter, panel, view, ruler);
         }
         let edit = self.apply_pointer(ui, &response, canvas, view);

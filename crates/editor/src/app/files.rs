@@ -31,6 +31,8 @@ pub enum FileAction {
     ImportProfile(PathBuf),
     /// Use this PNG as the micro-relief height map.
     LoadHeightMap(PathBuf),
+    /// Show this PNG or JPEG under the canvas, to trace.
+    ImportReference(PathBuf),
     /// Export maps, shape box, shaders and manifest into this folder (`revbump export`).
     Export(PathBuf),
     /// Render the 3-D view's camera at the Render image size into this PNG (the pixels
@@ -64,6 +66,8 @@ pub enum DialogKind {
     ImportProfile,
     /// Pick a PNG for the height map.
     LoadHeightMap,
+    /// Pick a picture to trace.
+    ImportReference,
     /// Pick the export folder.
     Export,
     /// Pick where to write a rendered image.
@@ -79,6 +83,7 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
         DialogKind::SaveAs => FileAction::SaveAs,
         DialogKind::ImportProfile => FileAction::ImportProfile,
         DialogKind::LoadHeightMap => FileAction::LoadHeightMap,
+        DialogKind::ImportReference => FileAction::ImportReference,
         DialogKind::Export => FileAction::Export,
         DialogKind::RenderImage => FileAction::RenderImage,
     };
@@ -96,6 +101,9 @@ pub fn open_dialog(kind: DialogKind, directory: Option<&Path>) -> PendingDialog 
                 .map(|path| if path.extension().is_none() { path.with_extension("revbump") } else { path }),
             DialogKind::ImportProfile | DialogKind::LoadHeightMap => {
                 dialog.add_filter("PNG image", &["png"]).pick_file()
+            }
+            DialogKind::ImportReference => {
+                dialog.add_filter("PNG or JPEG image", &["png", "jpg", "jpeg"]).pick_file()
             }
             DialogKind::Export => dialog.set_title("Export for engines into…").pick_folder(),
             DialogKind::RenderImage => dialog
@@ -182,6 +190,9 @@ impl EditorApp {
                     format!("height map {} ({} × {})", path.display(), size.0, size.1)
                 })
             }
+            FileAction::ImportReference(path) => read(&path)
+                .and_then(|bytes| self.import_reference(&bytes))
+                .map(|(w, h)| format!("reference image {} ({w} × {h}) under the canvas", path.display())),
             FileAction::Export(directory) => {
                 self.start_export(directory);
                 return;
@@ -358,6 +369,13 @@ impl EditorApp {
         }
         if ui.button("Load height map PNG…").clicked() {
             self.files.dialog = Some(open_dialog(DialogKind::LoadHeightMap, directory.as_deref()));
+        }
+        if ui
+            .button("Import reference image…")
+            .on_hover_text("A PNG or JPEG under the canvas, to trace")
+            .clicked()
+        {
+            self.files.dialog = Some(open_dialog(DialogKind::ImportReference, directory.as_deref()));
         }
         if ui.add_enabled(self.doc.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
             self.doc.height_map = None;

@@ -190,6 +190,7 @@ impl EditorApp {
         if self.view.panel.tool == Tool::Pen {
             self.path_toolbar(ui);
         }
+        self.reference_toolbar(ui);
         ui.horizontal(|ui| {
             let before = self.view.panel.overlay;
             egui::ComboBox::from_label("overlay")

@@ -15,6 +15,7 @@ mod pen_tool;
 pub mod preview;
 mod recovery;
 mod recovery_modal;
+mod reference;
 mod rulers;
 mod status_bar;
 mod viewport;
@@ -116,6 +117,8 @@ struct ViewState {
     preview: preview::PreviewPolicy,
     lathe: Option<LatheEstimate>,
     profile_texture: Option<egui::TextureHandle>,
+    /// The reference image's texture, with the picture it was made from.
+    reference_texture: Option<(Arc<image::RgbaImage>, egui::TextureHandle)>,
     overlay_texture: Option<egui::TextureHandle>,
     /// Pixels of the profile texture that are out of date.
     profile_dirty: DirtyRect,
@@ -345,6 +348,7 @@ impl EditorApp {
             preview: Default::default(),
             lathe: None,
             profile_texture: None,
+            reference_texture: None,
             overlay_texture: None,
             profile_dirty: DirtyRect::EMPTY,
             srgb_target,
@@ -429,16 +433,17 @@ impl EditorApp {
         }
     }
 
-    /// The profile as a grey image (ink dark on white), the `rect` part of it.
+    /// The profile as black ink whose alpha is the coverage (the canvas draws it over white and
+    /// the reference image), the `rect` part of it.
     fn profile_image(&self, rect: DirtyRect) -> egui::ColorImage {
         let profile = self.doc.canvas.profile();
-        let mut grey = Vec::with_capacity((rect.width() * rect.height()) as usize);
+        let mut ink = Vec::with_capacity((rect.width() * rect.height()) as usize);
         for row in rect.y0..rect.y1 {
             let start = profile.index(rect.x0, row);
             let line = &profile.coverage()[start..start + rect.width() as usize];
-            grey.extend(line.iter().map(|&c| 255 - (c >> 8) as u8));
+            ink.extend(line.iter().map(|&c| egui::Color32::from_black_alpha((c >> 8) as u8)));
         }
-        egui::ColorImage::from_gray([rect.width() as usize, rect.height() as usize], &grey)
+        egui::ColorImage::new([rect.width() as usize, rect.height() as usize], ink)
     }
 
     /// Brings the profile texture up to date, uploading only the changed pixels.

@@ -44,8 +44,13 @@ impl EditorApp {
         let texture = self.update_profile_texture(ui.ctx());
         let was_stroking = self.doc.canvas.stroke_in_progress();
         let overlay = self.view.overlay_texture.clone();
-        let ruler = self.ruler();
-        let edit = self.view.panel.ui(ui, &mut self.doc.canvas, &texture, overlay.as_ref(), ruler);
+        let layers = canvas_panel::CanvasLayers {
+            profile: texture,
+            overlay,
+            reference: self.reference_layer(ui.ctx()),
+            ruler: self.ruler(),
+        };
+        let edit = self.view.panel.ui(ui, &mut self.doc.canvas, &layers);
         if !edit.changed.is_empty() {
             self.profile_changed(edit.changed);
         } else if was_stroking && !edit.stroking {

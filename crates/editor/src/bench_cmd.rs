@@ -136,6 +136,7 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             params: Params::default(),
             camera: projects::Project::example().camera,
             light: Default::default(),
+            material: Default::default(),
             quality: Quality::default(),
             size,
             write_misses: false,
@@ -182,6 +183,7 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 params,
                 camera: renderer::Camera::framing(1.0, 0.0, 1.0),
                 light: Default::default(),
+                material: Default::default(),
                 quality: Quality::default(),
                 size: [64, 64],
                 write_misses: false,
@@ -321,7 +323,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
         for (name, params) in variants() {
             let maps = RenderMaps::bake(
                 &project.solid_profile(),
-                project.height_map.as_ref(),
+                project.solid_height_map().as_deref(),
                 &params,
                 Default::default(),
             )
@@ -330,6 +332,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
                 params,
                 camera: project.camera,
                 light: project.light,
+                material: project.material,
                 quality: Quality::default(),
                 size,
                 write_misses: false,
@@ -373,7 +376,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
     {
         let maps = RenderMaps::bake(
             &project.solid_profile(),
-            project.height_map.as_ref(),
+            project.solid_height_map().as_deref(),
             &params,
             Default::default(),
         )
@@ -382,6 +385,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             params,
             camera: project.camera,
             light: project.light,
+            material: project.material,
             quality,
             size: [800, 600],
             write_misses: true,

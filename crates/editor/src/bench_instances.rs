@@ -94,6 +94,7 @@ pub fn bench_instances(
             params,
             camera,
             light: Default::default(),
+            material: Default::default(),
             quality,
             size: SIZE,
             write_misses: false,

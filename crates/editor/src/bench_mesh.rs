@@ -93,8 +93,15 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
         let shape_box = maps.shape_box(&params);
         let camera =
             renderer::Camera::framing(shape_box.max.x.max(shape_box.max.z), shape_box.min.y, shape_box.max.y);
-        let settings =
-            FrameSettings { params, camera, light: project.light, quality, size: SIZE, write_misses: false };
+        let settings = FrameSettings {
+            params,
+            camera,
+            light: project.light,
+            material: project.material,
+            quality,
+            size: SIZE,
+            write_misses: false,
+        };
         let frame = FrameUniforms::new(&maps, &shape_box, &settings);
         let resources = FrameResources::new(&context, &pipeline.layout, &maps, &frame, &shape_box)?;
         let (march_times, march_pixels) = time_ray_march(&context, &pipeline, &resources, frames)?;

@@ -116,9 +116,13 @@ fn bake_maps(
     quality: &Quality,
 ) -> anyhow::Result<(RenderMaps, f64)> {
     let started = Instant::now();
-    let maps =
-        RenderMaps::bake(&project.solid_profile(), project.height_map.as_ref(), params, quality.precision)
-            .context("the project's profile has no solid pixel, so there is nothing to render")?;
+    let maps = RenderMaps::bake(
+        &project.solid_profile(),
+        project.solid_height_map().as_deref(),
+        params,
+        quality.precision,
+    )
+    .context("the project's profile has no solid pixel, so there is nothing to render")?;
     Ok((maps, started.elapsed().as_secs_f64() * 1e3))
 }
 
@@ -132,7 +136,15 @@ fn render_frame(
     size: [u32; 2],
     backend: Backend,
 ) -> (RenderOutcome, f64) {
-    let settings = FrameSettings { params, camera, light: project.light, quality, size, write_misses: true };
+    let settings = FrameSettings {
+        params,
+        camera,
+        light: project.light,
+        material: project.material,
+        quality,
+        size,
+        write_misses: true,
+    };
     let started = Instant::now();
     let outcome = Renderer::new().render(maps, &settings, backend);
     (outcome, started.elapsed().as_secs_f64() * 1e3)

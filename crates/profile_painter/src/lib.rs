@@ -15,6 +15,7 @@ pub mod paint;
 pub mod path;
 pub mod profile;
 pub mod rect;
+pub mod relief;
 pub mod resample;
 pub mod stress;
 

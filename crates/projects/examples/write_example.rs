@@ -1,5 +1,6 @@
-//! Writes the built-in example into `examples/` at the repository root: the profile and height
-//! map as PNG (what `revbump new` takes) and the project file itself.
+//! Writes the built-in examples into `examples/` at the repository root: the vase's profile and
+//! height map as PNG (what `revbump new` takes) and its project file, and the traced goblet's
+//! project file (`projects::examples::goblet`).
 //!
 //! `cargo run -p projects --example write_example`; a test checks the committed files match.
 
@@ -14,6 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::fs::write(dir.join("fluted.png"), height_map.to_png_bytes()?)?;
     }
     projects::save(&project, &dir.join("vase.revbump"))?;
+    projects::save(&projects::examples::goblet(), &dir.join("goblet.revbump"))?;
     println!("wrote {}", dir.display());
     Ok(())
 }

@@ -72,6 +72,9 @@ pub enum ProjectError {
     /// The version number is not one revbump ever wrote.
     #[error("format version {0} is not a revbump project version")]
     UnknownVersion(u32),
+    /// A relief generator is out of range.
+    #[error("the project's relief is invalid: {0}")]
+    BadRelief(String),
     /// A vector path is malformed.
     #[error("the project's paths are invalid: {0}")]
     BadPaths(String),

@@ -52,12 +52,18 @@ fn version_1_to_2(mut value: serde_json::Value) -> Result<serde_json::Value, Pro
     Ok(value)
 }
 
-/// Version 3 adds the vector paths and the reference image; a version 2 project has neither.
+/// Version 3 adds the vector paths, the reference image, the relief generators and the
+/// material; a version 2 project has none of the first three and the default material (the grey
+/// version 2 drew).
 fn version_2_to_3(mut value: serde_json::Value) -> Result<serde_json::Value, ProjectError> {
     let object =
         value.as_object_mut().ok_or_else(|| ProjectError::BadJson("it is not a JSON object".into()))?;
     object.insert("paths".into(), serde_json::Value::Array(Vec::new()));
     object.insert("reference".into(), serde_json::Value::Null);
+    object.insert("relief".into(), serde_json::Value::Array(Vec::new()));
+    let material = serde_json::to_value(renderer::Material::default())
+        .map_err(|e| ProjectError::BadJson(e.to_string()))?;
+    object.insert("material".into(), material);
     Ok(value)
 }
 
@@ -87,6 +93,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
         params: project.params,
         camera: project.camera,
         light: project.light,
+        material: project.material,
         quality: project.quality,
         profile: LayerEntry {
             file: PROFILE.to_owned(),
@@ -100,6 +107,7 @@ pub fn to_bytes(project: &Project) -> Result<Vec<u8>, ProjectError> {
         }),
         real_height_m: project.real_height_m,
         paths: project.paths.iter().map(Into::into).collect(),
+        relief: project.relief.iter().map(Into::into).collect(),
         reference: project.reference.as_ref().map(|r| ReferenceJson {
             image: LayerEntry {
                 file: REFERENCE.to_owned(),
@@ -277,9 +285,11 @@ pub fn load_bytes(bytes: &[u8]) -> Result<Project, ProjectError> {
         params: document.params,
         camera: document.camera,
         light: document.light,
+        material: document.material,
         quality: document.quality,
         real_height_m: document.real_height_m,
         paths: document.paths.iter().map(Into::into).collect(),
+        relief: document.relief.iter().map(Into::into).collect(),
         reference: match &document.reference {
             Some(placed) => {
                 let mut reference =

@@ -4,6 +4,7 @@
 //! typed error, never a panic. [`export`] turns a project into files for engines.
 
 mod error;
+pub mod examples;
 pub mod export;
 mod file;
 mod project;

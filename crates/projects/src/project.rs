@@ -2,8 +2,9 @@
 
 use std::borrow::Cow;
 
+use profile_painter::relief::ReliefLayer;
 use profile_painter::{HeightMap, Profile, ProfilePath, demo};
-use renderer::{Camera, Light, Params, Quality};
+use renderer::{Camera, Light, Material, Params, Quality};
 
 use crate::ProjectError;
 
@@ -15,14 +16,20 @@ pub struct Project {
     /// Vector paths composited over the painted profile, in order
     /// ([`profile_painter::coverage`]); see [`Self::solid_profile`].
     pub paths: Vec<ProfilePath>,
-    /// The micro-relief height map, if any.
+    /// The micro-relief height map, if any (painted or imported: the base under
+    /// [`Self::relief`]).
     pub height_map: Option<HeightMap>,
+    /// Relief generators added to the height map ([`profile_painter::relief`]); see
+    /// [`Self::solid_height_map`].
+    pub relief: Vec<ReliefLayer>,
     /// Variant parameters (e, b, c, a, repetition, relief tiling).
     pub params: Params,
     /// The camera.
     pub camera: Camera,
     /// The light.
     pub light: Light,
+    /// The surface's material (base colour, roughness, metalness).
+    pub material: Material,
     /// Speed/accuracy settings.
     pub quality: Quality,
     /// A picture under the profile canvas to trace; not part of the solid.
@@ -55,9 +62,11 @@ impl Project {
             profile,
             paths: Vec::new(),
             height_map,
+            relief: Vec::new(),
             params: Params::default(),
             camera,
             light: Light::default(),
+            material: Material::default(),
             quality: Quality::default(),
             real_height_m: None,
             reference: None,
@@ -79,6 +88,18 @@ impl Project {
         metres_per_unit(&self.solid_profile(), &self.params, self.real_height_m?)
     }
 
+    /// The height map the relief is made of: the base height map plus the generators
+    /// (the base itself when there are none; `None` when there is neither). Bake this, not
+    /// [`Self::height_map`].
+    pub fn solid_height_map(&self) -> Option<Cow<'_, HeightMap>> {
+        if self.relief.is_empty() {
+            return self.height_map.as_ref().map(Cow::Borrowed);
+        }
+        profile_painter::relief::relief_height_map(self.height_map.as_ref(), &self.relief)
+            .expect("the base's size was valid, or the default size is")
+            .map(Cow::Owned)
+    }
+
     /// The profile the solid is made of: the painted profile with the paths composited exactly
     /// (the painted profile itself when there are none). Bake this, not [`Self::profile`].
     pub fn solid_profile(&self) -> Cow<'_, Profile> {
@@ -94,7 +115,10 @@ impl Project {
         self.params.validate()?;
         self.camera.validate()?;
         self.light.validate()?;
+        self.material.validate()?;
         self.quality.validate()?;
+        profile_painter::relief::validate_relief(&self.relief)
+            .map_err(|e| ProjectError::BadRelief(e.to_string()))?;
         profile_painter::path::validate_paths(&self.paths)
             .map_err(|e| ProjectError::BadPaths(e.to_string()))?;
         if let Some(reference) = &self.reference {

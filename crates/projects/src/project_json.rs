@@ -1,7 +1,8 @@
 //! `project.json`: the serialized shape of everything but the layers' pixels.
 
+use profile_painter::relief::{ReliefKind, ReliefLayer};
 use profile_painter::{PathMode, PathNode, ProfilePath};
-use renderer::{Camera, Light, Params, Quality};
+use renderer::{Camera, Light, Material, Params, Quality};
 use serde::{Deserialize, Serialize};
 
 /// The name and size of one PNG layer member.
@@ -17,7 +18,7 @@ pub struct LayerEntry {
 }
 
 /// The contents of `project.json`, format version 3 (version 1 lacks `real_height_m`, version 2
-/// `paths` and `reference`).
+/// `paths`, `reference`, `relief` and `material`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProjectJson {
@@ -31,6 +32,8 @@ pub struct ProjectJson {
     pub camera: Camera,
     /// Light.
     pub light: Light,
+    /// The surface's material.
+    pub material: Material,
     /// Quality settings.
     pub quality: Quality,
     /// The profile layer.
@@ -43,6 +46,81 @@ pub struct ProjectJson {
     pub paths: Vec<PathJson>,
     /// The reference image under the canvas, `null` without one.
     pub reference: Option<ReferenceJson>,
+    /// Relief generators added to the height map, in order.
+    pub relief: Vec<ReliefJson>,
+}
+
+/// One relief generator: its kind, parameters and signed depth.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ReliefJson {
+    /// Grooves around.
+    Flutes {
+        /// Grooves around.
+        count: u32,
+        /// 0 smooth … 1 V.
+        sharpness: f32,
+        /// Height at the peaks, [−1, 1].
+        depth: f32,
+    },
+    /// Bands down.
+    Rings {
+        /// Bands down.
+        count: u32,
+        /// 0 smooth … 1 V.
+        sharpness: f32,
+        /// Height at the peaks, [−1, 1].
+        depth: f32,
+    },
+    /// Diamonds.
+    Knurl {
+        /// Diamonds around.
+        count: u32,
+        /// 0 rounded … 1 sharp.
+        sharpness: f32,
+        /// Height at the peaks, [−1, 1].
+        depth: f32,
+    },
+    /// Value noise.
+    Noise {
+        /// Coarsest cells around.
+        scale: u32,
+        /// Which noise.
+        seed: u32,
+        /// Height at the peaks, [−1, 1].
+        depth: f32,
+    },
+}
+
+impl From<&ReliefLayer> for ReliefJson {
+    fn from(layer: &ReliefLayer) -> Self {
+        let depth = layer.depth;
+        match layer.kind {
+            ReliefKind::Flutes { count, sharpness } => Self::Flutes { count, sharpness, depth },
+            ReliefKind::Rings { count, sharpness } => Self::Rings { count, sharpness, depth },
+            ReliefKind::Knurl { count, sharpness } => Self::Knurl { count, sharpness, depth },
+            ReliefKind::Noise { scale, seed } => Self::Noise { scale, seed, depth },
+        }
+    }
+}
+
+impl From<&ReliefJson> for ReliefLayer {
+    fn from(layer: &ReliefJson) -> Self {
+        match *layer {
+            ReliefJson::Flutes { count, sharpness, depth } => {
+                Self { kind: ReliefKind::Flutes { count, sharpness }, depth }
+            }
+            ReliefJson::Rings { count, sharpness, depth } => {
+                Self { kind: ReliefKind::Rings { count, sharpness }, depth }
+            }
+            ReliefJson::Knurl { count, sharpness, depth } => {
+                Self { kind: ReliefKind::Knurl { count, sharpness }, depth }
+            }
+            ReliefJson::Noise { scale, seed, depth } => {
+                Self { kind: ReliefKind::Noise { scale, seed }, depth }
+            }
+        }
+    }
 }
 
 /// Where the reference image is stored and how it is placed.

@@ -7,6 +7,7 @@ use std::f32::consts::TAU;
 use glam::{BVec3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
+use crate::environment;
 use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, REFINE_SETTLED, ViewUniforms};
 use crate::hull::ShapeHull;
 use crate::image::RenderImage;
@@ -15,9 +16,6 @@ use crate::solid::ShapeBox;
 
 const SHADOW_ITERATIONS: u32 = 48;
 const SHADOW_SOFTNESS: f32 = 8.0;
-const ALBEDO: Vec3 = Vec3::new(0.78, 0.74, 0.69);
-const SPECULAR: f32 = 0.25;
-const SHININESS: f32 = 48.0;
 
 /// What one pixel's march found.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,6 +47,8 @@ pub struct CpuShader<'a> {
     decode: Vec4,
     relief: Vec4,
     light: Vec4,
+    base_colour: Vec4,
+    material: Vec4,
     steps: Vec4,
     counts: Vec4,
     flags: Vec4,
@@ -105,6 +105,8 @@ impl<'a> CpuShader<'a> {
             decode: Vec4::from(frame.solid.decode),
             relief: Vec4::from(frame.solid.relief),
             light: Vec4::from(frame.solid.light),
+            base_colour: Vec4::from(frame.solid.base_colour),
+            material: Vec4::from(frame.solid.material),
             steps: Vec4::from(drawn.solid.steps),
             counts: Vec4::from(frame.solid.counts),
             flags: Vec4::from(frame.solid.flags),
@@ -414,10 +416,38 @@ impl<'a> CpuShader<'a> {
     fn shade(&self, n: Vec3, dir: Vec3, lit: f32) -> Vec4 {
         let l = self.light.xyz();
         let ambient = self.light.w;
-        let diffuse = n.dot(l).max(0.0) * lit;
-        let h = (l - dir).normalize();
-        let specular = if diffuse > 0.0 { SPECULAR * n.dot(h).max(0.0).powf(SHININESS) * lit } else { 0.0 };
-        let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + Vec3::splat(specular);
+        let base = self.base_colour.xyz();
+        let roughness = self.material.x.clamp(0.03, 1.0);
+        let metalness = self.material.y;
+        let v = -dir;
+        let n_dot_v = n.dot(v).max(1.0e-4);
+        let n_dot_l = n.dot(l).max(0.0);
+        let f0 = Vec3::splat(0.04).lerp(base, metalness);
+        let diffuse_colour = base * (1.0 - metalness);
+        let mut direct = diffuse_colour * n_dot_l;
+        if n_dot_l > 0.0 {
+            let h = (l + v).normalize();
+            let n_dot_h = n.dot(h).max(0.0);
+            let v_dot_h = v.dot(h).max(0.0);
+            let alpha = roughness * roughness;
+            let alpha2 = alpha * alpha;
+            let denominator = n_dot_h * n_dot_h * (alpha2 - 1.0) + 1.0;
+            let distribution = alpha2 / (0.5 * TAU * denominator * denominator);
+            let k = (roughness + 1.0) * (roughness + 1.0) / 8.0;
+            let visibility = 1.0 / ((n_dot_l * (1.0 - k) + k) * (n_dot_v * (1.0 - k) + k) * 4.0);
+            let fresnel = f0 + (Vec3::ONE - f0) * (1.0 - v_dot_h).powf(5.0);
+            direct += 0.5 * TAU * distribution * visibility * fresnel * n_dot_l;
+        }
+        let c0 = Vec4::new(-1.0, -0.0275, -0.572, 0.022);
+        let c1 = Vec4::new(1.0, 0.0425, 1.04, -0.04);
+        let fit = roughness * c0 + c1;
+        let a004 = (fit.x * fit.x).min((-9.28 * n_dot_v).exp2()) * fit.x + fit.y;
+        let scale_bias = Vec2::new(-1.04, 1.04) * a004 + Vec2::new(fit.z, fit.w);
+        let reflected = dir - 2.0 * n.dot(dir) * n;
+        let specular_ambient = environment::radiance(reflected, 0.02 + roughness * roughness)
+            * (f0 * scale_bias.x + Vec3::splat(scale_bias.y));
+        let ambient_light = diffuse_colour * environment::radiance(n, 1.0) + specular_ambient;
+        let linear = ambient * ambient_light + (1.0 - ambient) * direct * lit;
         if self.frame.view.viewport[3] != 0.0 {
             return linear.clamp(Vec3::ZERO, Vec3::ONE).extend(1.0);
         }

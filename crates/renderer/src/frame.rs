@@ -7,7 +7,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::maps::RenderMaps;
-use crate::scene::{Camera, Light, Params, Quality, Stepping};
+use crate::scene::{Camera, Light, Material, Params, Quality, Stepping};
 use crate::solid::ShapeBox;
 
 /// Stand-in for c = ∞ in the uniforms (WGSL arithmetic on infinities is not portable).
@@ -88,6 +88,10 @@ pub struct SolidUniforms {
     pub relief: [f32; 4],
     /// xyz: unit direction towards the light, object space; w: ambient.
     pub light: [f32; 4],
+    /// xyz: base colour, linear; w: 1.
+    pub base_colour: [f32; 4],
+    /// Perceptual roughness, metalness; unused, unused.
+    pub material: [f32; 4],
     /// Minimum step (object units); minimum step as a fraction of a pixel's width
     /// ([`MIN_STEP_PIXELS`]); the distance clamp while painting (object units,
     /// [`UNLIMITED_CHAMFER`] for none: [`RenderMaps::live_band_texels`]); unused.
@@ -117,6 +121,8 @@ pub struct FrameSettings {
     pub camera: Camera,
     /// Light.
     pub light: Light,
+    /// The surface's material.
+    pub material: Material,
     /// Quality (iterations, refinement, stepping).
     pub quality: Quality,
     /// Image size in pixels.
@@ -229,7 +235,7 @@ impl ViewUniforms {
 impl SolidUniforms {
     /// The project's constants for these maps, box and settings (camera and size unused).
     pub fn new(maps: &RenderMaps, shape_box: &ShapeBox, settings: &FrameSettings) -> Self {
-        let FrameSettings { params, light, quality, write_misses, .. } = *settings;
+        let FrameSettings { params, light, material, quality, write_misses, .. } = *settings;
         let texels_per_unit = maps.shape_domain.texels_per_unit;
         let texel = 1.0 / texels_per_unit;
         let light_direction = Vec3::from(light.direction).normalize();
@@ -262,6 +268,8 @@ impl SolidUniforms {
                 maps.relief_size[1] as f32,
             ],
             light: light_direction.extend(light.ambient).to_array(),
+            base_colour: Vec3::from(material.linear_base_colour()).extend(1.0).to_array(),
+            material: [material.roughness, material.metalness, 0.0, 0.0],
             steps: [MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS, maps.distance_clamp(), 0.0],
             counts: [
                 params.repeat[0] as f32,

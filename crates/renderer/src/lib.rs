@@ -7,6 +7,7 @@
 
 pub mod analytic;
 pub mod cpu;
+pub mod environment;
 pub mod fit;
 pub mod frame;
 #[cfg(feature = "gpu")]
@@ -30,5 +31,5 @@ pub use hull::ShapeHull;
 pub use image::RenderImage;
 pub use maps::RenderMaps;
 pub use render::{Backend, RenderOutcome, Renderer};
-pub use scene::{Camera, Light, MapPrecision, Params, Quality, SceneError, Stepping};
+pub use scene::{Camera, Light, MapPrecision, Material, Params, Quality, SceneError, Stepping};
 pub use solid::{ShapeBox, SolidExtent};

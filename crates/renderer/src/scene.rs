@@ -172,7 +172,8 @@ impl Camera {
     }
 }
 
-/// A directional light plus ambient, for Blinn–Phong shading.
+/// A directional light plus ambient (the studio environment, [`crate::environment`]), for the
+/// metallic-roughness shading of [`Material`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Light {
@@ -201,6 +202,47 @@ impl Light {
             return Err(SceneError::DegenerateLight);
         }
         check("ambient light", self.ambient, 0.0, 1.0)
+    }
+}
+
+/// The surface's look, metallic-roughness as glTF's `pbrMetallicRoughness` and three.js's
+/// `MeshStandardMaterial`: GGX specular and Lambert diffuse under the light, and the studio
+/// environment ([`crate::environment`]) as ambient light.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Base colour, sRGB-encoded components in [0, 1] (what a colour picker shows).
+    pub base_colour: [f32; 3],
+    /// Perceptual roughness in [0, 1]: 0 mirror-like, 1 matte.
+    pub roughness: f32,
+    /// Metalness in [0, 1]: 0 dielectric, 1 metal (the base colour tints the reflection).
+    pub metalness: f32,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self { base_colour: [0.9, 0.875, 0.85], roughness: 0.45, metalness: 0.0 }
+    }
+}
+
+/// sRGB decoding of one component in [0, 1].
+pub fn srgb_to_linear(encoded: f32) -> f32 {
+    if encoded <= 0.04045 { encoded / 12.92 } else { ((encoded + 0.055) / 1.055).powf(2.4) }
+}
+
+impl Material {
+    /// The base colour as linear components.
+    pub fn linear_base_colour(&self) -> [f32; 3] {
+        self.base_colour.map(srgb_to_linear)
+    }
+
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        for value in self.base_colour {
+            check("base colour", value, 0.0, 1.0)?;
+        }
+        check("roughness", self.roughness, 0.0, 1.0)?;
+        check("metalness", self.metalness, 0.0, 1.0)
     }
 }
 

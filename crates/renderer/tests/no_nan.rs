@@ -71,7 +71,7 @@ proptest! {
         let settings = FrameSettings {
             params,
             camera,
-            light: Light { shadows, ..Light::default() },
+            light: Light { shadows, ..Light::default() }, material: Default::default(),
             quality,
             size: [24, 18],
             write_misses: true,

@@ -73,6 +73,7 @@ pub fn measure(
         params,
         camera,
         light: Light::default(),
+        material: Default::default(),
         quality: Quality::default(),
         size: IMAGE,
         write_misses: true,

@@ -93,7 +93,15 @@ fn project_maps(project: &projects::Project) -> RenderMaps {
 
 /// `revbump render`'s settings for the project with `params`, `camera` and `size`.
 fn settings(project: &projects::Project, params: Params, camera: Camera, size: [u32; 2]) -> FrameSettings {
-    FrameSettings { params, camera, light: project.light, quality: project.quality, size, write_misses: true }
+    FrameSettings {
+        params,
+        camera,
+        light: project.light,
+        material: project.material,
+        quality: project.quality,
+        size,
+        write_misses: true,
+    }
 }
 
 fn reference(

@@ -39,6 +39,7 @@ fn measure(renderer: &mut Renderer, profile: &Profile, params: Params, side_view
         params,
         camera,
         light: Light::default(),
+        material: Default::default(),
         quality: Quality::default(),
         size: IMAGE,
         write_misses: true,

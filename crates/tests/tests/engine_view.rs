@@ -43,6 +43,7 @@ fn frame(
         params: scene.project.params,
         camera: scene.project.camera,
         light: scene.project.light,
+        material: scene.project.material,
         quality: scene.project.quality,
         size: SIZE,
         write_misses: true,

@@ -19,6 +19,11 @@ fn committed_examples_match_the_built_in_project() {
     let height = HeightMap::from_image_bytes(&std::fs::read(examples().join("fluted.png")).unwrap()).unwrap();
     assert_eq!(Some(height), built_in.height_map);
     assert_eq!(projects::load(&examples().join("vase.revbump")).unwrap(), built_in);
+    assert_eq!(
+        projects::load(&examples().join("goblet.revbump")).unwrap(),
+        projects::examples::goblet(),
+        "examples/goblet.revbump is stale: cargo run -p projects --example write_example"
+    );
 }
 
 #[test]

@@ -14,6 +14,7 @@ fn render(profile: &Profile, params: Params, camera: Camera) -> Option<renderer:
         params,
         camera,
         light: Light::default(),
+        material: Default::default(),
         quality: Quality::default(),
         size: IMAGE,
         write_misses: true,

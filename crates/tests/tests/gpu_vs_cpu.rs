@@ -87,6 +87,7 @@ fn gpu_matches_cpu_twin() {
             params: case.params,
             camera: case.camera.unwrap_or(project.camera),
             light: Light { shadows: case.shadows, ..project.light },
+            material: project.material,
             quality: case.quality,
             size: SIZE,
             write_misses: true,

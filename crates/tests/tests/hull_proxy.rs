@@ -31,6 +31,7 @@ fn compare(maps: &RenderMaps, params: Params, camera: Camera) -> Agreement {
         params,
         camera,
         light: project.light,
+        material: project.material,
         quality: project.quality,
         size: [160, 120],
         write_misses: true,

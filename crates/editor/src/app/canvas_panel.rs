@@ -181,7 +181,9 @@ impl CanvasPanel {
             let tint = Color32::from_white_alpha((reference.opacity.clamp(0.0, 1.0) * 255.0).round() as u8);
             painter.image(reference.texture.id(), Rect::from_two_pos(a, b), uv, tint);
         }
-        painter.image(layers.profile.id(), profile_rect, uv, Color32::WHITE);
+        // Over a reference the ink is see-through, so the picture stays visible to trace.
+        let ink = if layers.reference.is_some() { Color32::from_white_alpha(150) } else { Color32::WHITE };
+        painter.image(layers.profile.id(), profile_rect, uv, ink);
         if let Some(overlay) = layers.overlay.as_ref().filter(|_| self.overlay != Overlay::None) {
             painter.image(overlay.id(), profile_rect, uv, Color32::from_white_alpha(170));
         }

@@ -148,8 +148,12 @@ impl EditorApp {
     /// Whether the project differs from the file it was opened from or last saved to.
     pub fn is_modified(&self) -> bool {
         self.doc.edits_since_save > 0
-            || (self.doc.project.params, self.doc.project.light, self.doc.project.quality)
-                != self.doc.saved_settings
+            || (
+                self.doc.project.params,
+                self.doc.project.light,
+                self.doc.project.quality,
+                self.doc.project.material,
+            ) != self.doc.saved_settings
             || self.doc.project.real_height_m != self.doc.saved_real_height_m
     }
 
@@ -185,6 +189,7 @@ impl EditorApp {
                 read(&path).and_then(|bytes| Ok(HeightMap::from_image_bytes(&bytes)?)).map(|height_map| {
                     let size = (height_map.width(), height_map.height());
                     self.doc.height_map = Some(Arc::new(height_map));
+                    self.doc.refresh_relief();
                     self.doc.edits_since_save += 1;
                     self.request_bake();
                     format!("height map {} ({} × {})", path.display(), size.0, size.1)
@@ -220,7 +225,7 @@ impl EditorApp {
         self.files.autosave.clear(Some(path));
         self.doc.path = Some(path.to_path_buf());
         self.doc.edits_since_save = 0;
-        self.doc.saved_settings = (project.params, project.light, project.quality);
+        self.doc.saved_settings = (project.params, project.light, project.quality, project.material);
         self.doc.saved_real_height_m = project.real_height_m;
         remember(&mut self.prefs.recent, path);
         Ok(format!("saved {}", path.display()))
@@ -379,6 +384,7 @@ impl EditorApp {
         }
         if ui.add_enabled(self.doc.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
             self.doc.height_map = None;
+            self.doc.refresh_relief();
             self.doc.edits_since_save += 1;
             self.request_bake();
         }

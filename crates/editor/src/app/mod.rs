@@ -16,6 +16,7 @@ pub mod preview;
 mod recovery;
 mod recovery_modal;
 mod reference;
+mod relief_panel;
 mod rulers;
 mod status_bar;
 mod viewport;
@@ -126,6 +127,8 @@ struct ViewState {
     /// The Profile menu's resample side, texels.
     resample_side: u32,
     /// View → Turntable: the 3-D view turns about the axis.
+    /// View → Ground and shadow: the studio ground under the solid.
+    ground: bool,
     turntable: bool,
     /// The window title last set.
     title: String,
@@ -353,6 +356,7 @@ impl EditorApp {
             profile_dirty: DirtyRect::EMPTY,
             srgb_target,
             turntable: false,
+            ground: true,
             title: String::new(),
             viewport_rect: None,
         };
@@ -522,7 +526,15 @@ impl eframe::App for EditorApp {
                 if change.render {
                     self.doc.revision += 1;
                 }
-                if change.rebake {
+                if change.relief {
+                    if self.doc.project.params.bump == 0.0 && !self.doc.project.relief.is_empty() {
+                        // A relief with no bump scale would not show.
+                        self.doc.project.params.bump = 0.01;
+                    }
+                    self.doc.refresh_relief();
+                    self.doc.edits_since_save += 1;
+                }
+                if change.rebake || change.relief {
                     self.request_bake();
                 }
             });

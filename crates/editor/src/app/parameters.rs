@@ -13,6 +13,8 @@ pub struct ParameterChange {
     pub render: bool,
     /// A value the maps depend on changed (re-bake: padding or precision).
     pub rebake: bool,
+    /// The relief generators changed (recompose the height map, re-bake).
+    pub relief: bool,
 }
 
 /// Sides offered for resampling the profile (the map size), texels.
@@ -55,7 +57,7 @@ pub fn variant_ui(ui: &mut egui::Ui, params: &mut Params) {
 
 /// The whole panel; returns what the change needs.
 pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChange {
-    let before = (project.params, project.light, project.quality);
+    let before = (project.params, project.light, project.quality, project.material);
     ui.heading("Variant");
     variant_ui(ui, &mut project.params);
     ui.separator();
@@ -88,6 +90,12 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
             ui.selectable_value(&mut quality.precision, MapPrecision::Rgba8, "RGBA8 (paper)");
         });
     ui.separator();
+    ui.heading("Relief");
+    let relief = super::relief_panel::relief_ui(ui, &mut project.relief);
+    ui.separator();
+    ui.heading("Material");
+    material_ui(ui, &mut project.material);
+    ui.separator();
     ui.heading("Light");
     light_ui(ui, &mut project.light);
     ui.separator();
@@ -95,7 +103,7 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
     let real_height_before = project.real_height_m;
     size_ui(ui, &mut project.real_height_m);
 
-    let after = (project.params, project.light, project.quality);
+    let after = (project.params, project.light, project.quality, project.material);
     let params_ok = project.params.validate().is_ok();
     let padding_changed = project.params.extension != before.0.extension
         || project.params.bevel != before.0.bevel
@@ -104,7 +112,24 @@ pub fn parameters_ui(ui: &mut egui::Ui, project: &mut Project) -> ParameterChang
     ParameterChange {
         render: after != before || project.real_height_m != real_height_before,
         rebake: params_ok && (padding_changed || project.quality.precision != before.2.precision),
+        relief,
     }
+}
+
+/// Base colour (sRGB picker), roughness, metalness.
+fn material_ui(ui: &mut egui::Ui, material: &mut renderer::Material) {
+    ui.horizontal(|ui| {
+        // Through a copy: the picker's colour conversions must not touch an unchanged value.
+        let mut colour = material.base_colour;
+        if ui.color_edit_button_rgb(&mut colour).changed() {
+            material.base_colour = colour.map(|c| c.clamp(0.0, 1.0));
+        }
+        ui.label("base colour");
+    });
+    ui.add(egui::Slider::new(&mut material.roughness, 0.0..=1.0).text("roughness"))
+        .on_hover_text("0: mirror-like, 1: matte");
+    ui.add(egui::Slider::new(&mut material.metalness, 0.0..=1.0).text("metalness"))
+        .on_hover_text("0: paint, plastic, stone; 1: metal (the base colour tints reflections)");
 }
 
 /// The object's real height (rulers on the canvas, the exports' scale), or unitless.

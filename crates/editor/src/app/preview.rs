@@ -31,6 +31,8 @@ pub struct ViewKey {
     pub params: Params,
     /// The light.
     pub light: Light,
+    /// The material.
+    pub material: renderer::Material,
     /// Quality settings.
     pub quality: Quality,
     /// The panel's size, pixels.
@@ -118,6 +120,7 @@ mod tests {
             camera: Camera::default(),
             params: Params::default(),
             light: Light::default(),
+            material: Default::default(),
             quality: Quality::default(),
             size: [600, 800],
         }

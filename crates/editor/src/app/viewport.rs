@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use egui_wgpu::wgpu;
 use profile_painter::DirtyRect;
-use renderer::gpu::{FrameResources, GpuContext, ViewportPipeline};
+use renderer::gpu::{FrameResources, GpuContext, GroundPipeline, ViewportPipeline};
 use renderer::gpu_preview::ScaledViewport;
 use renderer::{Camera, FrameSettings, FrameUniforms, RenderMaps, ShapeBox};
 
@@ -79,6 +79,8 @@ impl OrbitCamera {
 pub struct ViewportResources {
     context: GpuContext,
     pipeline: ViewportPipeline,
+    /// The studio ground drawn under the solid.
+    ground: GroundPipeline,
     /// The low-resolution image drawn while the view or the profile is changing.
     preview: ScaledViewport,
     /// Whether the last prepared frame went into `preview`.
@@ -109,6 +111,7 @@ impl ViewportResources {
             adapter_info: render_state.adapter.get_info(),
         };
         let pipeline = ViewportPipeline::new(&context.device, render_state.target_format);
+        let ground = GroundPipeline::new(&context.device, render_state.target_format, &pipeline.layout);
         let preview = ScaledViewport::new(&context.device, render_state.target_format);
         let shared = (
             GpuContext {
@@ -121,6 +124,7 @@ impl ViewportResources {
         render_state.renderer.write().callback_resources.insert(Self {
             context,
             pipeline,
+            ground,
             preview,
             previewing: false,
             uploaded: None,
@@ -147,6 +151,8 @@ pub struct ViewportCallback {
     /// Render at this size (pixels) and scale up, while the view or the profile is changing;
     /// `None`: at the panel's full resolution.
     pub preview_size: Option<[u32; 2]>,
+    /// Whether the studio ground is drawn under the solid (only with the eye above it).
+    pub ground: bool,
 }
 
 impl ViewportCallback {
@@ -161,10 +167,13 @@ impl ViewportCallback {
         settings: &FrameSettings,
         srgb_target: bool,
         preview_size: Option<[u32; 2]>,
+        ground: bool,
     ) -> Self {
         let settings = FrameSettings { size: preview_size.unwrap_or(settings.size), ..*settings };
         let frame = FrameUniforms::new(&maps, &shape_box, &settings).with_linear_output(srgb_target);
-        Self { ready, upload, maps, frame, shape_box, preview_size }
+        // Seen from below, the ground would hide the solid (the viewport has no depth buffer).
+        let ground = ground && settings.camera.eye[1] > shape_box.min.y;
+        Self { ready, upload, maps, frame, shape_box, preview_size, ground }
     }
 }
 
@@ -222,6 +231,12 @@ impl egui_wgpu::CallbackTrait for ViewportCallback {
         resources: &egui_wgpu::CallbackResources,
     ) {
         let Some(state) = resources.get::<ViewportResources>() else { return };
+        if self.ground
+            && let Some((_, _, frame)) = &state.uploaded
+        {
+            // First: the solid stands on it and is drawn over it.
+            frame.draw_ground(render_pass, &state.ground);
+        }
         if state.previewing {
             state.preview.draw(render_pass);
         } else if let Some((_, _, frame)) = &state.uploaded {

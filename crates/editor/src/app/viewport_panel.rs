@@ -82,6 +82,7 @@ impl EditorApp {
             params: self.doc.project.params,
             camera,
             light: self.doc.project.light,
+            material: self.doc.project.material,
             quality: self.doc.project.quality,
             size,
             write_misses: false,
@@ -98,6 +99,7 @@ impl EditorApp {
             camera,
             params: self.doc.project.params,
             light: self.doc.project.light,
+            material: self.doc.project.material,
             quality: self.doc.project.quality,
             size,
         };
@@ -111,8 +113,15 @@ impl EditorApp {
             ui.ctx().request_repaint_after(delay);
         }
         let gpu_state = (self.bake.ready.clone(), self.bake.upload.clone());
-        let callback =
-            ViewportCallback::new(gpu_state, maps, shape_box, &settings, self.view.srgb_target, preview_size);
+        let callback = ViewportCallback::new(
+            gpu_state,
+            maps,
+            shape_box,
+            &settings,
+            self.view.srgb_target,
+            preview_size,
+            self.view.ground,
+        );
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }
 }

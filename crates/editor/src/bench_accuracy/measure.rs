@@ -86,6 +86,7 @@ impl Bench {
             params: config.variant.1,
             camera: self.scenes[scene].camera,
             light: Light::default(),
+            material: Default::default(),
             quality: config.quality,
             size,
             write_misses,

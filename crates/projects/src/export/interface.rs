@@ -62,7 +62,7 @@ pub const VIEW_FIELDS: [Field; 4] = [
 ];
 
 /// The `Solid` block: constants of the project, whose values the manifest lists.
-pub const SOLID_FIELDS: [Field; 11] = [
+pub const SOLID_FIELDS: [Field; 13] = [
     Field {
         name: "box_min",
         kind: "vec4<f32>",
@@ -109,6 +109,18 @@ pub const SOLID_FIELDS: [Field; 11] = [
         name: "light",
         kind: "vec4<f32>",
         meaning: "xyz: unit direction towards the light, object space; w: ambient",
+        source: "",
+    },
+    Field {
+        name: "base_colour",
+        kind: "vec4<f32>",
+        meaning: "xyz: the material's base colour, linear (manifest.json's material.base_colour is sRGB-encoded); w: 1",
+        source: "",
+    },
+    Field {
+        name: "material",
+        kind: "vec4<f32>",
+        meaning: "x: perceptual roughness; y: metalness (glTF's pbrMetallicRoughness); z, w: unused",
         source: "",
     },
     Field {

@@ -24,10 +24,30 @@ pub fn gltf_extras(project: &Project) -> Value {
         "revbump": {
             "params": project.params,
             "shape_map": "shape_rgba8.png (or shape_rgba16.png / shape.exr / shape_f32.bin), see manifest.json",
-            "depth_map": project.height_map.as_ref().map(|_| "depth_rgba8.png (or depth_rgba16.png / depth.exr / depth_f32.bin)"),
+            "depth_map": (project.height_map.is_some() || !project.relief.is_empty())
+                .then_some("depth_rgba8.png (or depth_rgba16.png / depth.exr / depth_f32.bin)"),
             "object_space": "the _REVBUMP_OBJECT attribute: revbump object space, profile width = 1, +Y up, axis = Y",
             "shader": "revolution.wgsl / .glsl / .hlsl, see USAGE.md",
             "real_size": real_size(project)
+        }
+    })
+}
+
+/// The material as the manifest lists it: sRGB and linear base colour, roughness, metalness,
+/// and the studio environment the shader's ambient light comes from.
+pub fn material_json(material: &renderer::Material) -> Value {
+    let linear = material.linear_base_colour();
+    let env = |v: renderer::environment::Linear| v.to_array();
+    json!({
+        "base_colour": material.base_colour,
+        "base_colour_linear": linear,
+        "roughness": material.roughness,
+        "metalness": material.metalness,
+        "what": "metallic-roughness as glTF's pbrMetallicRoughness: base_colour is sRGB-encoded (solid.base_colour holds base_colour_linear); the shader's ambient light is the studio environment below, weighted by light.ambient",
+        "environment": {
+            "sky_zenith": env(renderer::environment::SKY_ZENITH),
+            "sky_horizon": env(renderer::environment::SKY_HORIZON),
+            "floor": env(renderer::environment::FLOOR)
         }
     })
 }
@@ -71,6 +91,7 @@ pub fn example_frame(input: &ManifestInput<'_>) -> FrameUniforms {
         params: input.project.params,
         camera: input.project.camera,
         light: input.project.light,
+        material: input.project.material,
         quality: input.project.quality,
         size: EXAMPLE_SIZE,
         write_misses: false,
@@ -159,6 +180,7 @@ pub fn manifest(input: &ManifestInput<'_>) -> String {
         "params": input.project.params,
         "real_size": real_size(input.project),
         "light": input.project.light,
+        "material": material_json(&input.project.material),
         "quality": input.project.quality,
         "camera": input.project.camera,
         "shape_map": {

@@ -57,6 +57,7 @@ pub fn gltf(
     bin_file: &str,
     extras: serde_json::Value,
     metres_per_unit: Option<f32>,
+    material: &renderer::Material,
 ) -> (String, Vec<u8>) {
     let corners = shape_box.corners();
     let mut bin = Vec::new();
@@ -73,6 +74,7 @@ pub fn gltf(
     }
     let indices_bytes = bin.len() - positions_bytes;
     let (min, max) = (shape_box.min, shape_box.max);
+    let linear = material.linear_base_colour();
     let mut node = json!({ "mesh": 0, "name": "revbump_shape_box", "extras": extras.clone() });
     if let Some(scale) = metres_per_unit {
         // glTF's unit is the metre: the node's scale gives the object its real size.
@@ -88,9 +90,19 @@ pub fn gltf(
             "primitives": [{
                 "attributes": { "POSITION": 0, GLTF_OBJECT_ATTRIBUTE: 0 },
                 "indices": 1,
+                "material": 0,
                 "mode": 4
             }],
             "extras": extras
+        }],
+        // What engines that shade the box themselves show: the project's material.
+        "materials": [{
+            "name": "revbump",
+            "pbrMetallicRoughness": {
+                "baseColorFactor": [linear[0], linear[1], linear[2], 1.0],
+                "metallicFactor": material.metalness,
+                "roughnessFactor": material.roughness
+            }
         }],
         "buffers": [{ "uri": bin_file, "byteLength": bin.len() }],
         "bufferViews": [

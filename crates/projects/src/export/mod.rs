@@ -82,7 +82,7 @@ pub fn export_project(
     progress(STAGES[0]);
     let maps = RenderMaps::bake(
         &project.solid_profile(),
-        project.height_map.as_ref(),
+        project.solid_height_map().as_deref(),
         &project.params,
         MapPrecision::Float,
     )
@@ -133,7 +133,8 @@ pub fn export_project(
         obj.into_bytes(),
     );
     add(&mut files, "shape_box.mtl", "shape box material".into(), mtl.into_bytes());
-    let (gltf, bin) = mesh::gltf(&shape_box, "shape_box.bin", extras, project.metres_per_unit());
+    let (gltf, bin) =
+        mesh::gltf(&shape_box, "shape_box.bin", extras, project.metres_per_unit(), &project.material);
     add(&mut files, "shape_box.gltf", "shape box, glTF 2.0 (parameters in extras)".into(), gltf.into_bytes());
     add(&mut files, "shape_box.bin", "shape box, glTF buffer".into(), bin);
 

@@ -20,7 +20,7 @@ mod resources;
 
 pub use offscreen::{ColourDepthTarget, OffscreenRenderer, read_texture, time_submissions};
 pub use pipeline::{
-    ProxyPipelines, ViewportPipeline, bind_group_layout, box_vertex_layout, depth_state,
+    GroundPipeline, ProxyPipelines, ViewportPipeline, bind_group_layout, box_vertex_layout, depth_state,
     instance_vertex_layout, proxy_primitive, reversed_z_depth,
 };
 pub use resources::{FrameResources, texture_2d};

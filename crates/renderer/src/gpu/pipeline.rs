@@ -52,7 +52,8 @@ pub fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
         label: Some("revbump frame"),
         entries: &[
             uniform_entry(0, wgpu::ShaderStages::VERTEX_FRAGMENT, size_of::<ViewUniforms>()),
-            uniform_entry(1, wgpu::ShaderStages::FRAGMENT, size_of::<SolidUniforms>()),
+            // The vertex stage reads it for the studio ground only (`vs_ground`).
+            uniform_entry(1, wgpu::ShaderStages::VERTEX_FRAGMENT, size_of::<SolidUniforms>()),
             texture_entry(2),
             texture_entry(3),
         ],
@@ -135,6 +136,60 @@ impl ViewportPipeline {
         let (pipelines, layout) =
             build_pipelines(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
         Self { pipelines, layout }
+    }
+}
+
+/// The studio ground under the editor viewport's solid (`vs_ground`, `fs_ground` of
+/// `revolution.wgsl`): six vertices from the vertex index, no buffers, premultiplied-alpha
+/// blending into one target of `format`, no depth; drawn with a frame's bind group before the
+/// solid ([`FrameResources::draw_ground`]).
+pub struct GroundPipeline {
+    /// The pipeline.
+    pub pipeline: wgpu::RenderPipeline,
+}
+
+impl GroundPipeline {
+    /// Compiles it for `layout` ([`bind_group_layout`]) and targets of `format`.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, layout: &wgpu::BindGroupLayout) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("revolution.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("revbump ground"),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        let target = wgpu::ColorTargetState {
+            format,
+            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+            write_mask: wgpu::ColorWrites::ALL,
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("revbump ground"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_ground"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                ..Default::default()
+            },
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_ground"),
+                compilation_options: Default::default(),
+                targets: &[Some(target)],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { pipeline }
     }
 }
 

@@ -176,6 +176,13 @@ impl FrameResources {
         pass.draw_indexed(0..(HULL_TRIANGLES as u32 * 3), 0, 0..1);
     }
 
+    /// Draws the studio ground of this frame ([`GroundPipeline`]), before the solid.
+    pub fn draw_ground(&self, pass: &mut wgpu::RenderPass<'_>, ground: &GroundPipeline) {
+        pass.set_pipeline(&ground.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..6, 0..1);
+    }
+
     /// Draws `count` instances of the proxy with `vs_instanced` pipelines, their model
     /// matrices in `instances` ([`instance_vertex_layout`]), all by the faces the frame's eye
     /// would draw of the untransformed proxy (front faces from outside: then an instance around

@@ -35,6 +35,8 @@ struct Solid {
     decode: vec4<f32>,         // distance offset, distance scale, derivative scale, hit epsilon
     relief: vec4<f32>,         // tu, tv, depth-map width, height
     light: vec4<f32>,          // xyz unit direction to the light, w ambient
+    base_colour: vec4<f32>,    // xyz linear base colour, w 1
+    material: vec4<f32>,       // perceptual roughness, metalness, unused, unused
     steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), proxy faces drawn (0: back, 1: front)
     counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
     flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
@@ -45,14 +47,16 @@ struct Solid {
 @group(0) @binding(2) var shape_map: texture_2d<f32>;
 @group(0) @binding(3) var depth_map: texture_2d<f32>;
 
+// (No PI: three.js defines it as a macro in the GLSL this becomes.)
 const TAU: f32 = 6.28318530717958647692;
 const SHADOW_ITERATIONS: u32 = 48u;
 // REFINE_SETTLED of frame.rs.
 const REFINE_SETTLED: f32 = 0.01;
 const SHADOW_SOFTNESS: f32 = 8.0;
-const ALBEDO: vec3<f32> = vec3<f32>(0.78, 0.74, 0.69);
-const SPECULAR: f32 = 0.25;
-const SHININESS: f32 = 48.0;
+// The studio environment of environment.rs: sky from horizon to zenith over a dark floor.
+const SKY_ZENITH: vec3<f32> = vec3<f32>(1.0, 1.0, 1.0);
+const SKY_HORIZON: vec3<f32> = vec3<f32>(0.72, 0.76, 0.82);
+const FLOOR: vec3<f32> = vec3<f32>(0.2, 0.19, 0.18);
 // BACKGROUND_SRGB8 of solid.rs, as unorm values.
 const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0, 1.0);
 
@@ -436,6 +440,12 @@ fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
     if solid.flags.y == 0.0 {
         return 1.0;
     }
+    return shadow_march(p, n, SHADOW_SOFTNESS);
+}
+
+// The solid's soft shadow at p (on a surface of normal n) towards the light: 1 lit, 0 fully
+// shadowed, the penumbra min(softness · bound / t); whatever the self-shadow flag.
+fn shadow_march(p: vec3<f32>, n: vec3<f32>, softness: f32) -> f32 {
     let dir = solid.light.xyz;
     let epsilon = solid.decode.w;
     let min_step = solid.steps.x;
@@ -454,7 +464,7 @@ fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
         if bound < epsilon {
             return 0.0;
         }
-        lit = min(lit, SHADOW_SOFTNESS * bound / t);
+        lit = min(lit, softness * bound / t);
         t += min(max(bound, min_step), cell_exit(q, centre, dir) + 0.01 * min_step);
     }
     return clamp(lit, 0.0, 1.0);
@@ -468,17 +478,50 @@ fn srgb_encode(linear: f32) -> f32 {
     return 1.055 * pow(x, 1.0 / 2.4) - 0.055;
 }
 
-// Blinn–Phong: a directional light plus ambient; sRGB-encoded colour.
+// The studio environment's radiance along unit direction d, its horizon blurred over `blur`
+// (0.02: sharp, 1: the cosine-weighted irradiance of a surface facing d).
+fn environment(d: vec3<f32>, blur: f32) -> vec3<f32> {
+    let sky = mix(SKY_HORIZON, SKY_ZENITH, clamp(d.y, 0.0, 1.0));
+    return mix(FLOOR, sky, smoothstep(-blur, blur, d.y));
+}
+
+// Metallic-roughness shading (glTF's model): GGX specular with Smith–Schlick visibility and
+// Lambert diffuse under the directional light, the studio environment as ambient light (its
+// specular part through Karis' analytic split-sum fit); sRGB-encoded colour.
 fn shade(n: vec3<f32>, dir: vec3<f32>, lit: f32) -> vec4<f32> {
     let l = solid.light.xyz;
     let ambient = solid.light.w;
-    let diffuse = max(dot(n, l), 0.0) * lit;
-    let h = normalize(l - dir);
-    var specular = 0.0;
-    if diffuse > 0.0 {
-        specular = SPECULAR * pow(max(dot(n, h), 0.0), SHININESS) * lit;
+    let base = solid.base_colour.xyz;
+    let roughness = clamp(solid.material.x, 0.03, 1.0);
+    let metalness = solid.material.y;
+    let v = -dir;
+    let n_dot_v = max(dot(n, v), 1.0e-4);
+    let n_dot_l = max(dot(n, l), 0.0);
+    let f0 = mix(vec3<f32>(0.04), base, metalness);
+    let diffuse_colour = base * (1.0 - metalness);
+    var direct = diffuse_colour * n_dot_l;
+    if n_dot_l > 0.0 {
+        let h = normalize(l + v);
+        let n_dot_h = max(dot(n, h), 0.0);
+        let v_dot_h = max(dot(v, h), 0.0);
+        let alpha = roughness * roughness;
+        let alpha2 = alpha * alpha;
+        let denominator = n_dot_h * n_dot_h * (alpha2 - 1.0) + 1.0;
+        let distribution = alpha2 / (0.5 * TAU * denominator * denominator);
+        let k = (roughness + 1.0) * (roughness + 1.0) / 8.0;
+        let visibility = 1.0 / ((n_dot_l * (1.0 - k) + k) * (n_dot_v * (1.0 - k) + k) * 4.0);
+        let fresnel = f0 + (vec3<f32>(1.0) - f0) * pow(1.0 - v_dot_h, 5.0);
+        direct += 0.5 * TAU * distribution * visibility * fresnel * n_dot_l;
     }
-    let linear = ALBEDO * (ambient + (1.0 - ambient) * diffuse) + vec3<f32>(specular);
+    let c0 = vec4<f32>(-1.0, -0.0275, -0.572, 0.022);
+    let c1 = vec4<f32>(1.0, 0.0425, 1.04, -0.04);
+    let fit = roughness * c0 + c1;
+    let a004 = min(fit.x * fit.x, exp2(-9.28 * n_dot_v)) * fit.x + fit.y;
+    let scale_bias = vec2<f32>(-1.04, 1.04) * a004 + fit.zw;
+    let reflected = reflect(dir, n);
+    let specular_ambient = environment(reflected, 0.02 + roughness * roughness) * (f0 * scale_bias.x + scale_bias.y);
+    let ambient_light = diffuse_colour * environment(n, 1.0) + specular_ambient;
+    let linear = ambient * ambient_light + (1.0 - ambient) * direct * lit;
     if view.viewport.w != 0.0 {
         // An sRGB target encodes itself.
         return vec4<f32>(clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
@@ -725,4 +768,59 @@ fn fs_viewport(in: Varyings) -> @location(0) vec4<f32> {
     }
     let shading_normal = bumped_normal(s.local, s.normal);
     return shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
+}
+
+// ---------------------------------------------------------------- studio ground
+
+// The editor's studio ground (`GroundPipeline`): a square in the plane of the box's bottom
+// (y_bot − e, where the solid stands), GROUND_EXTENT × the box's largest side from its centre,
+// lit by the light and the environment, darkened by the solid's shadow (the self-shadow's
+// march), fading out towards its rim. Drawn before the solid, premultiplied alpha.
+const GROUND_EXTENT: f32 = 3.0;
+const GROUND_ALBEDO: vec3<f32> = vec3<f32>(0.55, 0.55, 0.56);
+// Sharper than the self-shadow's: the ground lies far from most of the solid, and the
+// penumbra must fade out before the rays leave the box (where no bound is read).
+const GROUND_SHADOW_SOFTNESS: f32 = 32.0;
+
+struct GroundVaryings {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) object: vec3<f32>,
+}
+
+fn ground_half_size() -> f32 {
+    let size = solid.box_max.xyz - solid.box_min.xyz;
+    return GROUND_EXTENT * max(size.x, max(size.y, size.z));
+}
+
+@vertex
+fn vs_ground(@builtin(vertex_index) index: u32) -> GroundVaryings {
+    var corners = array<vec2<f32>, 6>(
+        vec2<f32>(-1.0, -1.0), vec2<f32>(-1.0, 1.0), vec2<f32>(1.0, 1.0),
+        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(1.0, -1.0),
+    );
+    let corner = corners[index];
+    let centre = 0.5 * (solid.box_min.xz + solid.box_max.xz);
+    let half_size = ground_half_size();
+    let p = vec3<f32>(centre.x + corner.x * half_size, solid.box_min.y, centre.y + corner.y * half_size);
+    var out: GroundVaryings;
+    out.clip = view.clip_from_view * view.view_from_world * view.world_from_object * vec4<f32>(p, 1.0);
+    out.object = p;
+    return out;
+}
+
+@fragment
+fn fs_ground(in: GroundVaryings) -> @location(0) vec4<f32> {
+    let up = vec3<f32>(0.0, 1.0, 0.0);
+    let lit = shadow_march(in.object, up, GROUND_SHADOW_SOFTNESS);
+    let ambient = solid.light.w;
+    let direct = max(solid.light.y, 0.0) * lit;
+    let linear = GROUND_ALBEDO * (ambient * environment(up, 1.0) + (1.0 - ambient) * direct);
+    let centre = 0.5 * (solid.box_min.xz + solid.box_max.xz);
+    let rim = length(in.object.xz - centre) / ground_half_size();
+    let alpha = 1.0 - smoothstep(0.3, 1.0, rim);
+    var colour = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    if view.viewport.w == 0.0 {
+        colour = vec3<f32>(srgb_encode(colour.x), srgb_encode(colour.y), srgb_encode(colour.z));
+    }
+    return vec4<f32>(colour * alpha, alpha);
 }

@@ -93,8 +93,9 @@ export class RevbumpObject extends THREE.Mesh {
    * Loads an export: `manifestUrl` is its manifest.json (relative to the page).
    * `options.shading`: 'standard' (three's MeshStandardMaterial lighting, environment and tone
    * mapping on the marched normal; the default) or 'revbump' (the project's own lighting: the
-   * pixels of `revbump render`). `options.material`: MeshStandardMaterial parameters for
-   * 'standard' (colour, roughness, metalness, envMap…).
+   * pixels of `revbump render`). 'standard' takes the project's base colour, roughness and
+   * metalness from the manifest; `options.material`: MeshStandardMaterial parameters that
+   * override them (colour, roughness, metalness, envMap…).
    */
   static async load(manifestUrl, options = {}) {
     const url = new URL(manifestUrl, globalThis.location?.href);
@@ -180,9 +181,17 @@ export class RevbumpObject extends THREE.Mesh {
     });
   }
 
+  // The project's material (manifest.material), overridden by `parameters`.
   #standardMaterial(parameters = {}) {
-    const albedo = new THREE.Color().setRGB(0.78, 0.74, 0.69, THREE.LinearSRGBColorSpace);
-    const material = new THREE.MeshStandardMaterial({ color: albedo, roughness: 0.45, metalness: 0, ...parameters });
+    const project = this.manifest.material;
+    const [r, g, b] = project.base_colour_linear;
+    const color = new THREE.Color().setRGB(r, g, b, THREE.LinearSRGBColorSpace);
+    const material = new THREE.MeshStandardMaterial({
+      color,
+      roughness: project.roughness,
+      metalness: project.metalness,
+      ...parameters,
+    });
     material.side = THREE.BackSide;
     material.onBeforeCompile = (shader) => {
       Object.assign(shader.uniforms, this.revbumpUniforms);

@@ -499,6 +499,8 @@ fn lit_at_the_border(harness: &mut Harness<'_, EditorApp>) -> bool {
 #[test]
 fn frame_shows_the_whole_solid_after_zooming_in() {
     let mut harness = harness();
+    // The lit pixels counted are the solid's alone.
+    harness.state_mut().show_ground(false);
     wait_for_bake(&mut harness);
     let rect = harness.state().viewport_rect().expect("the viewport was drawn");
     // Zoom far in over the viewport: the solid overflows it.

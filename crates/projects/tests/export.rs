@@ -199,7 +199,7 @@ fn shaders_validate_and_the_manifest_lists_every_file() {
         assert_eq!(std::fs::metadata(dir.path().join(&file.name)).unwrap().len() as usize, file.bytes);
     }
     assert_eq!(manifest["uniforms"]["view"]["size_bytes"], 208);
-    assert_eq!(manifest["uniforms"]["solid"]["size_bytes"], 176);
+    assert_eq!(manifest["uniforms"]["solid"]["size_bytes"], 208);
 }
 
 #[test]
@@ -241,4 +241,26 @@ fn the_real_height_scales_the_gltf_node_and_is_in_the_manifest() {
             }
         }
     }
+}
+
+#[test]
+fn the_material_reaches_the_gltf_and_the_manifest() {
+    let dir = tempfile::tempdir().unwrap();
+    let material = renderer::Material { base_colour: [0.93, 0.74, 0.38], roughness: 0.32, metalness: 1.0 };
+    let project = Project { material, ..Project::example() };
+    export_project(&project, "brass", dir.path(), &mut |_| {}).unwrap();
+    let (document, _, _) = gltf::import(dir.path().join("shape_box.gltf")).unwrap();
+    let primitive = document.meshes().next().unwrap().primitives().next().unwrap();
+    let pbr = primitive.material().pbr_metallic_roughness();
+    let linear = material.linear_base_colour();
+    assert_eq!(pbr.base_color_factor(), [linear[0], linear[1], linear[2], 1.0]);
+    assert_eq!((pbr.metallic_factor(), pbr.roughness_factor()), (1.0, 0.32));
+    let manifest: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["material"]["metalness"], 1.0);
+    assert_eq!(manifest["material"]["base_colour_linear"][0].as_f64().unwrap() as f32, linear[0]);
+    // The shader's uniform carries the same linear colour.
+    let fields = manifest["uniforms"]["solid"]["fields"].as_array().unwrap();
+    let base = fields.iter().find(|f| f["name"] == "base_colour").expect("solid.base_colour");
+    assert_eq!(base["value"][2].as_f64().unwrap() as f32, linear[2]);
 }

@@ -42,6 +42,16 @@ fn revolution_shader_validates_and_matches_the_uniform_mirror() {
     let entry_points: Vec<_> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
     assert_eq!(
         entry_points,
-        ["vs_main", "vs_instanced", "fs_main", "fs_geometry", "fs_depth", "fs_floor", "fs_viewport"]
+        [
+            "vs_main",
+            "vs_instanced",
+            "fs_main",
+            "fs_geometry",
+            "fs_depth",
+            "fs_floor",
+            "fs_viewport",
+            "vs_ground",
+            "fs_ground"
+        ]
     );
 }

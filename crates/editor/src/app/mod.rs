@@ -222,6 +222,11 @@ impl EditorApp {
         self.doc.canvas.profile()
     }
 
+    /// Shows or hides the studio ground (View → Ground and shadow).
+    pub fn show_ground(&mut self, shown: bool) {
+        self.view.ground = shown;
+    }
+
     /// The profile's vector paths.
     pub fn paths(&self) -> &[profile_painter::ProfilePath] {
         self.doc.canvas.paths()

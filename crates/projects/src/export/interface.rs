@@ -196,7 +196,7 @@ pub const BINDINGS: [Binding; 4] = [
         binding: 1,
         name: "solid",
         wgsl: "var<uniform> solid: Solid",
-        what: "uniform buffer, struct `Solid` (176 bytes): the project's constants, values in `manifest.json`",
+        what: "uniform buffer, struct `Solid` (208 bytes): the project's constants, values in `manifest.json`",
         hlsl_register: "b1",
     },
     Binding {

@@ -13,6 +13,8 @@ pub(super) struct Document {
     pub(super) height_map: Option<Arc<HeightMap>>,
     /// The height map the relief is baked from: the base plus the generators.
     pub(super) relief_map: Option<Arc<HeightMap>>,
+    /// The base height map being painted (made when the height canvas is first shown).
+    pub(super) height_canvas: Option<Canvas>,
     /// The parameters, light and quality as last saved.
     pub(super) saved_settings: (Params, Light, Quality, renderer::Material),
     /// The real height as last saved.
@@ -31,6 +33,7 @@ impl Document {
             canvas: Canvas::with_paths(project.profile.clone(), project.paths.clone()),
             height_map: project.height_map.clone().map(Arc::new),
             relief_map: None,
+            height_canvas: None,
             saved_settings: (project.params, project.light, project.quality, project.material),
             saved_real_height_m: project.real_height_m,
             project,

@@ -189,6 +189,7 @@ impl EditorApp {
                 read(&path).and_then(|bytes| Ok(HeightMap::from_image_bytes(&bytes)?)).map(|height_map| {
                     let size = (height_map.width(), height_map.height());
                     self.doc.height_map = Some(Arc::new(height_map));
+                    self.doc.height_canvas = None;
                     self.doc.refresh_relief();
                     self.doc.edits_since_save += 1;
                     self.request_bake();
@@ -384,6 +385,7 @@ impl EditorApp {
         }
         if ui.add_enabled(self.doc.height_map.is_some(), egui::Button::new("Remove height map")).clicked() {
             self.doc.height_map = None;
+            self.doc.height_canvas = None;
             self.doc.refresh_relief();
             self.doc.edits_since_save += 1;
             self.request_bake();

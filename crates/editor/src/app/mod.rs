@@ -7,6 +7,7 @@ pub(crate) mod bake_worker;
 mod canvas_panel;
 mod document;
 mod files;
+mod height_canvas;
 pub mod measure;
 mod menus;
 mod overlay;
@@ -27,7 +28,7 @@ use std::sync::Arc;
 
 use anyhow::Context as _;
 use profile_painter::contour::LatheEstimate;
-use profile_painter::{Canvas, DirtyRect, HeightMap, PaintOp};
+use profile_painter::{Canvas, DirtyRect, HeightMap, PaintOp, Profile};
 use projects::Project;
 use renderer::{FrameSettings, Light, Params, Quality, RenderMaps};
 use serde::{Deserialize, Serialize};
@@ -118,6 +119,10 @@ struct ViewState {
     preview: preview::PreviewPolicy,
     lathe: Option<LatheEstimate>,
     profile_texture: Option<egui::TextureHandle>,
+    /// The height canvas's texture, with the relief map it shows.
+    height_texture: Option<(Option<Arc<HeightMap>>, egui::TextureHandle)>,
+    /// Whether the canvas panel paints the height map instead of the profile.
+    editing_height: bool,
     /// The reference image's texture, with the picture it was made from.
     reference_texture: Option<(Arc<image::RgbaImage>, egui::TextureHandle)>,
     overlay_texture: Option<egui::TextureHandle>,
@@ -218,7 +223,7 @@ impl EditorApp {
     }
 
     /// The profile being painted.
-    pub fn profile(&self) -> &profile_painter::Profile {
+    pub fn profile(&self) -> &Profile {
         self.doc.canvas.profile()
     }
 
@@ -227,13 +232,18 @@ impl EditorApp {
         self.view.ground = shown;
     }
 
+    /// The base height map (painted or imported) under the relief generators.
+    pub fn height_map(&self) -> Option<&HeightMap> {
+        self.doc.height_map.as_deref()
+    }
+
     /// The profile's vector paths.
     pub fn paths(&self) -> &[profile_painter::ProfilePath] {
         self.doc.canvas.paths()
     }
 
     /// The painted pixel layer under the paths.
-    pub fn pixels(&self) -> &profile_painter::Profile {
+    pub fn pixels(&self) -> &Profile {
         self.doc.canvas.pixels()
     }
 
@@ -357,6 +367,8 @@ impl EditorApp {
             lathe: None,
             profile_texture: None,
             reference_texture: None,
+            height_texture: None,
+            editing_height: false,
             overlay_texture: None,
             profile_dirty: DirtyRect::EMPTY,
             srgb_target,
@@ -404,13 +416,21 @@ impl EditorApp {
     }
 
     fn undo(&mut self) {
-        if let Some(rect) = self.doc.canvas.undo() {
+        if self.view.editing_height {
+            if self.height_canvas().undo().is_some() {
+                self.height_changed();
+            }
+        } else if let Some(rect) = self.doc.canvas.undo() {
             self.profile_changed(rect);
         }
     }
 
     fn redo(&mut self) {
-        if let Some(rect) = self.doc.canvas.redo() {
+        if self.view.editing_height {
+            if self.height_canvas().redo().is_some() {
+                self.height_changed();
+            }
+        } else if let Some(rect) = self.doc.canvas.redo() {
             self.profile_changed(rect);
         }
     }

@@ -40,7 +40,18 @@ impl EditorApp {
     }
 
     pub(super) fn canvas_ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut self.view.editing_height, false, "Paint profile")
+                .on_hover_text("Paint the base profile (r to the right, y up)");
+            ui.selectable_value(&mut self.view.editing_height, true, "Paint height map").on_hover_text(
+                "Paint the micro-relief: u around the axis to the right, v down the profile, white = high",
+            );
+        });
         self.canvas_toolbar(ui);
+        if self.view.editing_height {
+            self.height_canvas_ui(ui);
+            return;
+        }
         let texture = self.update_profile_texture(ui.ctx());
         let was_stroking = self.doc.canvas.stroke_in_progress();
         let overlay = self.view.overlay_texture.clone();

@@ -1,6 +1,7 @@
-//! The pen tool in the real editor (egui_kittest, wgpu on lavapipe): draw a closed path of a
-//! corner and smooth nodes, drag a handle, undo the drag, save, reopen, and get the same
-//! profile, texel for texel.
+//! The artist tools in the real editor (egui_kittest, wgpu on lavapipe): the pen tool (draw a
+//! closed path of corner and smooth nodes, drag a handle, undo the drag, save, reopen, and get
+//! the same profile, texel for texel), the reference image, the height-map canvas and the
+//! relief generators.
 
 use std::time::{Duration, Instant};
 
@@ -181,4 +182,93 @@ fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
     assert_eq!(reference.image.dimensions(), (64, 32));
     assert_eq!(reference.image.get_pixel(3, 3).0, [255, 0, 0, 255]);
     assert_eq!((reference.origin, reference.width, reference.opacity), ([0.0, 0.0], 1.0, 0.5));
+}
+
+/// The viewport's pixels (the ray-marched view alone).
+fn viewport_pixels(harness: &mut Harness<'_, EditorApp>) -> Vec<u8> {
+    let image = harness.render().expect("the wgpu test renderer renders");
+    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
+    let mut out = Vec::new();
+    for y in rect.top() as u32..rect.bottom() as u32 {
+        for x in rect.left() as u32..rect.right() as u32 {
+            out.extend_from_slice(&image.get_pixel(x, y).0);
+        }
+    }
+    out
+}
+
+#[test]
+fn the_height_map_canvas_paints_the_relief_with_the_brush_and_undo_restores_it() {
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    let before = harness.state().height_map().cloned().expect("the example has a height map");
+    let viewport_before = viewport_pixels(&mut harness);
+    harness.get_by_label("Paint height map").click();
+    harness.step();
+    harness.step();
+    let rect = harness.state().canvas_rect().expect("the height canvas was drawn");
+    // u across, v down: the canvas has the height map's aspect.
+    assert!((rect.width() / rect.height() - before.width() as f32 / before.height() as f32).abs() < 0.02);
+    drag(&mut harness, rect.lerp_inside(egui::vec2(0.1, 0.5)), rect.lerp_inside(egui::vec2(0.9, 0.55)), 6);
+    let painted = harness.state().height_map().cloned().unwrap();
+    let raised = before.values().iter().zip(painted.values()).filter(|(a, b)| b > a).count();
+    assert!(raised > 1000, "the stroke raised only {raised} texels");
+    wait_for_bake(&mut harness);
+    harness.step();
+    let viewport_after = viewport_pixels(&mut harness);
+    let changed =
+        viewport_before.chunks_exact(4).zip(viewport_after.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(changed > 200, "the viewport did not follow the painted relief ({changed} pixels)");
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.step();
+    assert_eq!(harness.state().height_map(), Some(&before), "undo restores the height map");
+    // Back on the profile, undo is the profile's again.
+    harness.get_by_label("Paint profile").click();
+    harness.step();
+    assert_eq!(
+        harness.state().canvas_rect().map(|r| (r.width() / r.height() * 100.0).round()),
+        Some((512.0f32 / 768.0 * 100.0).round())
+    );
+}
+
+#[test]
+fn relief_generators_add_flutes_live_and_are_saved() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fluted.revbump");
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 1400.0)).wgpu().build_eframe(|creation| {
+            let project = projects::Project { height_map: None, ..projects::Project::example() };
+            EditorApp::from_creation(creation, project, None).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    let plain = viewport_pixels(&mut harness);
+    assert!(harness.state().height_map().is_none());
+    harness.get_by_label("Flutes").click();
+    harness.step();
+    wait_for_bake(&mut harness);
+    harness.step();
+    let fluted = viewport_pixels(&mut harness);
+    let changed = plain.chunks_exact(4).zip(fluted.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(changed > 500, "flutes did not change the viewport ({changed} pixels)");
+    assert!(harness.state().is_modified());
+    harness.state_mut().request(editor::app::FileAction::SaveAs(path.clone()));
+    harness.step();
+    let saved = projects::load(&path).unwrap();
+    assert_eq!(saved.relief.len(), 1);
+    assert!(matches!(saved.relief[0].kind, profile_painter::relief::ReliefKind::Flutes { count: 24, .. }));
+    let relief = saved.solid_height_map().expect("flutes make a height map");
+    // 24 grooves around: the middle row has 24 minima.
+    let row = relief.height() / 2;
+    let values: Vec<u16> =
+        (0..relief.width()).map(|i| relief.values()[(row * relief.width() + i) as usize]).collect();
+    let minima = (0..values.len())
+        .filter(|&i| {
+            let (l, r) = (values[(i + values.len() - 1) % values.len()], values[(i + 1) % values.len()]);
+            values[i] < l && values[i] <= r
+        })
+        .count();
+    assert_eq!(minima, 24);
 }

@@ -45,7 +45,7 @@ fn goblet_photo() -> image::RgbaImage {
 }
 
 /// The goblet: an empty 512 × 768 pixel layer, the traced path over the photo, 18 flutes and
-/// two fine rings, polished brass, self-shadows.
+/// two fine rings, polished brass, self-shadows, on the studio ground.
 pub fn goblet() -> Project {
     let pixels = Profile::new(512, 768).expect("a valid size");
     let mut project = Project::new(composed_profile(&pixels, &[goblet_path()]), None);
@@ -63,6 +63,6 @@ pub fn goblet() -> Project {
     ];
     project.params.bump = 0.008;
     project.material = Material { base_colour: [0.93, 0.74, 0.38], roughness: 0.32, metalness: 1.0 };
-    project.light = Light { ambient: 0.45, shadows: true, ..Light::default() };
+    project.light = Light { ambient: 0.45, shadows: true, ground: true, ..Light::default() };
     project
 }

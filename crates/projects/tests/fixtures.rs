@@ -18,7 +18,7 @@ fn v1_project() -> Project {
         ..Params::default()
     };
     project.camera = Camera { eye: [1.5, 1.0, 2.0], target: [0.0, 0.6, 0.0], fovy_degrees: 35.0 };
-    project.light = Light { direction: [0.3, 0.9, 0.2], ambient: 0.2, shadows: true };
+    project.light = Light { direction: [0.3, 0.9, 0.2], ambient: 0.2, shadows: true, ground: false };
     project.quality =
         Quality { iterations: 96, refinement: 6, stepping: Stepping::Paper, precision: MapPrecision::Rgba8 };
     project

@@ -16,6 +16,9 @@ use crate::solid::ShapeBox;
 
 const SHADOW_ITERATIONS: u32 = 48;
 const SHADOW_SOFTNESS: f32 = 8.0;
+const GROUND_EXTENT: f32 = 3.0;
+const GROUND_ALBEDO: Vec3 = Vec3::new(0.55, 0.55, 0.56);
+const GROUND_SHADOW_SOFTNESS: f32 = 32.0;
 
 /// What one pixel's march found.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -390,6 +393,11 @@ impl<'a> CpuShader<'a> {
         if self.flags.y == 0.0 {
             return 1.0;
         }
+        self.shadow_march(p, n, SHADOW_SOFTNESS)
+    }
+
+    /// See the shader's `shadow_march`.
+    fn shadow_march(&self, p: Vec3, n: Vec3, softness: f32) -> f32 {
         let dir = self.light.xyz();
         let epsilon = self.decode.w;
         let min_step = self.steps.x;
@@ -407,7 +415,7 @@ impl<'a> CpuShader<'a> {
             if bound < epsilon {
                 return 0.0;
             }
-            lit = lit.min(SHADOW_SOFTNESS * bound / t);
+            lit = lit.min(softness * bound / t);
             t += bound.max(min_step).min(self.cell_exit(q, centre, dir) + 0.01 * min_step);
         }
         lit.clamp(0.0, 1.0)
@@ -459,6 +467,18 @@ impl<'a> CpuShader<'a> {
     /// proxy (front faces drawn) or leaves it (back faces). `None` where the ray misses the
     /// proxy or meets it behind the eye (no fragment there on the GPU).
     pub fn proxy_point(&self, pixel: Vec2) -> Option<Vec3> {
+        let (origin, dir) = self.pixel_ray(pixel);
+        let (enter, exit) = self.hull.ray_interval(origin, dir)?;
+        if self.front_faces_drawn() {
+            (enter > 0.0).then(|| origin + enter * dir)
+        } else {
+            (exit >= enter.max(0.0)).then(|| origin + exit * dir)
+        }
+    }
+
+    /// The ray of pixel centre `pixel` in object space: from the eye (perspective) or from
+    /// behind the box (orthographic), unit direction.
+    fn pixel_ray(&self, pixel: Vec2) -> (Vec3, Vec3) {
         let view = &self.frame.view;
         let size = Vec2::new(view.viewport[0], view.viewport[1]);
         let ndc = Vec2::new(2.0 * pixel.x / size.x - 1.0, 1.0 - 2.0 * pixel.y / size.y);
@@ -472,7 +492,7 @@ impl<'a> CpuShader<'a> {
             Vec4::new((ndc.x - p.w_axis.x) / p.x_axis.x, (ndc.y - p.w_axis.y) / p.y_axis.y, 0.0, 1.0)
         };
         let a = (self.object_from_view * on_ray).xyz();
-        let (origin, dir) = if self.eye.w != 0.0 {
+        if self.eye.w != 0.0 {
             let eye = self.eye.xyz() / self.eye.w;
             (eye, (a - eye).normalize())
         } else {
@@ -480,13 +500,47 @@ impl<'a> CpuShader<'a> {
             let centre = 0.5 * (self.box_min.xyz() + self.box_max.xyz());
             let back = (a - centre).length() + (self.box_max.xyz() - self.box_min.xyz()).length();
             (a - back * dir, dir)
-        };
-        let (enter, exit) = self.hull.ray_interval(origin, dir)?;
-        if self.front_faces_drawn() {
-            (enter > 0.0).then(|| origin + enter * dir)
-        } else {
-            (exit >= enter.max(0.0)).then(|| origin + exit * dir)
         }
+    }
+
+    /// See the shader's `ground_half_size`.
+    fn ground_half_size(&self) -> f32 {
+        let size = self.box_max.xyz() - self.box_min.xyz();
+        GROUND_EXTENT * size.x.max(size.y).max(size.z)
+    }
+
+    /// Where pixel centre `pixel`'s ray meets the studio ground (when the frame draws it): the
+    /// ray parameter and the ground's premultiplied colour there; see the shader's
+    /// `ground_colour`.
+    fn ground(&self, pixel: Vec2) -> Option<(f32, Vec4)> {
+        if self.material.z == 0.0 {
+            return None;
+        }
+        let (origin, dir) = self.pixel_ray(pixel);
+        let t = (self.box_min.y - origin.y) / dir.y;
+        if !(t > 0.0 && t.is_finite()) {
+            return None;
+        }
+        let p = origin + t * dir;
+        let centre =
+            0.5 * (Vec2::new(self.box_min.x, self.box_min.z) + Vec2::new(self.box_max.x, self.box_max.z));
+        let half_size = self.ground_half_size();
+        if (p.x - centre.x).abs() > half_size || (p.z - centre.y).abs() > half_size {
+            return None;
+        }
+        let p = Vec3::new(p.x, self.box_min.y, p.z);
+        let lit = self.shadow_march(p, Vec3::Y, GROUND_SHADOW_SOFTNESS);
+        let ambient = self.light.w;
+        let direct = self.light.y.max(0.0) * lit;
+        let linear =
+            GROUND_ALBEDO * (ambient * environment::radiance(Vec3::Y, 1.0) + (1.0 - ambient) * direct);
+        let rim = (Vec2::new(p.x, p.z) - centre).length() / half_size;
+        let alpha = 1.0 - environment::smoothstep(0.3, 1.0, rim);
+        let mut colour = linear.clamp(Vec3::ZERO, Vec3::ONE);
+        if self.frame.view.viewport[3] == 0.0 {
+            colour = Vec3::new(srgb_encode(colour.x), srgb_encode(colour.y), srgb_encode(colour.z));
+        }
+        Some((t, (colour * alpha).extend(alpha)))
     }
 
     /// Where the march starts along the ray through `point`: the box entry, or with front faces
@@ -515,8 +569,25 @@ impl<'a> CpuShader<'a> {
         (point - (self.box_max.xyz() - self.box_min.xyz()).length() * dir, dir)
     }
 
-    /// Shades the pixel whose centre is at `pixel` (framebuffer coordinates, y down).
+    /// Shades the pixel whose centre is at `pixel` (framebuffer coordinates, y down): the
+    /// solid, or where it misses or lies behind the studio ground (when drawn), the ground
+    /// blended over the background with zero AOVs, as the GPU's depth test leaves it.
     pub fn pixel(&self, pixel: Vec2) -> PixelResult {
+        let solid = self.solid_pixel(pixel);
+        let Some((t_ground, premultiplied)) = self.ground(pixel) else { return solid };
+        let (origin, dir) = self.pixel_ray(pixel);
+        let in_front = solid.aov[0] == 1.0
+            && (Vec3::new(solid.aov[1], solid.aov[2], solid.aov[3]) - origin).dot(dir) <= t_ground;
+        if in_front {
+            return solid;
+        }
+        let background = Vec4::from(BACKGROUND_SRGB8.map(|c| c as f32 / 255.0));
+        let blended = premultiplied + background * (1.0 - premultiplied.w);
+        PixelResult { colour: blended.to_array().map(unorm8), aov: [0.0; 8] }
+    }
+
+    /// The solid alone at pixel centre `pixel`.
+    fn solid_pixel(&self, pixel: Vec2) -> PixelResult {
         let miss = |steps: u32| {
             let mut aov = [0.0; 8];
             aov[7] = steps as f32;

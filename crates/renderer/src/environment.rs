@@ -20,7 +20,8 @@ pub const SKY_HORIZON: Vec3 = Vec3::new(0.72, 0.76, 0.82);
 /// Linear radiance below the horizon.
 pub const FLOOR: Vec3 = Vec3::new(0.2, 0.19, 0.18);
 
-fn smoothstep(low: f32, high: f32, x: f32) -> f32 {
+/// GLSL's smoothstep.
+pub(crate) fn smoothstep(low: f32, high: f32, x: f32) -> f32 {
     let t = ((x - low) / (high - low)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
 }

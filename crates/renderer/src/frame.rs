@@ -90,7 +90,7 @@ pub struct SolidUniforms {
     pub light: [f32; 4],
     /// xyz: base colour, linear; w: 1.
     pub base_colour: [f32; 4],
-    /// Perceptual roughness, metalness; unused, unused.
+    /// Perceptual roughness, metalness; the studio ground drawn (0/1); unused.
     pub material: [f32; 4],
     /// Minimum step (object units); minimum step as a fraction of a pixel's width
     /// ([`MIN_STEP_PIXELS`]); the distance clamp while painting (object units,
@@ -269,7 +269,7 @@ impl SolidUniforms {
             ],
             light: light_direction.extend(light.ambient).to_array(),
             base_colour: Vec3::from(material.linear_base_colour()).extend(1.0).to_array(),
-            material: [material.roughness, material.metalness, 0.0, 0.0],
+            material: [material.roughness, material.metalness, if light.ground { 1.0 } else { 0.0 }, 0.0],
             steps: [MIN_STEP_TEXELS * texel, MIN_STEP_PIXELS, maps.distance_clamp(), 0.0],
             counts: [
                 params.repeat[0] as f32,
@@ -291,6 +291,11 @@ impl SolidUniforms {
 }
 
 impl FrameUniforms {
+    /// Whether the studio ground is drawn under the solid ([`Light::ground`]).
+    pub fn ground_drawn(&self) -> bool {
+        self.solid.material[2] != 0.0
+    }
+
     /// The uniforms of a `revbump render` frame: the settings' camera looking at the object
     /// (model = identity) through [`reversed_z_projection`].
     pub fn new(maps: &RenderMaps, shape_box: &ShapeBox, settings: &FrameSettings) -> Self {

@@ -183,11 +183,15 @@ pub struct Light {
     pub ambient: f32,
     /// Whether surfaces cast soft self-shadows.
     pub shadows: bool,
+    /// Whether the solid stands on the studio ground, in the plane of its lowest point, which
+    /// takes its soft shadow (`vs_ground` / `fs_ground` of the shader).
+    #[serde(default)]
+    pub ground: bool,
 }
 
 impl Default for Light {
     fn default() -> Self {
-        Self { direction: [0.5, 0.8, 0.6], ambient: 0.15, shadows: false }
+        Self { direction: [0.5, 0.8, 0.6], ambient: 0.15, shadows: false, ground: false }
     }
 }
 

@@ -51,7 +51,8 @@ fn revolution_shader_validates_and_matches_the_uniform_mirror() {
             "fs_floor",
             "fs_viewport",
             "vs_ground",
-            "fs_ground"
+            "fs_ground",
+            "fs_ground_targets"
         ]
     );
 }

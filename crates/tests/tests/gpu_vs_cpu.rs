@@ -21,6 +21,8 @@ struct Case {
     quality: Quality,
     camera: Option<Camera>,
     shadows: bool,
+    /// The studio ground drawn under the solid.
+    ground: bool,
     /// The maps read clamped to ±band texels, as while painting.
     band: Option<f32>,
 }
@@ -28,8 +30,15 @@ struct Case {
 fn cases() -> Vec<Case> {
     let base = Params { bump: 0.01, ..Params::default() };
     let quality = Quality::default();
-    let case =
-        |name, params, quality| Case { name, params, quality, camera: None, shadows: false, band: None };
+    let case = |name, params, quality| Case {
+        name,
+        params,
+        quality,
+        camera: None,
+        shadows: false,
+        ground: false,
+        band: None,
+    };
     vec![
         case("basic + bump", base, quality),
         case("extended", Params { extension: 0.05, ..base }, quality),
@@ -52,6 +61,11 @@ fn cases() -> Vec<Case> {
             Quality { stepping: Stepping::Paper, ..quality },
         ),
         Case { shadows: true, ..case("soft shadows", Params { bevel: 0.2, ..base }, quality) },
+        Case {
+            shadows: true,
+            ground: true,
+            ..case("studio ground", Params { extension: 0.02, ..base }, quality)
+        },
         Case {
             camera: Some(Camera { eye: [0.6, 1.25, 0.5], target: [0.0, 0.6, 0.0], fovy_degrees: 80.0 }),
             ..case("camera inside the box", base, quality)
@@ -86,7 +100,7 @@ fn gpu_matches_cpu_twin() {
         let settings = FrameSettings {
             params: case.params,
             camera: case.camera.unwrap_or(project.camera),
-            light: Light { shadows: case.shadows, ..project.light },
+            light: Light { shadows: case.shadows, ground: case.ground, ..project.light },
             material: project.material,
             quality: case.quality,
             size: SIZE,
@@ -111,6 +125,9 @@ fn gpu_matches_cpu_twin() {
         let mut position_sum = 0.0f64;
         let mut normal_angle_max = 0.0f64;
         let mut colour_diff_max = 0u8;
+        // Pixels neither hits: the background, or the studio ground.
+        let (mut ground_pixels, mut ground_off) = (0usize, 0usize);
+        let background = renderer::frame::BACKGROUND_SRGB8;
         for ((g, c), (gc, cc)) in gpu.aov.iter().zip(&cpu.aov).zip(gpu.colour.iter().zip(&cpu.colour)) {
             let (gh, ch) = (g[0] != 0.0, c[0] != 0.0);
             if gh == ch {
@@ -126,17 +143,23 @@ fn gpu_matches_cpu_twin() {
                     colour_diff_max = colour_diff_max.max(gc[k].abs_diff(cc[k]));
                 }
             }
+            if !gh && !ch {
+                ground_pixels += usize::from(*cc != background);
+                ground_off += usize::from((0..4).any(|k| gc[k].abs_diff(cc[k]) > 6));
+            }
         }
         let agreement = agree as f64 / pixels as f64;
         let mean_position = position_sum / both.max(1) as f64;
         report.push(format!(
-            "{:<22} hits {:>6}  mask agreement {:>8.4}%  mean |Δp| {:.5} texel  max normal angle {:.3}°  max |Δcolour| {}",
+            "{:<22} hits {:>6}  mask agreement {:>8.4}%  mean |Δp| {:.5} texel  max normal angle {:.3}°  max |Δcolour| {}  ground pixels {} (|Δcolour| > 6: {})",
             case.name,
             cpu.hit_count(),
             100.0 * agreement,
             mean_position,
             normal_angle_max,
-            colour_diff_max
+            colour_diff_max,
+            ground_pixels,
+            ground_off
         ));
         // Bounds about 2 × the largest figures measured on lavapipe (mask 100 %, mean |Δp|
         // 0.00053 texel, normal 0.4°, colour 5 / 255): a regression of either side fails.
@@ -145,6 +168,8 @@ fn gpu_matches_cpu_twin() {
             || mean_position >= 0.001
             || normal_angle_max >= NORMAL_ANGLE_BOUND_DEGREES
             || colour_diff_max > 10
+            || ground_off * 1000 > pixels
+            || case.ground != (ground_pixels * 10 > pixels)
         {
             failures.push(case.name);
         }

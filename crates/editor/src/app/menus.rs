@@ -117,8 +117,13 @@ impl EditorApp {
                     self.frame_solid();
                 }
                 ui.checkbox(&mut self.view.turntable, "Turntable");
-                ui.checkbox(&mut self.view.ground, "Ground and shadow")
-                    .on_hover_text("The studio ground the solid stands on, with the solid's soft shadow");
+                if ui
+                    .checkbox(&mut self.doc.project.light.ground, "Ground and shadow")
+                    .on_hover_text("The studio ground the solid stands on, with the solid's soft shadow")
+                    .changed()
+                {
+                    self.doc.revision += 1;
+                }
                 if ui.button("Reset 3-D view").clicked() {
                     self.view.orbit = OrbitCamera::from_camera(&self.doc.project.camera);
                 }

@@ -132,8 +132,6 @@ struct ViewState {
     /// The Profile menu's resample side, texels.
     resample_side: u32,
     /// View → Turntable: the 3-D view turns about the axis.
-    /// View → Ground and shadow: the studio ground under the solid.
-    ground: bool,
     turntable: bool,
     /// The window title last set.
     title: String,
@@ -227,9 +225,9 @@ impl EditorApp {
         self.doc.canvas.profile()
     }
 
-    /// Shows or hides the studio ground (View → Ground and shadow).
+    /// Shows or hides the studio ground (View → Ground and shadow; the project's light).
     pub fn show_ground(&mut self, shown: bool) {
-        self.view.ground = shown;
+        self.doc.project.light.ground = shown;
     }
 
     /// The base height map (painted or imported) under the relief generators.
@@ -373,7 +371,6 @@ impl EditorApp {
             profile_dirty: DirtyRect::EMPTY,
             srgb_target,
             turntable: false,
-            ground: true,
             title: String::new(),
             viewport_rect: None,
         };

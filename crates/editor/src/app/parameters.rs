@@ -153,7 +153,7 @@ fn size_ui(ui: &mut egui::Ui, real_height_m: &mut Option<f32>) {
     };
 }
 
-/// Light direction as azimuth and elevation, ambient, shadows.
+/// Light direction as azimuth and elevation, ambient, shadows, the studio ground.
 fn light_ui(ui: &mut egui::Ui, light: &mut renderer::Light) {
     let [x, y, z] = light.direction;
     let length = (x * x + y * y + z * z).sqrt().max(1e-6);
@@ -168,6 +168,9 @@ fn light_ui(ui: &mut egui::Ui, light: &mut renderer::Light) {
     }
     ui.add(egui::Slider::new(&mut light.ambient, 0.0..=1.0).text("ambient"));
     ui.checkbox(&mut light.shadows, "soft shadows");
+    ui.checkbox(&mut light.ground, "studio ground").on_hover_text(
+        "The ground the solid stands on, with its soft shadow (also View → Ground and shadow)",
+    );
 }
 
 /// The measured presets (`renderer::presets`): a button each with its measured error and cost,

@@ -131,7 +131,7 @@ impl EditorApp {
             &settings,
             self.view.srgb_target,
             preview_size,
-            self.view.ground,
+            self.doc.project.light.ground,
         );
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, callback));
     }

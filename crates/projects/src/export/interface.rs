@@ -120,7 +120,7 @@ pub const SOLID_FIELDS: [Field; 13] = [
     Field {
         name: "material",
         kind: "vec4<f32>",
-        meaning: "x: perceptual roughness; y: metalness (glTF's pbrMetallicRoughness); z, w: unused",
+        meaning: "x: perceptual roughness; y: metalness (glTF's pbrMetallicRoughness); z: the studio ground is drawn (0/1; vs_ground and fs_ground, before the solid); w: unused",
         source: "",
     },
     Field {

@@ -7,6 +7,7 @@ use super::*;
 /// The ray-march pipeline for offscreen frames (colour + two AOV targets + depth).
 pub struct OffscreenRenderer {
     pipelines: ProxyPipelines,
+    ground: GroundPipeline,
     layout: wgpu::BindGroupLayout,
 }
 
@@ -178,7 +179,8 @@ impl OffscreenRenderer {
             Some(depth_state()),
             false,
         );
-        Self { pipelines, layout }
+        let ground = GroundPipeline::with_targets(&context.device, &targets, &layout);
+        Self { pipelines, ground, layout }
     }
 
     fn check_size(context: &GpuContext, size: [u32; 2]) -> Result<(), GpuError> {
@@ -236,6 +238,10 @@ impl OffscreenRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        if resources.ground_drawn() {
+            // First, with its depth: the solid's own depth write then decides what is in front.
+            resources.draw_ground(&mut pass, &self.ground);
+        }
         resources.draw(&mut pass, &self.pipelines);
     }
 

@@ -139,18 +139,39 @@ impl ViewportPipeline {
     }
 }
 
-/// The studio ground under the editor viewport's solid (`vs_ground`, `fs_ground` of
-/// `revolution.wgsl`): six vertices from the vertex index, no buffers, premultiplied-alpha
-/// blending into one target of `format`, no depth; drawn with a frame's bind group before the
-/// solid ([`FrameResources::draw_ground`]).
+/// The studio ground under the solid (`vs_ground` of `revolution.wgsl`): six vertices from the
+/// vertex index, no buffers, premultiplied-alpha blending into the colour target; drawn with a
+/// frame's bind group before the solid ([`FrameResources::draw_ground`]).
 pub struct GroundPipeline {
     /// The pipeline.
     pub pipeline: wgpu::RenderPipeline,
 }
 
 impl GroundPipeline {
-    /// Compiles it for `layout` ([`bind_group_layout`]) and targets of `format`.
+    /// The editor viewport's: `fs_ground` into one target of `format`, no depth (the solid
+    /// stands on it and is drawn after it).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, layout: &wgpu::BindGroupLayout) -> Self {
+        Self::build(device, "fs_ground", &[format], None, layout)
+    }
+
+    /// The offscreen renderer's: `fs_ground_targets` into the colour and AOV targets of
+    /// `formats` (only the colour blended), with the reversed-Z depth test and write, so the
+    /// solid's depth write decides what is in front.
+    pub fn with_targets(
+        device: &wgpu::Device,
+        formats: &[wgpu::TextureFormat],
+        layout: &wgpu::BindGroupLayout,
+    ) -> Self {
+        Self::build(device, "fs_ground_targets", formats, Some(depth_state()), layout)
+    }
+
+    fn build(
+        device: &wgpu::Device,
+        fragment_entry: &str,
+        formats: &[wgpu::TextureFormat],
+        depth_stencil: Option<wgpu::DepthStencilState>,
+        layout: &wgpu::BindGroupLayout,
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("revolution.wgsl"),
             source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
@@ -160,11 +181,14 @@ impl GroundPipeline {
             bind_group_layouts: &[Some(layout)],
             immediate_size: 0,
         });
-        let target = wgpu::ColorTargetState {
-            format,
-            blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-            write_mask: wgpu::ColorWrites::ALL,
-        };
+        let targets: Vec<_> = formats
+            .iter()
+            .enumerate()
+            .map(|(k, &format)| {
+                let blend = (k == 0).then_some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING);
+                Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })
+            })
+            .collect();
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("revbump ground"),
             layout: Some(&pipeline_layout),
@@ -178,13 +202,13 @@ impl GroundPipeline {
                 topology: wgpu::PrimitiveTopology::TriangleList,
                 ..Default::default()
             },
-            depth_stencil: None,
+            depth_stencil,
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some("fs_ground"),
+                entry_point: Some(fragment_entry),
                 compilation_options: Default::default(),
-                targets: &[Some(target)],
+                targets: &targets,
             }),
             multiview_mask: None,
             cache: None,

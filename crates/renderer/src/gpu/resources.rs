@@ -13,6 +13,8 @@ pub struct FrameResources {
     indices: wgpu::Buffer,
     /// Whether the last frame's eye sees the proxy from outside the box.
     front_faces: std::sync::atomic::AtomicBool,
+    /// Whether the frame draws the studio ground (`Solid.material.z`).
+    ground: std::sync::atomic::AtomicBool,
 }
 
 /// The proxy mesh's vertices for `shape_box`.
@@ -121,7 +123,8 @@ impl FrameResources {
             ],
         });
         let front_faces = std::sync::atomic::AtomicBool::new(frame.front_faces_drawn());
-        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices, front_faces })
+        let ground = std::sync::atomic::AtomicBool::new(frame.ground_drawn());
+        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices, front_faces, ground })
     }
 
     /// Updates the uniforms and the proxy for a new frame of the same maps (the viewport does
@@ -132,6 +135,7 @@ impl FrameResources {
         queue.write_buffer(&self.solid_uniforms, 0, bytemuck::bytes_of(&frame.solid));
         queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&proxy_vertices(shape_box)));
         self.front_faces.store(frame.front_faces_drawn(), std::sync::atomic::Ordering::Relaxed);
+        self.ground.store(frame.ground_drawn(), std::sync::atomic::Ordering::Relaxed);
     }
 
     /// Uploads the shape-map texels of `rect` (domain coordinates) from `maps` again: after
@@ -174,6 +178,11 @@ impl FrameResources {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
         pass.draw_indexed(0..(HULL_TRIANGLES as u32 * 3), 0, 0..1);
+    }
+
+    /// Whether the frame last written asks for the studio ground.
+    pub fn ground_drawn(&self) -> bool {
+        self.ground.load(std::sync::atomic::Ordering::Relaxed)
     }
 
     /// Draws the studio ground of this frame ([`GroundPipeline`]), before the solid.

@@ -36,7 +36,7 @@ struct Solid {
     relief: vec4<f32>,         // tu, tv, depth-map width, height
     light: vec4<f32>,          // xyz unit direction to the light, w ambient
     base_colour: vec4<f32>,    // xyz linear base colour, w 1
-    material: vec4<f32>,       // perceptual roughness, metalness, unused, unused
+    material: vec4<f32>,       // perceptual roughness, metalness, studio ground drawn (0/1), unused
     steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), proxy faces drawn (0: back, 1: front)
     counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
     flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
@@ -808,19 +808,39 @@ fn vs_ground(@builtin(vertex_index) index: u32) -> GroundVaryings {
     return out;
 }
 
-@fragment
-fn fs_ground(in: GroundVaryings) -> @location(0) vec4<f32> {
+// The ground's colour at p, premultiplied by its alpha (it fades out towards its rim).
+fn ground_colour(p: vec3<f32>) -> vec4<f32> {
     let up = vec3<f32>(0.0, 1.0, 0.0);
-    let lit = shadow_march(in.object, up, GROUND_SHADOW_SOFTNESS);
+    let lit = shadow_march(p, up, GROUND_SHADOW_SOFTNESS);
     let ambient = solid.light.w;
     let direct = max(solid.light.y, 0.0) * lit;
     let linear = GROUND_ALBEDO * (ambient * environment(up, 1.0) + (1.0 - ambient) * direct);
     let centre = 0.5 * (solid.box_min.xz + solid.box_max.xz);
-    let rim = length(in.object.xz - centre) / ground_half_size();
+    let rim = length(p.xz - centre) / ground_half_size();
     let alpha = 1.0 - smoothstep(0.3, 1.0, rim);
     var colour = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
     if view.viewport.w == 0.0 {
         colour = vec3<f32>(srgb_encode(colour.x), srgb_encode(colour.y), srgb_encode(colour.z));
     }
     return vec4<f32>(colour * alpha, alpha);
+}
+
+// The ground in the editor's viewport: colour only, premultiplied alpha.
+@fragment
+fn fs_ground(in: GroundVaryings) -> @location(0) vec4<f32> {
+    return ground_colour(in.object);
+}
+
+struct GroundTargets {
+    @location(0) colour: vec4<f32>,
+    @location(1) hit_position: vec4<f32>,
+    @location(2) normal_steps: vec4<f32>,
+}
+
+// The ground in offscreen renders (`revbump render`): the colour blended over the background,
+// zero AOVs (it is not the solid), the plane's own depth, written and tested, so that the
+// solid's depth write decides which is in front.
+@fragment
+fn fs_ground_targets(in: GroundVaryings) -> GroundTargets {
+    return GroundTargets(ground_colour(in.object), vec4<f32>(0.0), vec4<f32>(0.0));
 }

@@ -30,14 +30,20 @@ fn coverage(c: &mut Criterion) {
     group.sample_size(10);
     for side in [1024u32, 4096] {
         let pixels = Profile::new(side, side * 3 / 2).unwrap();
-        for (name, path) in [("goblet", goblet()), ("circle", ProfilePath::circle([0.0, 0.75], 0.45, PathMode::Add))] {
+        for (name, path) in
+            [("goblet", goblet()), ("circle", ProfilePath::circle([0.0, 0.75], 0.45, PathMode::Add))]
+        {
             let paths = [path];
-            group.bench_with_input(BenchmarkId::new(format!("composite_{name}"), side), &paths, |b, paths| {
-                b.iter(|| composed_profile(black_box(&pixels), paths))
-            });
-            group.bench_with_input(BenchmarkId::new(format!("flatten_{name}"), side), &paths[0], |b, path| {
-                b.iter(|| black_box(path).flatten(f64::from(side)))
-            });
+            group.bench_with_input(
+                BenchmarkId::new(format!("composite_{name}"), side),
+                &paths,
+                |b, paths| b.iter(|| composed_profile(black_box(&pixels), paths)),
+            );
+            group.bench_with_input(
+                BenchmarkId::new(format!("flatten_{name}"), side),
+                &paths[0],
+                |b, path| b.iter(|| black_box(path).flatten(f64::from(side))),
+            );
         }
     }
     group.finish();

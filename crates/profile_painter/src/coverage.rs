@@ -24,27 +24,60 @@ const BAND_ROWS: u32 = 64;
 /// (`window.width() × window.height()` values in [0, 1]). The polylines' winding adds up: an
 /// inner loop running the other way cuts a hole.
 pub fn coverage(polylines: &[&[[f64; 2]]], window: DirtyRect, out: &mut [f64]) {
+    let edges = polylines.iter().flat_map(|polyline| {
+        (0..polyline.len()).map(move |k| (polyline[k], polyline[(k + 1) % polyline.len()]))
+    });
+    coverage_of_edges(edges, window, &mut Vec::new(), out);
+}
+
+/// [`coverage`] of a set of directed edges, with `scratch` for the accumulators.
+fn coverage_of_edges(
+    edges: impl Iterator<Item = ([f64; 2], [f64; 2])>,
+    window: DirtyRect,
+    scratch: &mut Vec<f64>,
+    out: &mut [f64],
+) {
     let (width, height) = (window.width() as usize, window.height() as usize);
     assert_eq!(out.len(), width * height, "coverage: output size");
     // One accumulator more than the row's texels: the spill of edges inside the last texel.
     let stride = width + 1;
-    let mut accumulated = vec![0.0f64; stride * height];
+    scratch.clear();
+    scratch.resize(stride * height, 0.0);
     let origin = [window.x0 as f64, window.y0 as f64];
-    for polyline in polylines {
-        for k in 0..polyline.len() {
-            let (a, b) = (polyline[k], polyline[(k + 1) % polyline.len()]);
-            let a = [a[0] - origin[0], a[1] - origin[1]];
-            let b = [b[0] - origin[0], b[1] - origin[1]];
-            add_edge(&mut accumulated, stride, width as f64, height as f64, a, b);
-        }
+    for (a, b) in edges {
+        let a = [a[0] - origin[0], a[1] - origin[1]];
+        let b = [b[0] - origin[0], b[1] - origin[1]];
+        add_edge(scratch, stride, width as f64, height as f64, a, b);
     }
-    for (row, out_row) in accumulated.chunks_exact(stride).zip(out.chunks_exact_mut(width.max(1))) {
+    for (row, out_row) in scratch.chunks_exact(stride).zip(out.chunks_exact_mut(width.max(1))) {
         let mut winding_area = 0.0;
         for (value, spill) in out_row.iter_mut().zip(row) {
             winding_area += spill;
             *value = winding_area.abs().min(1.0);
         }
     }
+}
+
+/// A polyline's edges sorted into the bands of [`BAND_ROWS`] rows of `rect` they cross.
+fn edges_by_band(polyline: &[[f64; 2]], rect: DirtyRect) -> Vec<Vec<([f64; 2], [f64; 2])>> {
+    let bands = rect.height().div_ceil(BAND_ROWS) as usize;
+    let mut by_band = vec![Vec::new(); bands];
+    for k in 0..polyline.len() {
+        let (a, b) = (polyline[k], polyline[(k + 1) % polyline.len()]);
+        if a[1] == b[1] {
+            continue;
+        }
+        let band_of = |y: f64| ((y - rect.y0 as f64) / BAND_ROWS as f64).floor();
+        let first = band_of(a[1].min(b[1])).max(0.0);
+        let last = band_of(a[1].max(b[1])).min(bands as f64 - 1.0);
+        if first > last {
+            continue;
+        }
+        for band in first as usize..=last as usize {
+            by_band[band].push((a, b));
+        }
+    }
+    by_band
 }
 
 /// Adds edge `a → b` (window texels) to the accumulators of the rows it crosses.
@@ -141,52 +174,53 @@ pub fn composite(
     if rect.is_empty() {
         return;
     }
-    let touched: Vec<(usize, DirtyRect)> = paths
+    let touched: Vec<(usize, DirtyRect, Vec<Vec<([f64; 2], [f64; 2])>>)> = paths
         .iter()
         .enumerate()
         .map(|(k, path)| (k, path_rect(path, width, height).intersect(rect)))
         .filter(|(_, r)| !r.is_empty())
+        .map(|(k, r)| (k, r, edges_by_band(&flattened[k], rect)))
         .collect();
-    let mut band_y = rect.y0;
-    let mut values = Vec::new();
+    // Untouched texels keep the pixels' value; each path then combines into the stored values
+    // directly (rounding is monotone, so max and min commute with the 16-bit quantization).
+    for row in rect.y0..rect.y1 {
+        let start = pixels.index(rect.x0, row);
+        let end = start + rect.width() as usize;
+        composed.coverage_mut()[start..end].copy_from_slice(&pixels.coverage()[start..end]);
+    }
+    let quantize = |value: f64| (value * f64::from(COVERAGE_ONE)).round() as u16;
     let mut path_coverage = Vec::new();
+    let mut scratch = Vec::new();
+    let mut band_y = rect.y0;
     while band_y < rect.y1 {
         let band = DirtyRect { x0: rect.x0, y0: band_y, x1: rect.x1, y1: (band_y + BAND_ROWS).min(rect.y1) };
-        let band_width = band.width() as usize;
-        values.clear();
-        for row in band.y0..band.y1 {
-            let start = pixels.index(band.x0, row);
-            let line = &pixels.coverage()[start..start + band_width];
-            values.extend(line.iter().map(|&c| f64::from(c) / f64::from(COVERAGE_ONE)));
-        }
-        for &(k, path_window) in &touched {
+        let band_index = ((band_y - rect.y0) / BAND_ROWS) as usize;
+        for (k, path_window, by_band) in &touched {
             let window = path_window.intersect(band);
             if window.is_empty() {
                 continue;
             }
             path_coverage.clear();
             path_coverage.resize((window.width() * window.height()) as usize, 0.0);
-            coverage(&[&flattened[k]], window, &mut path_coverage);
-            let mode = paths[k].mode;
-            for (row_in_window, coverage_row) in
-                path_coverage.chunks_exact(window.width() as usize).enumerate()
+            coverage_of_edges(by_band[band_index].iter().copied(), window, &mut scratch, &mut path_coverage);
+            let mode = paths[*k].mode;
+            for (row, coverage_row) in
+                (window.y0..window.y1).zip(path_coverage.chunks_exact(window.width() as usize))
             {
-                let row_in_band = (window.y0 - band.y0) as usize + row_in_window;
-                let start = row_in_band * band_width + (window.x0 - band.x0) as usize;
-                for (value, &p) in values[start..start + coverage_row.len()].iter_mut().zip(coverage_row) {
-                    *value = match mode {
-                        PathMode::Add => value.max(p),
-                        PathMode::Cut => value.min(1.0 - p),
-                    };
+                let start = composed.index(window.x0, row);
+                let stored = &mut composed.coverage_mut()[start..start + coverage_row.len()];
+                match mode {
+                    PathMode::Add => {
+                        for (c, &p) in stored.iter_mut().zip(coverage_row) {
+                            *c = (*c).max(quantize(p));
+                        }
+                    }
+                    PathMode::Cut => {
+                        for (c, &p) in stored.iter_mut().zip(coverage_row) {
+                            *c = (*c).min(quantize(1.0 - p));
+                        }
+                    }
                 }
-            }
-        }
-        for (row_in_band, row) in (band.y0..band.y1).enumerate() {
-            let start = composed.index(band.x0, row);
-            let line = &mut composed.coverage_mut()[start..start + band_width];
-            let computed = &values[row_in_band * band_width..(row_in_band + 1) * band_width];
-            for (stored, &value) in line.iter_mut().zip(computed) {
-                *stored = (value * f64::from(COVERAGE_ONE)).round() as u16;
             }
         }
         band_y = band.y1;

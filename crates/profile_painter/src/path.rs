@@ -27,8 +27,8 @@ pub const MAX_COORDINATE: f64 = 65_536.0;
 
 /// Largest distance between a flattened segment and its curve, texels. Each texel's coverage
 /// then differs from the curve's exact area by less than about 1.5 × this (a chord crossing a
-/// texel is at most √2 long): far below the 16-bit coverage step (1.5 × 10⁻⁵).
-pub const FLATTEN_TOLERANCE_TEXELS: f64 = 1e-7;
+/// texel is at most √2 long): a tenth of the 16-bit coverage step (1.5 × 10⁻⁵).
+pub const FLATTEN_TOLERANCE_TEXELS: f64 = 1e-6;
 
 /// Most chords one segment is flattened into, whatever its size.
 const MAX_CHORDS_PER_SEGMENT: usize = 1 << 16;
@@ -172,9 +172,19 @@ impl ProfilePath {
     }
 }
 
-/// Chords that keep a cubic within tolerance of its polyline (Wang's formula: the distance is at
-/// most `3/4 · max‖Δ²P‖ / n²` for `n` uniform chords).
+/// Chords that keep a cubic within tolerance of its polyline: one for a straight segment (its
+/// handles on the line through its ends: any back-and-forth along a line encloses no area),
+/// else Wang's formula (the distance is at most `3/4 · max‖Δ²P‖ / n²` for `n` uniform chords).
 fn chord_count([p0, p1, p2, p3]: [[f64; 2]; 4]) -> usize {
+    let chord = [p3[0] - p0[0], p3[1] - p0[1]];
+    let length = chord[0].hypot(chord[1]);
+    let off_line = |p: [f64; 2]| {
+        let d = [p[0] - p0[0], p[1] - p0[1]];
+        if length > 0.0 { (d[0] * chord[1] - d[1] * chord[0]).abs() / length } else { d[0].hypot(d[1]) }
+    };
+    if off_line(p1).max(off_line(p2)) <= FLATTEN_TOLERANCE_TEXELS {
+        return 1;
+    }
     let second =
         |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (a[0] - 2.0 * b[0] + c[0]).hypot(a[1] - 2.0 * b[1] + c[1]);
     let bend = second(p0, p1, p2).max(second(p1, p2, p3));
@@ -227,6 +237,14 @@ mod tests {
             })
             .fold(0.0, f64::max);
         assert!(worst <= 4.3e-6 * scale + FLATTEN_TOLERANCE_TEXELS, "{worst}");
+    }
+
+    #[test]
+    fn straight_segments_are_one_chord() {
+        let square = ProfilePath::polygon(&[[0.1, 0.1], [0.9, 0.1], [0.9, 0.9]], PathMode::Add);
+        assert_eq!(square.flatten(4096.0).len(), 3);
+        let circle = ProfilePath::circle([0.5, 0.5], 0.25, PathMode::Add);
+        assert!(circle.flatten(1024.0).len() > 8 * 100);
     }
 
     #[test]

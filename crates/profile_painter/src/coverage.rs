@@ -32,7 +32,7 @@ pub fn coverage(polylines: &[&[[f64; 2]]], window: DirtyRect, out: &mut [f64]) {
 
 /// [`coverage`] of a set of directed edges, with `scratch` for the accumulators.
 fn coverage_of_edges(
-    edges: impl Iterator<Item = ([f64; 2], [f64; 2])>,
+    edges: impl Iterator<Item = Edge>,
     window: DirtyRect,
     scratch: &mut Vec<f64>,
     out: &mut [f64],
@@ -58,8 +58,11 @@ fn coverage_of_edges(
     }
 }
 
+/// A directed edge, texels.
+type Edge = ([f64; 2], [f64; 2]);
+
 /// A polyline's edges sorted into the bands of [`BAND_ROWS`] rows of `rect` they cross.
-fn edges_by_band(polyline: &[[f64; 2]], rect: DirtyRect) -> Vec<Vec<([f64; 2], [f64; 2])>> {
+fn edges_by_band(polyline: &[[f64; 2]], rect: DirtyRect) -> Vec<Vec<Edge>> {
     let bands = rect.height().div_ceil(BAND_ROWS) as usize;
     let mut by_band = vec![Vec::new(); bands];
     for k in 0..polyline.len() {
@@ -174,7 +177,7 @@ pub fn composite(
     if rect.is_empty() {
         return;
     }
-    let touched: Vec<(usize, DirtyRect, Vec<Vec<([f64; 2], [f64; 2])>>)> = paths
+    let touched: Vec<(usize, DirtyRect, Vec<Vec<Edge>>)> = paths
         .iter()
         .enumerate()
         .map(|(k, path)| (k, path_rect(path, width, height).intersect(rect)))

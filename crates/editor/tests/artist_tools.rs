@@ -272,3 +272,57 @@ fn relief_generators_add_flutes_live_and_are_saved() {
         .count();
     assert_eq!(minima, 24);
 }
+
+#[test]
+fn clicking_a_paths_outline_inserts_a_node_alt_click_toggles_it_and_delete_removes_it() {
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
+            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
+        });
+    wait_for_bake(&mut harness);
+    harness.get_by_label("Pen (P)").click();
+    harness.step();
+    let rect = harness.state().canvas_rect().unwrap();
+    let (a, b, c) = (
+        rect.lerp_inside(egui::vec2(0.70, 0.10)),
+        rect.lerp_inside(egui::vec2(0.95, 0.10)),
+        rect.lerp_inside(egui::vec2(0.80, 0.30)),
+    );
+    for at in [a, b, c, a] {
+        click(&mut harness, at);
+    }
+    let triangle = harness.state().paths().to_vec();
+    assert_eq!(triangle[0].nodes.len(), 3);
+    let profile = harness.state().profile().clone();
+    // The canvas may have moved with the path row: find the edge a–b where it is now.
+    let rect = harness.state().canvas_rect().unwrap();
+    let screen = |p: [f64; 2]| rect.min + egui::vec2(p[0] as f32, p[1] as f32) * rect.width();
+    let (pa, pb) = (triangle[0].nodes[0].point, triangle[0].nodes[1].point);
+    let middle = screen([(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0]);
+    click(&mut harness, middle);
+    let split = harness.state().paths().to_vec();
+    assert_eq!(split[0].nodes.len(), 4, "a click on the outline inserts a node");
+    assert_eq!(harness.state().profile(), &profile, "inserting a node keeps the outline");
+    // Alt+click the new node: it becomes smooth (handles along a–b), and the outline bulges.
+    event(&mut harness, egui::Event::PointerMoved(middle));
+    let alt = egui::Modifiers { alt: true, ..egui::Modifiers::NONE };
+    for pressed in [true, false] {
+        event(
+            &mut harness,
+            egui::Event::PointerButton {
+                pos: middle,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: alt,
+            },
+        );
+    }
+    // The split of a straight edge has handles along it; Alt+click makes it a corner.
+    let inserted = harness.state().paths()[0].nodes[1];
+    assert_eq!((inserted.handle_in, inserted.handle_out), ([0.0; 2], [0.0; 2]), "Alt+click made a corner");
+    assert_eq!(harness.state().profile(), &profile, "a corner on a straight edge keeps the outline");
+    harness.key_press(egui::Key::Delete);
+    harness.step();
+    assert_eq!(harness.state().paths()[0].nodes.len(), 3, "Delete removes the selected node");
+    assert_eq!(harness.state().profile(), &profile);
+}

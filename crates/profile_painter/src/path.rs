@@ -136,6 +136,40 @@ impl ProfilePath {
         }
     }
 
+    /// Splits segment `segment` (from node `segment` to the next) at parameter `t` ∈ (0, 1)
+    /// by de Casteljau's construction: a new node there, the outline unchanged. Returns the new
+    /// node's index.
+    pub fn insert_node(&mut self, segment: usize, t: f64) -> usize {
+        let count = self.nodes.len();
+        let next = (segment + 1) % count;
+        let [p0, p1, p2, p3] = self.segments().nth(segment).expect("a segment of this path");
+        let lerp = |a: [f64; 2], b: [f64; 2]| [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])];
+        let (q0, q1, q2) = (lerp(p0, p1), lerp(p1, p2), lerp(p2, p3));
+        let (r0, r1) = (lerp(q0, q1), lerp(q1, q2));
+        let s = lerp(r0, r1);
+        let offset = |a: [f64; 2], from: [f64; 2]| [a[0] - from[0], a[1] - from[1]];
+        self.nodes[segment].handle_out = offset(q0, p0);
+        self.nodes[next].handle_in = offset(q2, p3);
+        let node = PathNode { point: s, handle_in: offset(r0, s), handle_out: offset(r1, s) };
+        self.nodes.insert(segment + 1, node);
+        segment + 1
+    }
+
+    /// Turns node `index` into a corner (both handles zero), or a corner into a smooth node
+    /// whose handles run parallel to the line between its neighbours, a third of the way to each.
+    pub fn toggle_smooth(&mut self, index: usize) {
+        let count = self.nodes.len();
+        let node = &self.nodes[index];
+        if node.handle_in != [0.0; 2] || node.handle_out != [0.0; 2] {
+            self.nodes[index] = PathNode::corner(node.point);
+            return;
+        }
+        let (prev, next) =
+            (self.nodes[(index + count - 1) % count].point, self.nodes[(index + 1) % count].point);
+        let out = [(next[0] - prev[0]) / 6.0, (next[1] - prev[1]) / 6.0];
+        self.nodes[index] = PathNode::smooth(node.point, out);
+    }
+
     /// The control points of every segment, width units.
     pub fn segments(&self) -> impl Iterator<Item = [[f64; 2]; 4]> + '_ {
         let count = self.nodes.len();
@@ -237,6 +271,41 @@ mod tests {
             })
             .fold(0.0, f64::max);
         assert!(worst <= 4.3e-6 * scale + FLATTEN_TOLERANCE_TEXELS, "{worst}");
+    }
+
+    #[test]
+    fn inserting_a_node_keeps_the_outline() {
+        let original = ProfilePath::circle([0.4, 0.6], 0.3, PathMode::Add);
+        let mut split = original.clone();
+        let index = split.insert_node(2, 0.37);
+        assert_eq!((index, split.nodes.len()), (3, 9));
+        let on_original = |p: [f64; 2]| {
+            let control = original.segments().nth(2).unwrap();
+            (0..=2000)
+                .map(|k| cubic_at(control, k as f64 / 2000.0))
+                .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                .fold(f64::MAX, f64::min)
+        };
+        for segment in [2, 3] {
+            let control = split.segments().nth(segment).unwrap();
+            for k in 0..=10 {
+                assert!(
+                    on_original(cubic_at(control, k as f64 / 10.0)) < 2e-4,
+                    "segment {segment} left the curve"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn toggling_a_node_makes_a_corner_or_a_smooth_node() {
+        let mut path = ProfilePath::polygon(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], PathMode::Add);
+        path.toggle_smooth(1);
+        let node = path.nodes[1];
+        assert_eq!(node.handle_out, [-node.handle_in[0], -node.handle_in[1]]);
+        assert!(node.handle_out != [0.0; 2]);
+        path.toggle_smooth(1);
+        assert_eq!(path.nodes[1], PathNode::corner([1.0, 0.0]));
     }
 
     #[test]

@@ -5,7 +5,10 @@
 //!   cuts from it when shapes erase (Alt inverts). Escape drops the path being drawn.
 //! - With no path being drawn, drag a node to move it (its handles follow) or a handle to
 //!   shape its segment; a smooth node's other handle turns with it. Each drag is one undo step.
-//! - Delete removes the selected path; the toolbar converts every path to pixels.
+//! - Click the selected path's outline to insert a node there (the outline keeps its shape);
+//!   Alt+click a node to turn it into a corner or a smooth node.
+//! - Delete (or Backspace) removes the selected node (a path keeps at least two), or the
+//!   selected path; the toolbar converts every path to pixels.
 //!
 //! Pointer positions are canvas texels ([`super::canvas_panel`]); paths are kept in width units
 //! (texels / profile width), so they are the same shape at every map size.
@@ -40,6 +43,8 @@ pub struct PenTool {
     grab: Option<Grab>,
     /// The path whose nodes and handles are shown and editable.
     pub selected: Option<usize>,
+    /// The selected path's node last grabbed.
+    selected_node: Option<usize>,
 }
 
 /// Whether two handles point in opposite directions (a smooth node).
@@ -83,9 +88,16 @@ impl PenTool {
                 (
                     i.key_pressed(egui::Key::Enter),
                     i.key_pressed(egui::Key::Escape),
-                    i.key_pressed(egui::Key::Delete),
+                    i.key_pressed(egui::Key::Delete) || i.key_pressed(egui::Key::Backspace),
                 ),
             )
+        });
+        // Alt as held, or as the press reports it.
+        let alt = ui.input(|i| {
+            i.modifiers.alt
+                || i.events.iter().any(|e| {
+                    matches!(e, egui::Event::PointerButton { pressed: true, modifiers, .. } if modifiers.alt)
+                })
         });
         let mut changed = DirtyRect::EMPTY;
         let (enter, escape, delete) =
@@ -99,11 +111,19 @@ impl PenTool {
         }
         if delete
             && !self.is_drawing()
-            && let Some(index) = self.selected.take()
+            && let Some(index) = self.selected
             && index < canvas.paths().len()
         {
             let mut paths = canvas.paths().to_vec();
-            paths.remove(index);
+            match self.selected_node.take() {
+                Some(node) if paths[index].nodes.len() > 2 && node < paths[index].nodes.len() => {
+                    paths[index].nodes.remove(node);
+                }
+                _ => {
+                    paths.remove(index);
+                    self.selected = None;
+                }
+            }
             changed = changed.union(canvas.set_paths(paths));
         }
 
@@ -119,10 +139,25 @@ impl PenTool {
                     self.grab = Some(Grab::NewNode);
                 }
             } else if let Some(grab) = self.hit(canvas.paths(), view, scale, pointer) {
+                if let (true, Grab::Point { path, node }) = (alt, grab) {
+                    let mut paths = canvas.paths().to_vec();
+                    paths[path].toggle_smooth(node);
+                    changed = changed.union(canvas.set_paths(paths));
+                } else {
+                    canvas.begin_path_edit();
+                    self.grab = Some(grab);
+                }
+            } else if let Some((path, segment, t)) = self.hit_outline(canvas.paths(), view, scale, pointer) {
+                // The new node is grabbed at once: inserting and dragging it is one undo step.
                 canvas.begin_path_edit();
-                self.grab = Some(grab);
+                let mut paths = canvas.paths().to_vec();
+                let node = paths[path].insert_node(segment, t);
+                changed = changed.union(canvas.edit_paths(paths));
+                self.selected_node = Some(node);
+                self.grab = Some(Grab::Point { path, node });
             } else {
                 self.selected = None;
+                self.selected_node = None;
                 self.drawing.push(PathNode::corner(at));
                 self.grab = Some(Grab::NewNode);
             }
@@ -193,10 +228,35 @@ impl PenTool {
         for (path, p) in paths.iter().enumerate().rev() {
             if let Some(node) = p.nodes.iter().position(|n| near(n.point)) {
                 self.selected = Some(path);
+                self.selected_node = Some(node);
                 return Some(Grab::Point { path, node });
             }
         }
         None
+    }
+
+    /// The point of the selected path's outline under `pointer`: (path, segment, parameter).
+    fn hit_outline(
+        &self,
+        paths: &[ProfilePath],
+        view: View,
+        scale: f64,
+        pointer: Pos2,
+    ) -> Option<(usize, usize, f64)> {
+        const SAMPLES: usize = 64;
+        let path = self.selected.filter(|&p| p < paths.len())?;
+        let mut best: Option<(f32, usize, f64)> = None;
+        for (segment, control) in paths[path].segments().enumerate() {
+            for k in 1..SAMPLES {
+                let t = k as f64 / SAMPLES as f64;
+                let distance =
+                    view.to_screen(self.texel_point(cubic_at(control, t), scale)).distance(pointer);
+                if distance <= GRAB_POINTS && best.is_none_or(|(d, _, _)| distance < d) {
+                    best = Some((distance, segment, t));
+                }
+            }
+        }
+        best.map(|(_, segment, t)| (path, segment, t))
     }
 
     /// Draws every path, the selected one's nodes and handles, and the path being drawn.

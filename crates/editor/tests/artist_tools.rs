@@ -169,6 +169,24 @@ fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
     // Half-opacity red over white, the whole width: pink at a quarter of the height.
     assert!(tinted[0] > 240 && (100..=200).contains(&tinted[1]) && tinted[1] == tinted[2], "{tinted:?}");
 
+    // "move": a drag on the canvas moves the picture, and paints nothing.
+    harness.get_by_label("move").click();
+    harness.step();
+    let rect = harness.state().canvas_rect().unwrap();
+    let zoom = rect.width() / 256.0;
+    let profile = harness.state().profile().clone();
+    let from = rect.lerp_inside(egui::vec2(0.5, 0.5));
+    drag(&mut harness, from, from + egui::vec2(40.0, 20.0), 4);
+    let moved = harness.state().current_project().reference.unwrap().origin;
+    let expected = [40.0 / zoom / 256.0, 20.0 / zoom / 256.0];
+    assert!(
+        (moved[0] - expected[0]).abs() < 0.02 && (moved[1] - expected[1]).abs() < 0.02,
+        "{moved:?} vs {expected:?}"
+    );
+    assert_eq!(harness.state().profile(), &profile, "moving the reference paints nothing");
+    harness.get_by_label("move").click();
+    harness.step();
+
     harness.get_by_label("Remove").click();
     harness.step();
     harness.step();

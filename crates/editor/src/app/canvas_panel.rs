@@ -77,6 +77,8 @@ pub struct CanvasPanel {
     pub overlay: Overlay,
     /// The pen tool's path being drawn and selection.
     pub pen: PenTool,
+    /// Whether a primary drag moves the reference image instead of using the tool.
+    pub moving_reference: bool,
     /// Screen points per texel; `None` fits the profile to the panel.
     zoom: Option<f32>,
     /// The texel at the panel's centre when zoomed.
@@ -95,6 +97,7 @@ impl Default for CanvasPanel {
             shapes_erase: false,
             overlay: Overlay::None,
             pen: PenTool::default(),
+            moving_reference: false,
             zoom: None,
             center: Vec2::ZERO,
             drag_from: None,
@@ -124,6 +127,8 @@ pub struct CanvasEdit {
     pub changed: DirtyRect,
     /// Whether a brush stroke is still open (the bake should follow it live).
     pub stroking: bool,
+    /// How far a drag moved the reference image this frame, texels (while moving it).
+    pub reference_moved: Option<Vec2>,
 }
 
 /// Where the profile lies on screen.
@@ -199,7 +204,13 @@ impl CanvasPanel {
         if let Some(ruler) = layers.ruler {
             draw_rulers(&painter, panel, view, ruler);
         }
-        let edit = self.apply_pointer(ui, &response, canvas, view);
+        let edit = if self.moving_reference && layers.reference.is_some() {
+            let moved =
+                response.dragged_by(egui::PointerButton::Primary).then(|| response.drag_delta() / view.zoom);
+            CanvasEdit { reference_moved: moved.filter(|d| *d != Vec2::ZERO), ..CanvasEdit::default() }
+        } else {
+            self.apply_pointer(ui, &response, canvas, view)
+        };
         let pointer = response.hover_pos();
         self.pen.draw(&painter, canvas.paths(), view, f64::from(canvas.profile().width()), pointer);
         self.draw_cursor(ui, &painter, &response, view);

@@ -54,11 +54,16 @@ impl EditorApp {
     /// The canvas toolbar's reference row: position and width (widths of the profile),
     /// opacity, Remove.
     pub(super) fn reference_toolbar(&mut self, ui: &mut egui::Ui) {
-        let Some(reference) = &mut self.doc.project.reference else { return };
+        let Some(reference) = &mut self.doc.project.reference else {
+            self.view.panel.moving_reference = false;
+            return;
+        };
         let before = (reference.origin, reference.width, reference.opacity);
         let mut remove = false;
         ui.horizontal_wrapped(|ui| {
             ui.label("reference");
+            ui.toggle_value(&mut self.view.panel.moving_reference, "move")
+                .on_hover_text("Drag on the canvas to move the picture (the tools rest meanwhile)");
             ui.add(egui::Slider::new(&mut reference.opacity, 0.0..=1.0).text("opacity"));
             ui.add(egui::DragValue::new(&mut reference.origin[0]).speed(0.002).prefix("x "));
             ui.add(egui::DragValue::new(&mut reference.origin[1]).speed(0.002).prefix("y "));

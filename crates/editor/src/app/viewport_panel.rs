@@ -62,6 +62,13 @@ impl EditorApp {
             ruler: self.ruler(),
         };
         let edit = self.view.panel.ui(ui, &mut self.doc.canvas, &layers);
+        if let (Some(moved), Some(reference)) = (edit.reference_moved, &mut self.doc.project.reference) {
+            let texels_per_unit = self.doc.canvas.profile().width() as f32;
+            reference.origin[0] += moved.x / texels_per_unit;
+            reference.origin[1] += moved.y / texels_per_unit;
+            self.doc.edits_since_save += 1;
+            self.doc.revision += 1;
+        }
         if !edit.changed.is_empty() {
             self.profile_changed(edit.changed);
         } else if was_stroking && !edit.stroking {

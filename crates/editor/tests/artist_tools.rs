@@ -344,3 +344,33 @@ fn clicking_a_paths_outline_inserts_a_node_alt_click_toggles_it_and_delete_remov
     assert_eq!(harness.state().paths()[0].nodes.len(), 3, "Delete removes the selected node");
     assert_eq!(harness.state().profile(), &profile);
 }
+
+#[test]
+fn nodes_placed_near_the_axis_land_on_it() {
+    let mut harness =
+        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
+            let blank = projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None);
+            EditorApp::from_creation(creation, blank, None).unwrap()
+        });
+    harness.step();
+    harness.get_by_label("Pen (P)").click();
+    harness.step();
+    let rect = harness.state().canvas_rect().unwrap();
+    let near_axis = |v: f32| egui::pos2(rect.left() + 4.0, rect.top() + v * rect.height());
+    let (a, b, c) = (near_axis(0.2), rect.lerp_inside(egui::vec2(0.6, 0.5)), near_axis(0.8));
+    for at in [a, b, c, a] {
+        click(&mut harness, at);
+    }
+    let nodes = &harness.state().paths()[0].nodes;
+    assert_eq!(nodes.len(), 3);
+    assert_eq!(
+        (nodes[0].point[0], nodes[2].point[0]),
+        (0.0, 0.0),
+        "the nodes 4 points from the axis snapped onto it"
+    );
+    assert!(nodes[1].point[0] > 0.5);
+    // Column 0 is solid over the whole height the path spans on the axis.
+    let profile = harness.state().profile();
+    let row = (0.5 * profile.height() as f32) as u32;
+    assert_eq!(profile.coverage()[profile.index(0, row)], u16::MAX);
+}

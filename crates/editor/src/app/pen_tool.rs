@@ -1,6 +1,7 @@
 //! The pen tool: draws and edits the profile's vector paths ([`profile_painter::path`]).
 //!
 //! - Click to add a corner; press and drag to add a smooth node, the drag pulling its handles.
+//!   A node placed or dragged within the grab radius of the axis lands on it (x = 0).
 //! - Click the first node (or press Enter) to close the path: it then adds to the profile, or
 //!   cuts from it when shapes erase (Alt inverts). Escape drops the path being drawn.
 //! - With no path being drawn, drag a node to move it (its handles follow) or a handle to
@@ -127,9 +128,13 @@ impl PenTool {
             changed = changed.union(canvas.set_paths(paths));
         }
 
+        // Nodes within the grab radius of the axis land on it: revolved outlines start and end there.
+        let snapped = |at: [f64; 2]| {
+            if ((at[0] * scale) as f32 * view.zoom).abs() <= GRAB_POINTS { [0.0, at[1]] } else { at }
+        };
         let Some(pointer) = pointer else { return changed };
         if pressed && response.hovered() {
-            let at = to_units(pointer);
+            let at = snapped(to_units(pointer));
             if self.is_drawing() {
                 let first = view.to_screen(self.texel_point(self.drawing[0].point, scale));
                 if self.drawing.len() >= 2 && first.distance(pointer) <= GRAB_POINTS {
@@ -164,11 +169,14 @@ impl PenTool {
         }
         if down && let Some(grab) = self.grab {
             let at = to_units(pointer);
+            let at = if matches!(grab, Grab::Point { .. }) { snapped(at) } else { at };
             if grab == Grab::NewNode {
                 if let Some(node) = self.drawing.last_mut() {
                     let out = [at[0] - node.point[0], at[1] - node.point[1]];
-                    // A drag shorter than the grab radius keeps a corner.
-                    let long_enough = (out[0].hypot(out[1]) * scale) as f32 * view.zoom > GRAB_POINTS * 0.5;
+                    // A drag shorter than half the grab radius (on screen, from the press) keeps a
+                    // corner, also where the node snapped onto the axis.
+                    let origin = ui.input(|i| i.pointer.press_origin()).unwrap_or(pointer);
+                    let long_enough = origin.distance(pointer) > GRAB_POINTS * 0.5;
                     *node = if long_enough {
                         PathNode::smooth(node.point, out)
                     } else {

@@ -3,59 +3,13 @@
 //! the same profile, texel for texel), the reference image, the height-map canvas and the
 //! relief generators.
 
-use std::time::{Duration, Instant};
+mod support;
 
 use editor::app::EditorApp;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use profile_painter::coverage::composed_profile;
-
-fn wait_for_bake(harness: &mut Harness<'_, EditorApp>) {
-    let started = Instant::now();
-    loop {
-        harness.step();
-        let app = harness.state();
-        if app.baked_generation() == app.requested_generation() {
-            return;
-        }
-        assert!(started.elapsed() < Duration::from_secs(60), "the bake never arrived");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-fn event(harness: &mut Harness<'_, EditorApp>, event: egui::Event) {
-    harness.event(event);
-    harness.step();
-}
-
-fn button(harness: &mut Harness<'_, EditorApp>, pos: egui::Pos2, pressed: bool) {
-    event(
-        harness,
-        egui::Event::PointerButton {
-            pos,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        },
-    );
-}
-
-/// A click (press and release without moving) at `pos`.
-fn click(harness: &mut Harness<'_, EditorApp>, pos: egui::Pos2) {
-    event(harness, egui::Event::PointerMoved(pos));
-    button(harness, pos, true);
-    button(harness, pos, false);
-}
-
-/// A press at `from`, a drag in `steps` moves to `to`, a release there.
-fn drag(harness: &mut Harness<'_, EditorApp>, from: egui::Pos2, to: egui::Pos2, steps: u32) {
-    event(harness, egui::Event::PointerMoved(from));
-    button(harness, from, true);
-    for k in 1..=steps {
-        event(harness, egui::Event::PointerMoved(from.lerp(to, k as f32 / steps as f32)));
-    }
-    button(harness, to, false);
-}
+use support::{click, drag, pointer, viewport_pixels, wait_for_bake};
 
 #[test]
 fn a_pen_path_is_drawn_its_handle_edited_and_undone_and_it_saves_and_reopens_as_the_same_profile() {
@@ -202,19 +156,6 @@ fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
     assert_eq!((reference.origin, reference.width, reference.opacity), ([0.0, 0.0], 1.0, 0.5));
 }
 
-/// The viewport's pixels (the ray-marched view alone).
-fn viewport_pixels(harness: &mut Harness<'_, EditorApp>) -> Vec<u8> {
-    let image = harness.render().expect("the wgpu test renderer renders");
-    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
-    let mut out = Vec::new();
-    for y in rect.top() as u32..rect.bottom() as u32 {
-        for x in rect.left() as u32..rect.right() as u32 {
-            out.extend_from_slice(&image.get_pixel(x, y).0);
-        }
-    }
-    out
-}
-
 #[test]
 fn the_height_map_canvas_paints_the_relief_with_the_brush_and_undo_restores_it() {
     let mut harness =
@@ -321,11 +262,11 @@ fn clicking_a_paths_outline_inserts_a_node_alt_click_toggles_it_and_delete_remov
     let split = harness.state().paths().to_vec();
     assert_eq!(split[0].nodes.len(), 4, "a click on the outline inserts a node");
     assert_eq!(harness.state().profile(), &profile, "inserting a node keeps the outline");
-    // Alt+click the new node: it becomes smooth (handles along a–b), and the outline bulges.
-    event(&mut harness, egui::Event::PointerMoved(middle));
+    // Alt+click the new node (the split of a straight edge, handles along it): a corner.
+    pointer(&mut harness, egui::Event::PointerMoved(middle));
     let alt = egui::Modifiers { alt: true, ..egui::Modifiers::NONE };
     for pressed in [true, false] {
-        event(
+        pointer(
             &mut harness,
             egui::Event::PointerButton {
                 pos: middle,

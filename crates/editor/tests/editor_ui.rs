@@ -5,9 +5,12 @@
 
 use std::time::{Duration, Instant};
 
+mod support;
+
 use editor::app::EditorApp;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
+use support::{crop, drag, pointer, viewport_pixels, wait_for_bake};
 
 fn harness() -> Harness<'static, EditorApp> {
     Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(|creation| {
@@ -15,35 +18,9 @@ fn harness() -> Harness<'static, EditorApp> {
     })
 }
 
-/// Steps the UI until the newest requested bake has arrived (the bake runs on its own thread).
-fn wait_for_bake(harness: &mut Harness<'_, EditorApp>) {
-    let started = Instant::now();
-    loop {
-        harness.step();
-        let app = harness.state();
-        if app.baked_generation() == app.requested_generation() {
-            return;
-        }
-        assert!(started.elapsed() < Duration::from_secs(60), "the bake never arrived");
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
-/// The rendered viewport (the ray-marched 3-D view, without the panels around it), as RGBA bytes.
-fn viewport_pixels(harness: &mut Harness<'_, EditorApp>) -> Vec<u8> {
-    let image = harness.render().expect("the wgpu test renderer renders");
-    let rect = harness.state().viewport_rect().expect("the viewport was drawn");
-    crop(&image, rect).into_raw()
-}
-
 /// How many viewport pixels are lit surface rather than the dark background.
 fn lit_pixels(pixels: &[u8]) -> usize {
     pixels.chunks_exact(4).filter(|p| p[0] > 120 && p[1] > 120).count()
-}
-
-fn pointer(harness: &mut Harness<'_, EditorApp>, event: egui::Event) {
-    harness.event(event);
-    harness.step();
 }
 
 #[test]
@@ -149,29 +126,6 @@ fn ctrl_s_saves_and_the_file_reopens_as_the_same_project() {
     assert_ne!(saved.profile, projects::Project::example().profile, "the dab was saved");
     assert_eq!(saved.params, projects::Project::example().params);
     assert_eq!(saved.height_map, projects::Project::example().height_map);
-}
-
-fn drag(harness: &mut Harness<'_, EditorApp>, from: egui::Pos2, to: egui::Pos2, steps: u32) {
-    let button = |pos, pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
-    pointer(harness, egui::Event::PointerMoved(from));
-    pointer(harness, button(from, true));
-    for k in 1..=steps {
-        pointer(harness, egui::Event::PointerMoved(from.lerp(to, k as f32 / steps as f32)));
-    }
-    pointer(harness, button(to, false));
-}
-
-/// The part of a rendered window inside `rect` (points; the harness renders at 1 pixel/point).
-fn crop(image: &image::RgbaImage, rect: egui::Rect) -> image::RgbaImage {
-    let (x, y) = (rect.min.x.max(0.0) as u32, rect.min.y.max(0.0) as u32);
-    let w = (rect.width() as u32).min(image.width() - x);
-    let h = (rect.height() as u32).min(image.height() - y);
-    image::imageops::crop_imm(image, x, y, w, h).to_image()
 }
 
 #[test]

@@ -9,21 +9,8 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use profile_painter::coverage::composed_profile;
-use profile_painter::{PathMode, PathNode, Profile, ProfilePath};
-
-fn goblet() -> ProfilePath {
-    let nodes = vec![
-        PathNode::corner([0.0, 0.12]),
-        PathNode::corner([0.7, 0.12]),
-        PathNode::smooth([0.78, 0.4], [0.0, 0.14]),
-        PathNode::smooth([0.13, 0.8], [-0.1, 0.07]),
-        PathNode::corner([0.07, 1.22]),
-        PathNode { point: [0.55, 1.37], handle_in: [-0.12, -0.03], handle_out: [0.04, 0.02] },
-        PathNode::corner([0.57, 1.45]),
-        PathNode::corner([0.0, 1.45]),
-    ];
-    ProfilePath { nodes, mode: PathMode::Add }
-}
+use profile_painter::demo::goblet_path;
+use profile_painter::{PathMode, Profile, ProfilePath};
 
 fn coverage(c: &mut Criterion) {
     let mut group = c.benchmark_group("coverage");
@@ -31,7 +18,7 @@ fn coverage(c: &mut Criterion) {
     for side in [1024u32, 4096] {
         let pixels = Profile::new(side, side * 3 / 2).unwrap();
         for (name, path) in
-            [("goblet", goblet()), ("circle", ProfilePath::circle([0.0, 0.75], 0.45, PathMode::Add))]
+            [("goblet", goblet_path()), ("circle", ProfilePath::circle([0.0, 0.75], 0.45, PathMode::Add))]
         {
             let paths = [path];
             group.bench_with_input(

@@ -1,9 +1,11 @@
-//! Built-in demonstration profiles: the example vase, and an anti-aliased rasterizer for shapes
-//! given by an inside test (used by the example project, tests and benchmarks).
+//! Built-in demonstration profiles: the example vase, the goblet's traced outline, and an
+//! anti-aliased rasterizer for shapes given by an inside test (used by the example projects,
+//! tests and benchmarks).
 
 use rayon::prelude::*;
 
 use crate::height_map::HeightMap;
+use crate::path::{PathMode, PathNode, ProfilePath};
 use crate::profile::{Profile, ProfileError, quantize_unit};
 
 /// Sub-samples per axis for pixels the shape's boundary crosses.
@@ -72,4 +74,20 @@ pub fn fluted_height_map(width: u32, height: u32) -> Result<HeightMap, ProfileEr
         let band = if (0.2..0.3).contains(&v) { rings } else { flutes };
         band.clamp(0.0, 1.0)
     })
+}
+
+/// The goblet's outline as a vector path, width units (x from the axis, y down from the top;
+/// 1.5 tall): 8 nodes, 4 of its segments straight (the goblet example, the coverage benchmark).
+pub fn goblet_path() -> ProfilePath {
+    let nodes = vec![
+        PathNode::corner([0.0, 0.12]),
+        PathNode::corner([0.7, 0.12]),
+        PathNode::smooth([0.78, 0.4], [0.0, 0.14]),
+        PathNode::smooth([0.13, 0.8], [-0.1, 0.07]),
+        PathNode::corner([0.07, 1.22]),
+        PathNode { point: [0.55, 1.37], handle_in: [-0.12, -0.03], handle_out: [0.04, 0.02] },
+        PathNode::corner([0.57, 1.45]),
+        PathNode::corner([0.0, 1.45]),
+    ];
+    ProfilePath { nodes, mode: PathMode::Add }
 }

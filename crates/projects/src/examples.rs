@@ -4,27 +4,13 @@
 
 use std::sync::Arc;
 
+use profile_painter::Profile;
 use profile_painter::coverage::composed_profile;
+use profile_painter::demo::goblet_path;
 use profile_painter::relief::{ReliefKind, ReliefLayer};
-use profile_painter::{PathMode, PathNode, Profile, ProfilePath};
 use renderer::{Light, Material};
 
 use crate::{Project, ReferenceImage};
-
-/// The goblet's outline, width units (x from the axis, y down from the top; 1.5 tall).
-pub fn goblet_path() -> ProfilePath {
-    let nodes = vec![
-        PathNode::corner([0.0, 0.12]),
-        PathNode::corner([0.7, 0.12]),
-        PathNode::smooth([0.78, 0.4], [0.0, 0.14]),
-        PathNode::smooth([0.13, 0.8], [-0.1, 0.07]),
-        PathNode::corner([0.07, 1.22]),
-        PathNode { point: [0.55, 1.37], handle_in: [-0.12, -0.03], handle_out: [0.04, 0.02] },
-        PathNode::corner([0.57, 1.45]),
-        PathNode::corner([0.0, 1.45]),
-    ];
-    ProfilePath { nodes, mode: PathMode::Add }
-}
 
 /// A stand-in for a photograph of the goblet: its silhouette (both halves) shaded like metal on
 /// a light, slightly noisy backdrop, 800 × 600 pixels spanning x ∈ [−1, 1] width units.

@@ -139,6 +139,27 @@ impl ViewportPipeline {
     }
 }
 
+/// `revolution.wgsl` compiled.
+fn revolution_module(device: &wgpu::Device) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("revolution.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
+    })
+}
+
+/// A pipeline layout of the one frame bind group, `layout` ([`bind_group_layout`]).
+fn frame_pipeline_layout(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+) -> wgpu::PipelineLayout {
+    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(layout)],
+        immediate_size: 0,
+    })
+}
+
 /// The studio ground under the solid (`vs_ground` of `revolution.wgsl`): six vertices from the
 /// vertex index, no buffers, premultiplied-alpha blending into the colour target; drawn with a
 /// frame's bind group before the solid ([`FrameResources::draw_ground`]).
@@ -172,15 +193,8 @@ impl GroundPipeline {
         depth_stencil: Option<wgpu::DepthStencilState>,
         layout: &wgpu::BindGroupLayout,
     ) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("revolution.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
-        });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("revbump ground"),
-            bind_group_layouts: &[Some(layout)],
-            immediate_size: 0,
-        });
+        let module = revolution_module(device);
+        let pipeline_layout = frame_pipeline_layout(device, "revbump ground", layout);
         let targets: Vec<_> = formats
             .iter()
             .enumerate()
@@ -228,16 +242,9 @@ pub(super) fn build_pipelines(
     depth_stencil: Option<wgpu::DepthStencilState>,
     instanced: bool,
 ) -> (ProxyPipelines, wgpu::BindGroupLayout) {
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("revolution.wgsl"),
-        source: wgpu::ShaderSource::Wgsl(REVOLUTION_WGSL.into()),
-    });
+    let module = revolution_module(device);
     let layout = bind_group_layout(device);
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some(label),
-        bind_group_layouts: &[Some(&layout)],
-        immediate_size: 0,
-    });
+    let pipeline_layout = frame_pipeline_layout(device, label, &layout);
     let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
     let targets: Vec<_> = formats
         .iter()

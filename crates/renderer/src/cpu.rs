@@ -660,3 +660,24 @@ pub fn render_cpu(maps: &RenderMaps, frame: &FrameUniforms, shape_box: &ShapeBox
     );
     image
 }
+
+#[cfg(test)]
+mod ground_tests {
+    use super::*;
+
+    #[test]
+    fn the_ground_constants_are_the_shaders() {
+        let wgsl = crate::shader::REVOLUTION_WGSL;
+        for line in [
+            format!("const GROUND_EXTENT: f32 = {GROUND_EXTENT:?};"),
+            format!(
+                "const GROUND_ALBEDO: vec3<f32> = vec3<f32>({:?}, {:?}, {:?});",
+                GROUND_ALBEDO.x, GROUND_ALBEDO.y, GROUND_ALBEDO.z
+            ),
+            format!("const GROUND_SHADOW_SOFTNESS: f32 = {GROUND_SHADOW_SOFTNESS:?};"),
+            format!("const SHADOW_SOFTNESS: f32 = {SHADOW_SOFTNESS:?};"),
+        ] {
+            assert!(wgsl.contains(&line), "revolution.wgsl lacks `{line}`");
+        }
+    }
+}

@@ -252,3 +252,98 @@ fn an_instance_draws_as_the_object_under_the_same_model_matrix() {
     println!("instanced: {equal} of {pixels} pixels equal to the single object's ({drawn} drawn)");
     assert!(drawn > 2000 && equal as f64 >= 0.999 * pixels as f64);
 }
+
+/// Overlapping instances hide each other where their solids do, not where their proxies do:
+/// a cluster of instances drawn together shows, at every
+/// pixel, the single render of the instance whose hit the CPU twin finds nearest. The scene
+/// holds pixels where the nearer proxy face belongs to the farther hit, which a depth test on
+/// the proxies would get wrong.
+#[test]
+fn overlapping_instances_hide_each_other_by_their_hits() {
+    use renderer::cpu::{CpuShader, render_cpu};
+    let scene = scene();
+    let view_from_world = look_at(Vec3::new(0.6, 1.8, 4.2), Vec3::new(0.0, 0.6, 0.0));
+    let clip_from_view = perspective_reversed(40.0f32.to_radians(), SIZE[0] as f32 / SIZE[1] as f32, 0.05);
+    let models: Vec<Mat4> = (0..6)
+        .map(|k| {
+            let angle = k as f32 * 1.1;
+            let position = Vec3::new(0.45 * angle.cos(), 0.15 * (k % 3) as f32, 0.45 * angle.sin());
+            let rotation = Quat::from_euler(glam::EulerRot::XYZ, 0.4 * (k as f32 - 2.5), 0.9 * k as f32, 0.2);
+            Mat4::from_scale_rotation_translation(Vec3::splat(0.55 + 0.08 * k as f32), rotation, position)
+        })
+        .collect();
+    let instanced =
+        render_colour(&scene, &frame(&scene, Mat4::IDENTITY, view_from_world, clip_from_view), Some(&models));
+    let shape_box = scene.maps.shape_box(&scene.project.params);
+    // Per instance: its single GPU render, and per pixel its CPU hit's and proxy face's
+    // distances along the view axis (None where it has none).
+    struct Alone {
+        colour: Vec<u8>,
+        hit: Vec<Option<f32>>,
+        face: Vec<Option<f32>>,
+    }
+    let alone: Vec<Alone> = models
+        .iter()
+        .map(|&model| {
+            let frame = frame(&scene, model, view_from_world, clip_from_view);
+            let colour = render_colour(&scene, &frame, None);
+            let view_distance = |p: Vec3| -(view_from_world * model * p.extend(1.0)).z;
+            let cpu = render_cpu(&scene.maps, &frame, &shape_box);
+            let hit = cpu
+                .aov
+                .iter()
+                .map(|a| (a[0] != 0.0).then(|| view_distance(Vec3::new(a[1], a[2], a[3]))))
+                .collect();
+            let shader = CpuShader::with_proxy(&frame, &scene.maps, &shape_box);
+            let face = (0..(SIZE[0] * SIZE[1]) as usize)
+                .map(|i| {
+                    let pixel = glam::Vec2::new(
+                        (i % SIZE[0] as usize) as f32 + 0.5,
+                        (i / SIZE[0] as usize) as f32 + 0.5,
+                    );
+                    shader.proxy_point(pixel).map(view_distance)
+                })
+                .collect();
+            Alone { colour, hit, face }
+        })
+        .collect();
+    let (mut compared, mut equal, mut contested, mut contested_equal) = (0usize, 0usize, 0usize, 0usize);
+    fn texel(a: &Alone, i: usize) -> &[u8] {
+        &a.colour[4 * i..4 * i + 4]
+    }
+    for i in 0..(SIZE[0] * SIZE[1]) as usize {
+        // Pixels where a GPU single render and the CPU twin disagree on the hit are left out.
+        if alone.iter().any(|a| (texel(a, i)[3] > 0) != a.hit[i].is_some()) {
+            continue;
+        }
+        let mut hits: Vec<(f32, usize)> =
+            alone.iter().enumerate().filter_map(|(k, a)| a.hit[i].map(|d| (d, k))).collect();
+        hits.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if hits.len() >= 2 && hits[1].0 - hits[0].0 < 1e-3 {
+            continue; // a tie between two surfaces
+        }
+        let expected: &[u8] = match hits.first() {
+            Some(&(_, k)) => texel(&alone[k], i),
+            None => &[0, 0, 0, 0],
+        };
+        let same = instanced[4 * i..4 * i + 4].iter().zip(expected).all(|(x, y)| x.abs_diff(*y) <= 1);
+        compared += 1;
+        equal += same as usize;
+        // Contested: of the instances hit here, the nearest proxy face is not the nearest hit's.
+        let nearest_face = hits
+            .iter()
+            .map(|&(_, k)| (alone[k].face[i].unwrap_or(f32::INFINITY), k))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let (Some(&(_, nearest_hit)), Some((_, face_owner))) = (hits.first(), nearest_face)
+            && face_owner != nearest_hit
+        {
+            contested += 1;
+            contested_equal += same as usize;
+        }
+    }
+    println!(
+        "instances: {equal} of {compared} pixels as the nearest hit's single render; contested (the nearer proxy face is the farther hit's): {contested_equal} of {contested}"
+    );
+    assert!(contested > 100, "the scene must hold pixels a proxy depth test gets wrong");
+    assert!(equal as f64 >= 0.998 * compared as f64 && contested_equal as f64 >= 0.99 * contested as f64);
+}

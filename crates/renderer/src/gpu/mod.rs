@@ -11,7 +11,7 @@ use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, SolidUniforms, ViewUniforms}
 use crate::hull::{HULL_TRIANGLES, HULL_VERTICES, ShapeHull};
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps, ShapeTexels};
-use crate::shader::REVOLUTION_WGSL;
+use crate::shader::{INSTANCES_WGSL, REVOLUTION_WGSL};
 use crate::solid::ShapeBox;
 
 mod offscreen;

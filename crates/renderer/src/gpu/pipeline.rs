@@ -130,11 +130,24 @@ impl ViewportPipeline {
         Self { pipelines, layout }
     }
 
-    /// The same for instances anywhere (`vs_instanced`, [`FrameResources::draw_instanced`]),
-    /// with the reversed-Z depth test so that instances hide each other.
+    /// The same for instances anywhere (`vs_instanced`, [`FrameResources::draw_instanced`]):
+    /// `fs_instances` writes each hit's depth, tested in reversed Z, so that instances hide
+    /// each other by their surfaces.
     pub fn instanced(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
-        let (pipelines, layout) =
-            build_pipelines(device, "revbump instances", "fs_viewport", &[format], Some(depth_state()), true);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("revolution.wgsl + instances.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(format!("{REVOLUTION_WGSL}\n{INSTANCES_WGSL}").into()),
+        });
+        let layout = bind_group_layout(device);
+        let pipeline_layout = frame_pipeline_layout(device, "revbump instances", &layout);
+        let stages = ProxyStages {
+            module: &module,
+            layout: &pipeline_layout,
+            fragment_entry: "fs_instances",
+            instanced: true,
+        };
+        let pipelines =
+            build_proxy_pipelines(device, "revbump instances", &stages, &[format], Some(depth_state()));
         Self { pipelines, layout }
     }
 }
@@ -245,6 +258,28 @@ pub(super) fn build_pipelines(
     let module = revolution_module(device);
     let layout = bind_group_layout(device);
     let pipeline_layout = frame_pipeline_layout(device, label, &layout);
+    let stages = ProxyStages { module: &module, layout: &pipeline_layout, fragment_entry, instanced };
+    (build_proxy_pipelines(device, label, &stages, formats, depth_stencil), layout)
+}
+
+/// What a proxy pipeline runs: the compiled module and pipeline layout, the fragment entry, and
+/// whether the vertex stage is `vs_instanced` (with its instance buffer) or `vs_main`.
+struct ProxyStages<'a> {
+    module: &'a wgpu::ShaderModule,
+    layout: &'a wgpu::PipelineLayout,
+    fragment_entry: &'a str,
+    instanced: bool,
+}
+
+/// Both cull modes of the proxy pipeline `stages` describes, one colour target per format (no
+/// blending), an optional depth state.
+fn build_proxy_pipelines(
+    device: &wgpu::Device,
+    label: &str,
+    stages: &ProxyStages<'_>,
+    formats: &[wgpu::TextureFormat],
+    depth_stencil: Option<wgpu::DepthStencilState>,
+) -> ProxyPipelines {
     let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
     let targets: Vec<_> = formats
         .iter()
@@ -255,19 +290,19 @@ pub(super) fn build_pipelines(
     let pipeline = |culled| {
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(label),
-            layout: Some(&pipeline_layout),
+            layout: Some(stages.layout),
             vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some(if instanced { "vs_instanced" } else { "vs_main" }),
+                module: stages.module,
+                entry_point: Some(if stages.instanced { "vs_instanced" } else { "vs_main" }),
                 compilation_options: Default::default(),
-                buffers: &vertex_buffers[..if instanced { 2 } else { 1 }],
+                buffers: &vertex_buffers[..if stages.instanced { 2 } else { 1 }],
             },
             primitive: proxy_primitive(culled),
             depth_stencil: depth_stencil.clone(),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(fragment_entry),
+                module: stages.module,
+                entry_point: Some(stages.fragment_entry),
                 compilation_options: Default::default(),
                 targets: &targets,
             }),
@@ -275,7 +310,5 @@ pub(super) fn build_pipelines(
             cache: None,
         })
     };
-    let pipelines =
-        ProxyPipelines { front_faces: pipeline(wgpu::Face::Back), back_faces: pipeline(wgpu::Face::Front) };
-    (pipelines, layout)
+    ProxyPipelines { front_faces: pipeline(wgpu::Face::Back), back_faces: pipeline(wgpu::Face::Front) }
 }

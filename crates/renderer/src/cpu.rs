@@ -8,7 +8,10 @@ use glam::{BVec3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use rayon::prelude::*;
 
 use crate::environment;
-use crate::frame::{BACKGROUND_SRGB8, FrameUniforms, REFINE_SETTLED, ViewUniforms};
+use crate::frame::{
+    BACKGROUND_SRGB8, FrameUniforms, PLANAR_CAP, PLANAR_MIN_SLOPE, PLANAR_OVERSHOOT, PLANAR_REACH_TEXELS,
+    REFINE_SETTLED, ViewUniforms,
+};
 use crate::hull::ShapeHull;
 use crate::image::RenderImage;
 use crate::maps::{ReliefTexels, RenderMaps};
@@ -218,6 +221,28 @@ impl<'a> CpuShader<'a> {
         Vec3::new(f, slab, d - e)
     }
 
+    /// [`Self::field`] and, in w, −∇f · `dir`; see the shader's `field_slope`.
+    pub fn field_slope(&self, p: Vec3, dir: Vec3) -> Vec4 {
+        let e = self.variant.x;
+        let b = self.variant.y;
+        let c = self.variant.z;
+        let r = Vec2::new(p.x, p.z).length();
+        let dist = self.distance_at(r, p.y);
+        let depth = self.profile.x - p.y;
+        let f = dist.x - e - b * depth.clamp(0.0, c);
+        let slab = (self.profile.y - e - p.y).max(p.y - self.profile.x - e);
+        let mut g = Vec2::new(dist.y, dist.z);
+        let g_length = g.length();
+        if g_length > 0.0 {
+            g /= g_length;
+        }
+        let along_radial =
+            if r > 1.0e-7 { Vec2::new(p.x, p.z).dot(Vec2::new(dir.x, dir.z)) / r } else { 0.0 };
+        let bevel = if depth > 0.0 && depth < c { b } else { 0.0 };
+        let slope = -(g.x * along_radial + (g.y + bevel) * dir.y);
+        Vec4::new(f, slab, dist.x - e, slope)
+    }
+
     fn inside_value(&self, p: Vec3) -> f32 {
         let v = self.field(p);
         v.x.max(v.y)
@@ -256,7 +281,7 @@ impl<'a> CpuShader<'a> {
     }
 
     /// The ray march of one ray, smallest step's pixel term `footprint`; see the shader's
-    /// `march`.
+    /// `march` (planar steps included).
     pub fn march(&self, origin: Vec3, dir: Vec3, footprint: Vec2) -> March {
         let mut result = March { hit: false, t: 0.0, steps: 0 };
         let span = self.box_interval(origin, dir);
@@ -265,35 +290,64 @@ impl<'a> CpuShader<'a> {
         }
         let epsilon = self.decode.w;
         let min_step = self.steps.x;
+        let rgba8 = (self.flags.z as u32) & 1 != 0;
+        let planar_reach =
+            if self.flags.x == 1.0 || rgba8 { 0.0 } else { PLANAR_REACH_TEXELS / self.domain.x };
         let mut t = span.x;
         let mut t_outside = t;
         let (mut value_outside, mut value_inside) = (0.0f32, 0.0f32);
         let mut inside = false;
+        let (mut planar_bound, mut planar_step) = (-1.0f32, 0.0f32);
+        let mut narrow = 4.0 * min_step;
         for _ in 0..self.counts.z as u32 {
             let p = origin + t * dir;
             let centre = self.cell_centre(p);
-            let v = self.field(Self::local(p, centre));
+            let v = self.field_slope(Self::local(p, centre), dir);
             result.steps += 1;
-            let bound = self.step_bound(v, dir);
+            let bound = self.step_bound(v.xyz(), dir);
             let value = v.x.max(v.y);
             // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
-            if bound < epsilon || value < 0.0 {
+            if value < 0.0 {
                 result.hit = true;
-                inside = value < 0.0;
+                inside = true;
                 value_inside = value;
+                if planar_bound >= 0.0 {
+                    narrow = narrow.max(t - t_outside);
+                }
+                break;
+            }
+            if planar_bound >= 0.0 && planar_bound + bound < planar_step && v.w <= 0.0 {
+                t = t_outside + planar_bound;
+                planar_bound = -1.0;
+                continue;
+            }
+            if bound < epsilon {
+                result.hit = true;
                 break;
             }
             t_outside = t;
             value_outside = value;
             let least = min_step.max(footprint.x + t * footprint.y);
-            t += bound.max(least).min(self.cell_exit(p, centre, dir) + 0.01 * min_step);
+            let mut step = bound.max(least);
+            planar_bound = -1.0;
+            if bound < planar_reach && v.x >= v.y && v.w > PLANAR_MIN_SLOPE {
+                let planar = (PLANAR_OVERSHOOT * v.x / v.w).min(PLANAR_CAP * bound).min(span.y - t);
+                if planar > step {
+                    step = planar;
+                    planar_bound = bound;
+                }
+            }
+            step = step.min(self.cell_exit(p, centre, dir) + 0.01 * min_step);
+            planar_step = step;
+            t += step;
             if t > span.y {
                 break;
             }
         }
         if result.hit && inside {
             let evaluations;
-            (t, evaluations) = self.refine(origin, dir, [t_outside, t], [value_outside, value_inside]);
+            (t, evaluations) =
+                self.refine(origin, dir, [t_outside, t], [value_outside, value_inside], narrow);
             result.steps += evaluations;
         }
         result.t = t;
@@ -301,10 +355,16 @@ impl<'a> CpuShader<'a> {
     }
 
     /// The surface inside a bracket and the evaluations spent; see the shader's `refine`.
-    fn refine(&self, origin: Vec3, dir: Vec3, bracket: [f32; 2], values: [f32; 2]) -> (f32, u32) {
+    fn refine(
+        &self,
+        origin: Vec3,
+        dir: Vec3,
+        bracket: [f32; 2],
+        values: [f32; 2],
+        narrow: f32,
+    ) -> (f32, u32) {
         let ([mut lo, mut hi], [mut f_lo, mut f_hi]) = (bracket, values);
         let mut side = 0;
-        let narrow = 4.0 * self.steps.x;
         let settled = REFINE_SETTLED * self.decode.w;
         let refinement = self.counts.w as u32;
         for k in 0..refinement {
@@ -666,7 +726,7 @@ mod ground_tests {
     use super::*;
 
     #[test]
-    fn the_ground_constants_are_the_shaders() {
+    fn the_ground_and_march_constants_are_the_shaders() {
         let wgsl = crate::shader::REVOLUTION_WGSL;
         for line in [
             format!("const GROUND_EXTENT: f32 = {GROUND_EXTENT:?};"),
@@ -676,6 +736,11 @@ mod ground_tests {
             ),
             format!("const GROUND_SHADOW_SOFTNESS: f32 = {GROUND_SHADOW_SOFTNESS:?};"),
             format!("const SHADOW_SOFTNESS: f32 = {SHADOW_SOFTNESS:?};"),
+            format!("const PLANAR_REACH_TEXELS: f32 = {PLANAR_REACH_TEXELS:?};"),
+            format!("const PLANAR_CAP: f32 = {PLANAR_CAP:?};"),
+            format!("const PLANAR_OVERSHOOT: f32 = {PLANAR_OVERSHOOT:?};"),
+            format!("const PLANAR_MIN_SLOPE: f32 = {PLANAR_MIN_SLOPE:?};"),
+            format!("const REFINE_SETTLED: f32 = {REFINE_SETTLED:?};"),
         ] {
             assert!(wgsl.contains(&line), "revolution.wgsl lacks `{line}`");
         }

@@ -21,6 +21,21 @@ pub const HIT_EPSILON_TEXELS: f32 = 0.01;
 /// `REFINE_SETTLED`).
 pub const REFINE_SETTLED: f32 = 0.01;
 
+/// Planar steps reach this far from the surface, texels: within it a march step goes to where
+/// the ray meets the surface's tangent plane (the shader's `march`), beyond it sphere tracing's
+/// bound is already a long step.
+pub const PLANAR_REACH_TEXELS: f32 = 8.0;
+/// A planar step is at most this many times the safe bound: it passes through solid only where
+/// the ray's chord through it lies within those few bounds of another surface, and a step that
+/// may have done so (landed outside, uncovered by its bounds, f rising) is taken back.
+pub const PLANAR_CAP: f32 = 4.0;
+/// A planar step goes this much beyond the tangent plane's crossing, so that it tends to land
+/// just inside a convex surface (which lies behind its tangent plane) and be refined there.
+pub const PLANAR_OVERSHOOT: f32 = 1.05;
+/// Planar steps are taken only where f falls at least this fast along the ray (−∇f · dir):
+/// nearly tangent rays would aim at a crossing far away.
+pub const PLANAR_MIN_SLOPE: f32 = 0.05;
+
 /// The smallest march step, texels: bounds the iterations spent on grazing rays; a step through
 /// the surface is caught by the sign of f and refined (the shader's `refine`).
 pub const MIN_STEP_TEXELS: f32 = 0.1;

@@ -52,6 +52,12 @@ const TAU: f32 = 6.28318530717958647692;
 const SHADOW_ITERATIONS: u32 = 48u;
 // REFINE_SETTLED of frame.rs.
 const REFINE_SETTLED: f32 = 0.01;
+// The planar steps of frame.rs (PLANAR_REACH_TEXELS, PLANAR_CAP, PLANAR_OVERSHOOT,
+// PLANAR_MIN_SLOPE); see `march`.
+const PLANAR_REACH_TEXELS: f32 = 8.0;
+const PLANAR_CAP: f32 = 4.0;
+const PLANAR_OVERSHOOT: f32 = 1.05;
+const PLANAR_MIN_SLOPE: f32 = 0.05;
 const SHADOW_SOFTNESS: f32 = 8.0;
 // The studio environment of environment.rs: sky from horizon to zenith over a dark floor.
 const SKY_ZENITH: vec3<f32> = vec3<f32>(1.0, 1.0, 1.0);
@@ -211,6 +217,34 @@ fn field(p: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(f, slab, d - e);
 }
 
+// `field` and, in w, how fast f falls along the unit direction dir: −∇f · dir, the gradient of
+// f = d − e − b·clamp(depth, 0, c) from the map's unit gradient (the march's planar steps).
+fn field_slope(p: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
+    let e = solid.variant.x;
+    let b = solid.variant.y;
+    let c = solid.variant.z;
+    let r = length(p.xz);
+    let dist = distance_at(r, p.y);
+    let depth = solid.profile.x - p.y;
+    let f = dist.x - e - b * clamp(depth, 0.0, c);
+    let slab = max(solid.profile.y - e - p.y, p.y - solid.profile.x - e);
+    var g = dist.yz;
+    let g_length = length(g);
+    if g_length > 0.0 {
+        g = g / g_length;
+    }
+    var along_radial = 0.0;
+    if r > 1.0e-7 {
+        along_radial = dot(p.xz, dir.xz) / r;
+    }
+    var bevel = 0.0;
+    if depth > 0.0 && depth < c {
+        bevel = b;
+    }
+    let slope = -(g.x * along_radial + (g.y + bevel) * dir.y);
+    return vec4<f32>(f, slab, dist.x - e, slope);
+}
+
 // The implicit function of the solid, max(f, slab): negative inside.
 fn inside_value(p: vec3<f32>) -> f32 {
     let v = field(p);
@@ -255,8 +289,15 @@ struct March {
 
 // Ray march through the box: bounded steps on the distance field (never shorter than the
 // minimum step nor than `footprint` = (a, b) → a + b·t, a fraction of the pixel's width at t;
-// never past a cell wall), a hit when the bound drops below ε; a step that went
-// inside is refined by bisection between the last outside and the inside point.
+// never past a cell wall), a hit when the bound drops below ε; a step that went inside is
+// refined between the last outside and the inside point.
+//
+// Planar steps (safe stepping, float and half-float maps): within PLANAR_REACH_TEXELS of the surface, where sphere tracing
+// closes in only geometrically (slowest along grazing rays), a step goes to where the ray meets
+// the tangent plane of the surface, f / (−∇f · dir), PLANAR_OVERSHOOT beyond it (so that it
+// tends to land inside and be refined) and at most PLANAR_CAP bounds. A planar step that landed
+// outside, its two bounds not covering it, with f rising along the ray (the nearest surface
+// behind, as after passing through a thin part) is taken back to the bound's safe step.
 fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     var result = March(false, 0.0, 0u);
     let span = box_interval(origin, dir);
@@ -265,37 +306,74 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     }
     let epsilon = solid.decode.w;
     let min_step = solid.steps.x;
+    // Planar steps with safe stepping on float and half-float maps (an RGBA8 map's 8-bit
+    // gradient tilts the tangent plane by up to half a degree).
+    var planar_reach = PLANAR_REACH_TEXELS / solid.shape_domain.x;
+    if solid.flags.x == 1.0 || (u32(solid.flags.z) & 1u) != 0u {
+        planar_reach = 0.0;
+    }
     var t = span.x;
     var t_outside = t;
     var value_outside = 0.0;
     var value_inside = 0.0;
     var inside = false;
+    // The bound before the last step and that step, where it was a planar one; else −1.
+    var planar_bound = -1.0;
+    var planar_step = 0.0;
+    // Brackets up to this wide are refined by regula falsi, wider ones first bisected.
+    var narrow = 4.0 * min_step;
     let iterations = u32(solid.counts.z);
     for (var i = 0u; i < iterations; i += 1u) {
         let p = origin + t * dir;
         let centre = cell_centre(p);
         let local = p - vec3<f32>(centre.x, 0.0, centre.y);
-        let v = field(local);
+        let v = field_slope(local, dir);
         result.steps += 1u;
-        let bound = step_bound(v, dir);
+        let bound = step_bound(v.xyz, dir);
         let value = max(v.x, v.y);
         // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
-        if bound < epsilon || value < 0.0 {
+        if value < 0.0 {
             result.hit = true;
-            inside = value < 0.0;
+            inside = true;
             value_inside = value;
+            // A planar step's bracket ends just past the surface, on a nearly flat f:
+            // regula falsi from the start.
+            if planar_bound >= 0.0 {
+                narrow = max(narrow, t - t_outside);
+            }
+            break;
+        }
+        if planar_bound >= 0.0 && planar_bound + bound < planar_step && v.w <= 0.0 {
+            t = t_outside + planar_bound;
+            planar_bound = -1.0;
+            continue;
+        }
+        if bound < epsilon {
+            result.hit = true;
             break;
         }
         t_outside = t;
         value_outside = value;
         let least = max(min_step, footprint.x + t * footprint.y);
-        t += min(max(bound, least), cell_exit(p, centre, dir) + 0.01 * min_step);
+        var step = max(bound, least);
+        planar_bound = -1.0;
+        if bound < planar_reach && v.x >= v.y && v.w > PLANAR_MIN_SLOPE {
+            // Not past the box's far side (a safe step may go there: nothing lies beyond).
+            let planar = min(min(PLANAR_OVERSHOOT * v.x / v.w, PLANAR_CAP * bound), span.y - t);
+            if planar > step {
+                step = planar;
+                planar_bound = bound;
+            }
+        }
+        step = min(step, cell_exit(p, centre, dir) + 0.01 * min_step);
+        planar_step = step;
+        t += step;
         if t > span.y {
             break;
         }
     }
     if result.hit && inside {
-        let refined = refine(origin, dir, vec2<f32>(t_outside, t), vec2<f32>(value_outside, value_inside));
+        let refined = refine(origin, dir, vec2<f32>(t_outside, t), vec2<f32>(value_outside, value_inside), narrow);
         t = refined.x;
         result.steps += u32(refined.y);
     }
@@ -304,19 +382,19 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
 }
 
 // The surface between t_outside (implicit value f_out > 0) and t_inside (f_in < 0), with at
-// most `counts.w` evaluations: bisection while the bracket is wider than a few minimum steps (a
-// secant there may land far from the surface), regula falsi (Illinois rule) once it is narrow,
+// most `counts.w` evaluations: bisection while the bracket is wider than `narrow` (four minimum
+// steps, or a planar step's bracket: a secant on a wide bracket from a sphere-traced step may
+// land far from the surface), regula falsi (Illinois rule) once it is narrow,
 // where the field is nearly linear; then the secant root of the last bracket, which alone is as
 // accurate as eight bisections on a bracket one minimum step wide. An evaluation within
 // REFINE_SETTLED hit tolerances of 0 is the surface (a hundredth of the hit tolerance: far
 // below the map's reconstruction error) and ends the search. Returns (t, evaluations).
-fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>) -> vec2<f32> {
+fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f32>, narrow: f32) -> vec2<f32> {
     var lo = bracket.x;
     var hi = bracket.y;
     var f_lo = values.x;
     var f_hi = values.y;
     var side = 0;
-    let narrow = 4.0 * solid.steps.x;
     let settled = REFINE_SETTLED * solid.decode.w;
     let refinement = u32(solid.counts.w);
     for (var k = 0u; k < refinement; k += 1u) {

@@ -122,13 +122,13 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
     let mut target = ScaledViewport::new(&context.device, wgpu::TextureFormat::Rgba8Unorm);
     println!("adapter: {}", context.describe());
     println!(
-        "one step = stroke segment + changed pixels to the bake thread + bake + texture upload (queue waited on), then the viewport's frame ({} × {} panel, the example's camera, default quality) at the editor's preview size and at full size; {steps} steps per size; revolution variant, float maps\n",
+        "one step = stroke segment + changed pixels to the bake thread + bake + texture upload (queue waited on), then the viewport's frame ({} × {} panel, the example's camera, default quality) at the editor's preview size and at full size; {steps} steps per size; revolution variant, float maps; the last column: the full frame on the exact map before the stroke (read unclamped: median of 3)\n",
         VIEWPORT[0], VIEWPORT[1]
     );
     println!(
-        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | GPU-free + upload p50 ms | p95 ms | first step ms | + preview frame p95 ms (size at the end) | + full frame p95 ms |"
+        "| size | path | stroke ms (median) | bake ms (median) | upload ms (median) | GPU-free + upload p50 ms | p95 ms | first step ms | + preview frame p95 ms (size at the end) | + full frame p95 ms | full frame before the stroke ms |"
     );
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     // The viewport's frame at `size`: uniforms for that size, marched into a texture, waited on.
     let render = |gpu: &FrameResources, maps: &RenderMaps, size: [u32; 2], target: &mut ScaledViewport| {
         let shape_box = maps.shape_box(&Params::default());
@@ -194,8 +194,8 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             // it, then following each step's time as the viewport follows its frames' times.
             let mut full_frame: Vec<f64> =
                 (0..3).map(|_| render(&gpu, &ui_maps, VIEWPORT, &mut target)).collect::<Result<_, _>>()?;
-            let mut preview_scale =
-                preview::initial_scale(VIEWPORT, Some((median(&mut full_frame), VIEWPORT)));
+            let exact_frame_ms = median(&mut full_frame);
+            let mut preview_scale = preview::initial_scale(VIEWPORT, Some((exact_frame_ms, VIEWPORT)));
             let mut preview_size = VIEWPORT;
             let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
             let scale = side as f32;
@@ -270,13 +270,13 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             with_full.sort_by(f64::total_cmp);
             let frames = match path {
                 PreviewPath::LivePatch => format!(
-                    "{:.1} ({} × {}) | {:.1}",
+                    "{:.1} ({} × {}) | {:.1} | {exact_frame_ms:.1}",
                     percentile(&with_preview, 0.95),
                     preview_size[0],
                     preview_size[1],
                     percentile(&with_full, 0.95)
                 ),
-                PreviewPath::FullBake => "— | —".to_owned(),
+                PreviewPath::FullBake => format!("— | — | {exact_frame_ms:.1}"),
             };
             println!(
                 "| {side}² | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {first_step:.1} | {frames} |",

@@ -3,8 +3,8 @@
 //!
 //! The mesh is the profile's outline simplified to ½ texel and revolved with enough segments
 //! that the chord sag stays within ½ texel (`profile_painter::contour::lathe_mesh`): its
-//! silhouette error is at most about ½ texel, while the ray march (Balanced preset) measured
-//! 0.02 texel median (`docs/accuracy.md`), so the comparison favours the mesh. Copies are the
+//! silhouette error is at most about ½ texel, while the ray march at [`QUALITY`] measured
+//! 0.008 texel median (`docs/accuracy.md`), so the comparison favours the mesh. Copies are the
 //! renderer's repetition (one box, nx × nz cells) against hardware instancing of the mesh; both
 //! write one colour target (the mesh also a depth buffer), neither has micro-relief. A second
 //! table places the copies anywhere ([`crate::bench_instances`]).
@@ -12,9 +12,16 @@
 use anyhow::Context as _;
 use renderer::gpu::{COLOUR_FORMAT, FrameResources, GpuContext, ViewportPipeline, texture_2d};
 use renderer::gpu_mesh::MeshBaseline;
-use renderer::{FrameSettings, FrameUniforms, MapPrecision, Params, Quality, RenderMaps};
+use renderer::{FrameSettings, FrameUniforms, MapPrecision, Params, Quality, RenderMaps, Stepping};
 
 const SIZE: [u32; 2] = [800, 600];
+
+/// The march's quality here: 64 iterations, no refinement, safe stepping, float maps. Not the
+/// measured *Balanced* preset (32 iterations), which is chosen on one object: across the
+/// 100 × 100 grid a ray crosses many cells, each crossing costing a step, and 32 iterations
+/// left 15 % of the mesh's pixels uncovered (38 985 of 46 154).
+const QUALITY: Quality =
+    Quality { iterations: 64, refinement: 0, stepping: Stepping::Safe, precision: MapPrecision::Float };
 
 fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(f64::total_cmp);
@@ -66,10 +73,7 @@ pub fn bench_mesh(frames: u32) -> anyhow::Result<()> {
     let estimate = profile_painter::contour::lathe_estimate(profile, 0.5).context("empty")?;
     let base = Params { bump: 0.0, ..Params::default() };
     let maps = RenderMaps::bake(profile, None, &base, MapPrecision::Float).context("empty")?;
-    let quality = renderer::presets::quality_presets()
-        .into_iter()
-        .find(|p| p.name == "Balanced")
-        .map_or(Quality::default(), |p| p.quality);
+    let quality = QUALITY;
     let pipeline = ViewportPipeline::new(&context.device, COLOUR_FORMAT);
     println!("adapter: {}", context.describe());
     println!(

@@ -199,7 +199,7 @@ fn shaders_validate_and_the_manifest_lists_every_file() {
         assert_eq!(std::fs::metadata(dir.path().join(&file.name)).unwrap().len() as usize, file.bytes);
     }
     assert_eq!(manifest["uniforms"]["view"]["size_bytes"], 208);
-    assert_eq!(manifest["uniforms"]["solid"]["size_bytes"], 208);
+    assert_eq!(manifest["uniforms"]["solid"]["size_bytes"], 224);
 }
 
 #[test]

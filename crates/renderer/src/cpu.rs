@@ -211,36 +211,36 @@ impl<'a> CpuShader<'a> {
 
     /// (f, slab, d − e) at a cell-local point.
     pub fn field(&self, p: Vec3) -> Vec3 {
+        self.field_of(p, self.distance_at(Vec2::new(p.x, p.z).length(), p.y).x)
+    }
+
+    /// [`Self::field`] at `p` from its distance `d`; see the shader's `field_of`.
+    fn field_of(&self, p: Vec3, d: f32) -> Vec3 {
         let e = self.variant.x;
-        let b = self.variant.y;
-        let c = self.variant.z;
-        let d = self.distance_at(Vec2::new(p.x, p.z).length(), p.y).x;
         let depth = self.profile.x - p.y;
-        let f = d - e - b * depth.clamp(0.0, c);
+        let f = d - e - self.variant.y * depth.clamp(0.0, self.variant.z);
         let slab = (self.profile.y - e - p.y).max(p.y - self.profile.x - e);
         Vec3::new(f, slab, d - e)
     }
 
-    /// [`Self::field`] and, in w, −∇f · `dir`; see the shader's `field_slope`.
-    pub fn field_slope(&self, p: Vec3, dir: Vec3) -> Vec4 {
-        let e = self.variant.x;
-        let b = self.variant.y;
-        let c = self.variant.z;
-        let r = Vec2::new(p.x, p.z).length();
-        let dist = self.distance_at(r, p.y);
-        let depth = self.profile.x - p.y;
-        let f = dist.x - e - b * depth.clamp(0.0, c);
-        let slab = (self.profile.y - e - p.y).max(p.y - self.profile.x - e);
+    /// ∇f at `p` from its [`Self::distance_at`], not unit; see the shader's `f_gradient`.
+    fn f_gradient(&self, p: Vec3, dist: Vec3) -> Vec3 {
         let mut g = Vec2::new(dist.y, dist.z);
         let g_length = g.length();
         if g_length > 0.0 {
             g /= g_length;
         }
-        let along_radial =
-            if r > 1.0e-7 { Vec2::new(p.x, p.z).dot(Vec2::new(dir.x, dir.z)) / r } else { 0.0 };
-        let bevel = if depth > 0.0 && depth < c { b } else { 0.0 };
-        let slope = -(g.x * along_radial + (g.y + bevel) * dir.y);
-        Vec4::new(f, slab, dist.x - e, slope)
+        let r = Vec2::new(p.x, p.z).length();
+        let radial = if r > 1.0e-7 { Vec2::new(p.x, p.z) / r } else { Vec2::ZERO };
+        let depth = self.profile.x - p.y;
+        let bevel = if depth > 0.0 && depth < self.variant.z { self.variant.y } else { 0.0 };
+        Vec3::new(g.x * radial.x, g.y + bevel, g.x * radial.y)
+    }
+
+    /// [`Self::field`] and, in w, −∇f · `dir`; see the shader's `field_slope`.
+    pub fn field_slope(&self, p: Vec3, dir: Vec3) -> Vec4 {
+        let dist = self.distance_at(Vec2::new(p.x, p.z).length(), p.y);
+        self.field_of(p, dist.x).extend(-self.f_gradient(p, dist).dot(dir))
     }
 
     fn inside_value(&self, p: Vec3) -> f32 {
@@ -396,12 +396,8 @@ impl<'a> CpuShader<'a> {
     /// Unit geometric normal at a cell-local point; see the shader.
     pub fn geometric_normal(&self, p: Vec3, dir: Vec3) -> Vec3 {
         let e = self.variant.x;
-        let b = self.variant.y;
-        let c = self.variant.z;
-        let r = Vec2::new(p.x, p.z).length();
-        let dist = self.distance_at(r, p.y);
-        let depth = self.profile.x - p.y;
-        let f = dist.x - e - b * depth.clamp(0.0, c);
+        let dist = self.distance_at(Vec2::new(p.x, p.z).length(), p.y);
+        let f = self.field_of(p, dist.x).x;
         let above = p.y - self.profile.x - e;
         let below = self.profile.y - e - p.y;
         if above >= f && above >= below {
@@ -410,14 +406,7 @@ impl<'a> CpuShader<'a> {
         if below >= f {
             return -Vec3::Y;
         }
-        let mut g = Vec2::new(dist.y, dist.z);
-        let g_length = g.length();
-        if g_length > 0.0 {
-            g /= g_length;
-        }
-        let radial = if r > 1.0e-7 { Vec2::new(p.x, p.z) / r } else { Vec2::ZERO };
-        let bevel = if depth > 0.0 && depth < c { b } else { 0.0 };
-        let n = Vec3::new(g.x * radial.x, g.y + bevel, g.x * radial.y);
+        let n = self.f_gradient(p, dist);
         let n_length = n.length();
         if n_length < 1.0e-12 {
             return -dir;

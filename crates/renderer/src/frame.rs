@@ -116,6 +116,10 @@ pub struct SolidUniforms {
     /// Stepping (0 safe, 1 paper), shadows (0/1), RGBA8 layouts (bit 0 shape map, bit 1 depth
     /// map), write misses (0/1).
     pub flags: [f32; 4],
+    /// While painting: the rectangle of shape-map texels (x0, y0, x1, y1, domain coordinates)
+    /// holding every changed site, beyond whose band the clamp is the distance from it
+    /// ([`RenderMaps::live_changed`]); zeros (unused) for an exact map.
+    pub live: [f32; 4],
 }
 
 /// Both uniform blocks of a frame.
@@ -301,6 +305,13 @@ impl SolidUniforms {
                 (maps.is_rgba8() as u32 | (maps.relief_is_rgba8() as u32) << 1) as f32,
                 if write_misses { 1.0 } else { 0.0 },
             ],
+            live: match maps.live_band_texels {
+                Some(_) => {
+                    let rect = maps.live_changed;
+                    [rect.x0 as f32, rect.y0 as f32, rect.x1 as f32, rect.y1 as f32]
+                }
+                None => [0.0; 4],
+            },
         }
     }
 }

@@ -16,6 +16,18 @@
 //! a stroke re-bakes its window like any other instead of rewriting the whole map. When the
 //! stroke ends, the caller bakes the exact unclamped map again.
 //!
+//! Beyond the band the clamp loosens with the distance from the stroke: let R be the rectangle
+//! of texels holding every site the stroke's steps changed (the union of D ⊕ m, two texels to
+//! spare for a site's segment beyond its pixel; [`RenderMaps::live_changed`]). A texel is read
+//! clamped to c = max(band, its distance from R). No changed site lies nearer than that, so
+//! wherever the texel's stored distance is below c it is the new field's; where it is not, the
+//! new field is at least c. The read value is therefore min(|d_new|, c), exactly as a full
+//! bake of the new profile clamped the same way, and the march away from the stroke keeps
+//! steps as long as on an exact map. (Within band of R, c is the band, which also holds every
+//! patched window, whose texels beyond the band are not the new field's.) Any clamp between
+//! the band and c reads the new field's value clamped to it too, so the renderer computes one
+//! per bilinear sample, the sample's distance from R less 1.5 texels, for its four texels.
+//!
 //! Patches are made in the 32-bit float layout only; RGBA8 and half-float maps are re-baked
 //! whole ([`LiveMaps::patch`] says so by returning `None`), as is a step that changes the
 //! map's padding (the solid grew beyond what the padding covers).
@@ -23,7 +35,7 @@
 use profile_painter::bake::{MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap};
 use profile_painter::{DirtyRect, HeightMap, Profile};
 
-use crate::maps::{RenderMaps, ShapeTexels};
+use crate::maps::{RenderMaps, ShapeTexels, live_clamp};
 use crate::scene::{MapPrecision, Params};
 use crate::solid::SolidExtent;
 
@@ -50,6 +62,9 @@ pub struct ShapePatch {
     pub extent: SolidExtent,
     /// The band the maps are read clamped to from this step on, texels.
     pub band_texels: f32,
+    /// The rectangle of texels (domain coordinates) holding every site changed since the last
+    /// exact bake, as [`RenderMaps::live_changed`] after this step.
+    pub changed: DirtyRect,
 }
 
 /// Float maps that follow edits by patches (see the module notes).
@@ -59,6 +74,8 @@ pub struct LiveMaps {
     exact: bool,
     /// The band the map is read clamped to while not exact, texels.
     band: f32,
+    /// While not exact: the texels holding every changed site ([`RenderMaps::live_changed`]).
+    changed: DirtyRect,
     baker: ShapeBaker,
     crop: ShapeMap,
 }
@@ -68,6 +85,7 @@ impl RenderMaps {
     /// the map is read clamped to the patch's band.
     pub fn apply_patch(&mut self, patch: &ShapePatch) {
         self.live_band_texels = Some(patch.band_texels);
+        self.live_changed = patch.changed;
         let ShapeTexels::Float(texels) = &mut self.shape else { return };
         let width = self.shape_domain.width as usize;
         let row_len = patch.rect.width() as usize;
@@ -100,6 +118,7 @@ impl LiveMaps {
             maps,
             exact: true,
             band: 0.0,
+            changed: DirtyRect::EMPTY,
             baker: ShapeBaker::default(),
             crop: ShapeMap { domain: MapDomain::default(), texels: Vec::new() },
         })
@@ -133,7 +152,9 @@ impl LiveMaps {
         if changed.is_empty() {
             self.maps.extent = extent.clone();
             let band_texels = if self.exact { needed } else { self.band };
-            let patch = ShapePatch { rect: DirtyRect::EMPTY, texels: Vec::new(), extent, band_texels };
+            let changed = if self.exact { DirtyRect::EMPTY } else { self.changed };
+            let patch =
+                ShapePatch { rect: DirtyRect::EMPTY, texels: Vec::new(), extent, band_texels, changed };
             if !self.exact {
                 self.maps.apply_patch(&patch);
             }
@@ -158,6 +179,10 @@ impl LiveMaps {
         if (crop.width() as f64 * crop.height() as f64) > MAX_PATCH_FRACTION * texels {
             return None;
         }
+        // Changed sites lie in D ⊕ m; their segments reach up to a texel or so beyond their
+        // pixels: two texels to spare.
+        let sites = grow(in_domain, SITE_REACH_TEXELS + 2);
+        self.changed = if self.exact { sites } else { self.changed.union(sites) };
         self.exact = false;
         self.band = band;
 
@@ -186,30 +211,46 @@ impl LiveMaps {
                     .map(|&[gr, gy, d, shape]| [gr, gy, d * to_map_units, shape]),
             );
         }
-        let patch = ShapePatch { rect: window, texels: out, extent, band_texels: band };
+        let patch =
+            ShapePatch { rect: window, texels: out, extent, band_texels: band, changed: self.changed };
         self.maps.apply_patch(&patch);
         Some(patch)
     }
 }
 
-/// A texel with d given in texels, clamped to ±band, back in object units.
-fn clamped([gr, gy, d_texels, shape]: [f32; 4], band: f32, texels_per_unit: f32) -> [f32; 4] {
-    if d_texels.abs() >= band {
-        [0.0, 0.0, band.copysign(d_texels) / texels_per_unit, shape]
+/// A texel with d given in texels, clamped to ±`clamp` texels, back in object units.
+fn clamped([gr, gy, d_texels, shape]: [f32; 4], clamp: f32, texels_per_unit: f32) -> [f32; 4] {
+    if d_texels.abs() >= clamp {
+        [0.0, 0.0, clamp.copysign(d_texels) / texels_per_unit, shape]
     } else {
         [gr, gy, d_texels / texels_per_unit, shape]
     }
 }
 
-/// The shape map of `maps` clamped to the band as the renderer reads it while live (for
-/// comparing a patched map with a full bake).
-pub fn clamped_shape(maps: &RenderMaps, band: f32) -> Vec<[f32; 4]> {
+/// The shape map of `maps` as the renderer reads it while live with `band` and `changed`
+/// ([`RenderMaps::texel_clamp`]), for comparing a patched map with a full bake.
+pub fn clamped_shape(maps: &RenderMaps, band: f32, changed: DirtyRect) -> Vec<[f32; 4]> {
     let texels_per_unit = maps.shape_domain.texels_per_unit;
+    let width = maps.shape_domain.width as usize;
+    let band_units = band / texels_per_unit;
     match &maps.shape {
         ShapeTexels::Float(texels) => texels
             .iter()
-            .map(|&[gr, gy, d, shape]| clamped([gr, gy, d * texels_per_unit, shape], band, texels_per_unit))
+            .enumerate()
+            .map(|(k, &[gr, gy, d, shape])| {
+                let (column, row) = ((k % width) as i32, (k / width) as i32);
+                let clamp = live_clamp(band_units, changed, texels_per_unit, column, row) * texels_per_unit;
+                clamped([gr, gy, d * texels_per_unit, shape], clamp, texels_per_unit)
+            })
             .collect(),
         ShapeTexels::Rgba8(_) | ShapeTexels::Half(_) => Vec::new(),
+    }
+}
+
+impl LiveMaps {
+    /// The rectangle of texels holding every site changed since the last exact bake (empty
+    /// while exact).
+    pub fn changed(&self) -> DirtyRect {
+        if self.exact { DirtyRect::EMPTY } else { self.changed }
     }
 }

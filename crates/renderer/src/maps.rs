@@ -4,7 +4,7 @@
 use profile_painter::bake::{
     DepthMap, MapDomain, ShapeBakeOptions, ShapeBaker, ShapeMap, ShapeMapRgba8, bake_depth_map,
 };
-use profile_painter::{HeightMap, Profile};
+use profile_painter::{DirtyRect, HeightMap, Profile};
 
 use crate::scene::{MapPrecision, Params};
 use glam::Vec4;
@@ -74,6 +74,11 @@ pub struct RenderMaps {
     /// texels (texels beyond read ±band with a zero gradient), so that the texels a stroke step
     /// did not re-bake stay lower bounds of the new field. `None` for an exact map.
     pub live_band_texels: Option<f32>,
+    /// While live: the texels (domain coordinates, a rectangle of texel squares) within which
+    /// the stroke's steps changed edge sites ([`crate::live`]). Beyond the band, a texel is read
+    /// clamped only to its distance from this rectangle, which no changed site comes nearer
+    /// than, so the march keeps its long steps away from the stroke.
+    pub live_changed: DirtyRect,
 }
 
 impl RenderMaps {
@@ -147,6 +152,7 @@ impl RenderMaps {
             pad_texels,
             pad_wanted: wanted,
             live_band_texels: None,
+            live_changed: DirtyRect::EMPTY,
         })
     }
 
@@ -157,13 +163,41 @@ impl RenderMaps {
             .map_or(crate::frame::UNLIMITED_CHAMFER, |band| band / self.shape_domain.texels_per_unit)
     }
 
-    /// Shape-map texel (column, row) decoded as the shader's `shape_texel` decodes it:
-    /// (∂d/∂r, ∂d/∂y, d, shape), the distance clamped to ±[`Self::distance_clamp`].
-    pub fn shape_texel(&self, column: i32, row: i32) -> Vec4 {
-        let texel = self.decoded_shape_texel(column, row);
+    /// The clamp of texel (column, row)'s distance while painting, object units: the band, or
+    /// beyond it the texel centre's distance from [`Self::live_changed`] (the shader's
+    /// `live_clamp`); [`crate::frame::UNLIMITED_CHAMFER`] for an exact map.
+    pub fn texel_clamp(&self, column: i32, row: i32) -> f32 {
         let band = self.distance_clamp();
-        if texel.z.abs() >= band {
-            return Vec4::new(0.0, 0.0, if texel.z >= 0.0 { band } else { -band }, texel.w);
+        if self.live_band_texels.is_none() {
+            return band;
+        }
+        live_clamp(band, self.live_changed, self.shape_domain.texels_per_unit, column, row)
+    }
+
+    /// The clamp of the four texels around the sample (sc, tc) (texel coordinates, centres at
+    /// whole numbers), object units, as the shader's `live_clamp`: the band, or beyond it the
+    /// sample's distance from [`Self::live_changed`] less 1.5 texels (at most every one of the
+    /// four texels' [`Self::texel_clamp`], so it reads the same new field; see `crate::live`).
+    fn sample_clamp(&self, sc: f32, tc: f32) -> f32 {
+        let band = self.distance_clamp();
+        if self.live_band_texels.is_none() {
+            return band;
+        }
+        let beyond = distance_from(self.live_changed, sc + 0.5, tc + 0.5) - 1.5;
+        band.max(beyond / self.shape_domain.texels_per_unit)
+    }
+
+    /// Shape-map texel (column, row) decoded as the shader's `shape_texel` decodes it:
+    /// (∂d/∂r, ∂d/∂y, d, shape), the distance clamped to ±[`Self::texel_clamp`].
+    pub fn shape_texel(&self, column: i32, row: i32) -> Vec4 {
+        self.clamped_shape_texel(column, row, self.texel_clamp(column, row))
+    }
+
+    /// Shape-map texel (column, row) decoded, its distance clamped to ±`clamp` (object units).
+    fn clamped_shape_texel(&self, column: i32, row: i32, clamp: f32) -> Vec4 {
+        let texel = self.decoded_shape_texel(column, row);
+        if texel.z.abs() >= clamp {
+            return Vec4::new(0.0, 0.0, if texel.z >= 0.0 { clamp } else { -clamp }, texel.w);
         }
         texel
     }
@@ -201,8 +235,9 @@ impl RenderMaps {
         let j = j0 as i32;
         let i1 = (i + 1).min(w as i32 - 1);
         let j1 = (j + 1).min(h as i32 - 1);
+        let clamp = self.sample_clamp(sc, tc);
         let planar = |column: i32, row: i32| {
-            let texel = self.shape_texel(column, row);
+            let texel = self.clamped_shape_texel(column, row, clamp);
             let (ds, dt) = (sc - column as f32, tc - row as f32);
             let d = texel.z + (texel.x * ds - texel.y * dt) / self.shape_domain.texels_per_unit;
             Vec4::new(texel.x, texel.y, d, texel.w)
@@ -313,4 +348,18 @@ pub fn to_half(value: f32) -> u16 {
 /// IEEE half bits as the f32 the GPU reads from an `Rgba16Float` texel (exact).
 pub fn from_half(bits: u16) -> f32 {
     half::f16::from_bits(bits).to_f32()
+}
+
+/// The live clamp of texel (column, row), object units: `band` (object units), or beyond it the
+/// texel centre's distance from the rectangle `changed` (texel squares, domain coordinates).
+pub(crate) fn live_clamp(band: f32, changed: DirtyRect, texels_per_unit: f32, column: i32, row: i32) -> f32 {
+    band.max(distance_from(changed, column as f32 + 0.5, row as f32 + 0.5) / texels_per_unit)
+}
+
+/// The distance (texels) from the point (x, y) (texel coordinates) to the rectangle `rect` of
+/// texel squares; 0 inside it.
+fn distance_from(rect: DirtyRect, x: f32, y: f32) -> f32 {
+    let dx = (rect.x0 as f32 - x).max(x - rect.x1 as f32).max(0.0);
+    let dy = (rect.y0 as f32 - y).max(y - rect.y1 as f32).max(0.0);
+    (dx * dx + dy * dy).sqrt()
 }

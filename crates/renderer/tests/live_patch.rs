@@ -1,5 +1,6 @@
 //! A shape map followed by patches while painting equals, texel for texel, a full bake of the
-//! final profile clamped to the band (the invariant `renderer::live` rests on).
+//! final profile read as the live map is read: clamped to the band near the stroke's changed
+//! sites and to the distance from them beyond (the invariant `renderer::live` rests on).
 
 use profile_painter::{Brush, Canvas, DirtyRect, PaintMode};
 use renderer::live::{LiveMaps, band_texels, clamped_shape};
@@ -11,10 +12,16 @@ fn compare(live: &LiveMaps, profile: &profile_painter::Profile, params: &Params)
     assert_eq!(full.shape_domain, live.maps().shape_domain);
     assert_eq!(full.extent, live.maps().extent);
     let band = band_texels(params, &full.extent);
-    let expected = clamped_shape(&full, band);
+    let changed = live.changed();
+    let expected = clamped_shape(&full, band, changed);
     assert_eq!(live.maps().live_band_texels, Some(band), "the live maps are read clamped to the band");
+    assert_eq!(live.maps().live_changed, changed, "the maps know where sites changed");
     let ShapeTexels::Float(_) = &live.maps().shape else { panic!("float maps") };
-    let actual = clamped_shape(live.maps(), band);
+    let actual = clamped_shape(live.maps(), band, changed);
+    // Away from the stroke the clamp loosens: some texels read farther than the band.
+    let beyond =
+        actual.iter().filter(|t| t[2].abs() * full.shape_domain.texels_per_unit > band + 1.0).count();
+    assert!(beyond > 0, "no texel reads beyond the band");
     let tpu = full.shape_domain.texels_per_unit;
     let mut worst = 0.0f32;
     let mut gradient_mismatches = 0;

@@ -97,6 +97,13 @@ fn gpu_matches_cpu_twin() {
         )
         .unwrap();
         maps.live_band_texels = case.band;
+        if case.band.is_some() {
+            // Sites changed in a rectangle across the profile's edge: clamped to the band near
+            // it, to the distance from it beyond.
+            let (width, height) = (maps.shape_domain.width, maps.shape_domain.height);
+            maps.live_changed =
+                profile_painter::DirtyRect { x0: width / 4, y0: height / 3, x1: width / 2, y1: height / 2 };
+        }
         let settings = FrameSettings {
             params: case.params,
             camera: case.camera.unwrap_or(project.camera),

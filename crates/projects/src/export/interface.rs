@@ -62,7 +62,7 @@ pub const VIEW_FIELDS: [Field; 4] = [
 ];
 
 /// The `Solid` block: constants of the project, whose values the manifest lists.
-pub const SOLID_FIELDS: [Field; 13] = [
+pub const SOLID_FIELDS: [Field; 14] = [
     Field {
         name: "box_min",
         kind: "vec4<f32>",
@@ -141,6 +141,12 @@ pub const SOLID_FIELDS: [Field; 13] = [
         meaning: "whole numbers: x stepping (0 safe, 1 the paper's); y self-shadows (0/1); z map layouts (bits below); w write misses (0: discard, 1: background colour and zero outputs)",
         source: "",
     },
+    Field {
+        name: "live",
+        kind: "vec4<f32>",
+        meaning: "the editor's while painting: shape-map texels x0, y0, x1, y1 holding every changed edge site, beyond whose steps.z band a texel is read clamped to its distance from them; unused where steps.z is 1e30 (exports: zeros)",
+        source: "",
+    },
 ];
 
 /// A bit of `Solid.flags.z`: which map is in the RGBA8 layout.
@@ -196,7 +202,7 @@ pub const BINDINGS: [Binding; 4] = [
         binding: 1,
         name: "solid",
         wgsl: "var<uniform> solid: Solid",
-        what: "uniform buffer, struct `Solid` (208 bytes): the project's constants, values in `manifest.json`",
+        what: "uniform buffer, struct `Solid` (224 bytes): the project's constants, values in `manifest.json`",
         hlsl_register: "b1",
     },
     Binding {

@@ -40,6 +40,7 @@ struct Solid {
     steps: vec4<f32>,          // minimum step (object units), minimum step (pixels), distance clamp (object units; 1e30: none), proxy faces drawn (0: back, 1: front)
     counts: vec4<f32>,         // nx, nz, iterations, refinement (whole numbers)
     flags: vec4<f32>,          // stepping (1 = paper), shadows, RGBA8 bits, write misses (whole numbers)
+    live: vec4<f32>,           // while painting: texels x0, y0, x1, y1 holding every changed site (unused for exact maps)
 }
 
 @group(0) @binding(0) var<uniform> view: View;
@@ -71,18 +72,32 @@ const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0
 // One shape-map texel decoded to (∂d/∂r, ∂d/∂y, d, shape). While a stroke is open the
 // distance is read clamped to ±steps.z with a zero gradient beyond (the texels a stroke step
 // did not re-bake stay lower bounds of the new field); 1e30 for an exact map.
-fn shape_texel(i: i32, j: i32) -> vec4<f32> {
+fn shape_texel(i: i32, j: i32, clamp: f32) -> vec4<f32> {
     let raw = textureLoad(shape_map, vec2<i32>(i, j), 0);
     var texel = raw;
     if (u32(solid.flags.z) & 1u) != 0u {
         texel = vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
                           solid.decode.x + solid.decode.y * raw.z, raw.w);
     }
-    let band = solid.steps.z;
-    if abs(texel.z) >= band {
-        return vec4<f32>(0.0, 0.0, select(-band, band, texel.z >= 0.0), texel.w);
+    if abs(texel.z) >= clamp {
+        return vec4<f32>(0.0, 0.0, select(-clamp, clamp, texel.z >= 0.0), texel.w);
     }
     return texel;
+}
+
+// The clamp of the distance of the four texels around the sample (sc, tc) (texel coordinates,
+// centres at whole numbers), object units (renderer::live): none for an exact map (steps.z =
+// 1e30); while painting the band, or beyond it the sample's distance from the rectangle `live`
+// of texels holding every changed site less 1.5 texels, which no changed site comes nearer to
+// any of the four.
+fn live_clamp(sc: f32, tc: f32) -> f32 {
+    let band = solid.steps.z;
+    if band >= 1.0e30 {
+        return band;
+    }
+    let sample = vec2<f32>(sc + 0.5, tc + 0.5);
+    let outside = max(max(solid.live.xy - sample, sample - solid.live.zw), vec2<f32>(0.0));
+    return max(band, (length(outside) - 1.5) / solid.shape_domain.x);
 }
 
 fn lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {
@@ -109,10 +124,11 @@ fn shape_bilinear(s: f32, t: f32) -> vec4<f32> {
     let j = i32(j0);
     let i1 = min(i + 1, i32(w) - 1);
     let j1 = min(j + 1, i32(h) - 1);
-    let top = lerp4(planar(shape_texel(i, j), sc - f32(i), tc - f32(j)),
-                    planar(shape_texel(i1, j), sc - f32(i1), tc - f32(j)), fs);
-    let bottom = lerp4(planar(shape_texel(i, j1), sc - f32(i), tc - f32(j1)),
-                       planar(shape_texel(i1, j1), sc - f32(i1), tc - f32(j1)), fs);
+    let clamp = live_clamp(sc, tc);
+    let top = lerp4(planar(shape_texel(i, j, clamp), sc - f32(i), tc - f32(j)),
+                    planar(shape_texel(i1, j, clamp), sc - f32(i1), tc - f32(j)), fs);
+    let bottom = lerp4(planar(shape_texel(i, j1, clamp), sc - f32(i), tc - f32(j1)),
+                       planar(shape_texel(i1, j1, clamp), sc - f32(i1), tc - f32(j1)), fs);
     return lerp4(top, bottom, ft);
 }
 
@@ -207,42 +223,45 @@ fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
 // (f, slab, d − e) at a point of one copy (cell-local coordinates). The solid is f ≤ 0 and
 // slab ≤ 0.
 fn field(p: vec3<f32>) -> vec3<f32> {
+    return field_of(p, distance_at(length(p.xz), p.y).x);
+}
+
+// `field` at p from its distance d.
+fn field_of(p: vec3<f32>, d: f32) -> vec3<f32> {
     let e = solid.variant.x;
-    let b = solid.variant.y;
-    let c = solid.variant.z;
-    let d = distance_at(length(p.xz), p.y).x;
     let depth = solid.profile.x - p.y;
-    let f = d - e - b * clamp(depth, 0.0, c);
+    let f = d - e - solid.variant.y * clamp(depth, 0.0, solid.variant.z);
     let slab = max(solid.profile.y - e - p.y, p.y - solid.profile.x - e);
     return vec3<f32>(f, slab, d - e);
 }
 
-// `field` and, in w, how fast f falls along the unit direction dir: −∇f · dir, the gradient of
-// f = d − e − b·clamp(depth, 0, c) from the map's unit gradient (the march's planar steps).
-fn field_slope(p: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
-    let e = solid.variant.x;
-    let b = solid.variant.y;
-    let c = solid.variant.z;
-    let r = length(p.xz);
-    let dist = distance_at(r, p.y);
-    let depth = solid.profile.x - p.y;
-    let f = dist.x - e - b * clamp(depth, 0.0, c);
-    let slab = max(solid.profile.y - e - p.y, p.y - solid.profile.x - e);
+// The gradient of f = d − e − b·clamp(depth, 0, c) at p from its distance_at (d, ∂/∂r,
+// ∂/∂y): the map's gradient made unit, turned about the axis, plus the bevel's b; not unit.
+// At the axis (r → 0) the radial part is dropped.
+fn f_gradient(p: vec3<f32>, dist: vec3<f32>) -> vec3<f32> {
     var g = dist.yz;
     let g_length = length(g);
     if g_length > 0.0 {
         g = g / g_length;
     }
-    var along_radial = 0.0;
+    let r = length(p.xz);
+    var radial = vec2<f32>(0.0);
     if r > 1.0e-7 {
-        along_radial = dot(p.xz, dir.xz) / r;
+        radial = p.xz / r;
     }
+    let depth = solid.profile.x - p.y;
     var bevel = 0.0;
-    if depth > 0.0 && depth < c {
-        bevel = b;
+    if depth > 0.0 && depth < solid.variant.z {
+        bevel = solid.variant.y;
     }
-    let slope = -(g.x * along_radial + (g.y + bevel) * dir.y);
-    return vec4<f32>(f, slab, dist.x - e, slope);
+    return vec3<f32>(g.x * radial.x, g.y + bevel, g.x * radial.y);
+}
+
+// `field` and, in w, how fast f falls along the unit direction dir, −∇f · dir (the march's
+// planar steps).
+fn field_slope(p: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
+    let dist = distance_at(length(p.xz), p.y);
+    return vec4<f32>(field_of(p, dist.x), -dot(f_gradient(p, dist), dir));
 }
 
 // The implicit function of the solid, max(f, slab): negative inside.
@@ -445,12 +464,8 @@ fn secant_root(lo: f32, hi: f32, f_lo: f32, f_hi: f32) -> f32 {
 // falls back to facing the ray.
 fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     let e = solid.variant.x;
-    let b = solid.variant.y;
-    let c = solid.variant.z;
-    let r = length(p.xz);
-    let dist = distance_at(r, p.y);
-    let depth = solid.profile.x - p.y;
-    let f = dist.x - e - b * clamp(depth, 0.0, c);
+    let dist = distance_at(length(p.xz), p.y);
+    let f = field_of(p, dist.x).x;
     let above = p.y - solid.profile.x - e;
     let below = solid.profile.y - e - p.y;
     if above >= f && above >= below {
@@ -459,20 +474,7 @@ fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
     if below >= f {
         return vec3<f32>(0.0, -1.0, 0.0);
     }
-    var g = dist.yz;
-    let g_length = length(g);
-    if g_length > 0.0 {
-        g = g / g_length;
-    }
-    var radial = vec2<f32>(0.0);
-    if r > 1.0e-7 {
-        radial = p.xz / r;
-    }
-    var bevel = 0.0;
-    if depth > 0.0 && depth < c {
-        bevel = b;
-    }
-    let n = vec3<f32>(g.x * radial.x, g.y + bevel, g.x * radial.y);
+    let n = f_gradient(p, dist);
     let n_length = length(n);
     if n_length < 1.0e-12 {
         return -dir;

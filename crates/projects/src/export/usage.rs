@@ -85,7 +85,11 @@ pub fn usage_guide(names: &GlslNames) -> String {
          gives a `THREE.Mesh` to add to any scene, move, parent and light as usual; \
          `three/example.html` is a complete page. It sets `view` from `object.matrixWorld`, \
          `camera.matrixWorldInverse`, `camera.projectionMatrix` and the drawing buffer before each \
-         render, and `viewport.z` from `renderer.capabilities.reversedDepthBuffer`.\n\n\
+         render, and `viewport.z` from `renderer.capabilities.reversedDepthBuffer`. It draws the \
+         object only: the editor's studio ground (`light.ground` in `manifest.json`, drawn by \
+         `vs_ground` / `fs_ground` of `revolution.wgsl` in `revbump render`) is not part of it, \
+         so with `light.ground` on, `'revbump'` shading shows the object as `revbump render` \
+         does without its ground; a scene's own floor takes its place.\n\n\
          ### WebGPU / wgpu (WGSL)\n\n\
          `revolution.wgsl`, entry points above; the vertex input is `@location(0)` position: \
          vec3<f32>. Depth range 0 (`view.viewport.z = 0`).\n\n\

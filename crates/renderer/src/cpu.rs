@@ -237,12 +237,6 @@ impl<'a> CpuShader<'a> {
         Vec3::new(g.x * radial.x, g.y + bevel, g.x * radial.y)
     }
 
-    /// [`Self::field`] and, in w, −∇f · `dir`; see the shader's `field_slope`.
-    pub fn field_slope(&self, p: Vec3, dir: Vec3) -> Vec4 {
-        let dist = self.distance_at(Vec2::new(p.x, p.z).length(), p.y);
-        self.field_of(p, dist.x).extend(-self.f_gradient(p, dist).dot(dir))
-    }
-
     fn inside_value(&self, p: Vec3) -> f32 {
         let v = self.field(p);
         v.x.max(v.y)
@@ -302,9 +296,11 @@ impl<'a> CpuShader<'a> {
         for _ in 0..self.counts.z as u32 {
             let p = origin + t * dir;
             let centre = self.cell_centre(p);
-            let v = self.field_slope(Self::local(p, centre), dir);
+            let local = Self::local(p, centre);
+            let dist = self.distance_at(Vec2::new(local.x, local.z).length(), local.y);
+            let v = self.field_of(local, dist.x);
             result.steps += 1;
-            let bound = self.step_bound(v.xyz(), dir);
+            let bound = self.step_bound(v, dir);
             let value = v.x.max(v.y);
             // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
             if value < 0.0 {
@@ -316,7 +312,10 @@ impl<'a> CpuShader<'a> {
                 }
                 break;
             }
-            if planar_bound >= 0.0 && planar_bound + bound < planar_step && v.w <= 0.0 {
+            if planar_bound >= 0.0
+                && planar_bound + bound < planar_step
+                && -self.f_gradient(local, dist).dot(dir) <= 0.0
+            {
                 t = t_outside + planar_bound;
                 planar_bound = -1.0;
                 continue;
@@ -330,11 +329,14 @@ impl<'a> CpuShader<'a> {
             let least = min_step.max(footprint.x + t * footprint.y);
             let mut step = bound.max(least);
             planar_bound = -1.0;
-            if bound < planar_reach && v.x >= v.y && v.w > PLANAR_MIN_SLOPE {
-                let planar = (PLANAR_OVERSHOOT * v.x / v.w).min(PLANAR_CAP * bound).min(span.y - t);
-                if planar > step {
-                    step = planar;
-                    planar_bound = bound;
+            if bound < planar_reach && v.x >= v.y {
+                let slope = -self.f_gradient(local, dist).dot(dir);
+                if slope > PLANAR_MIN_SLOPE {
+                    let planar = (PLANAR_OVERSHOOT * v.x / slope).min(PLANAR_CAP * bound).min(span.y - t);
+                    if planar > step {
+                        step = planar;
+                        planar_bound = bound;
+                    }
                 }
             }
             step = step.min(self.cell_exit(p, centre, dir) + 0.01 * min_step);

@@ -257,13 +257,6 @@ fn f_gradient(p: vec3<f32>, dist: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(g.x * radial.x, g.y + bevel, g.x * radial.y);
 }
 
-// `field` and, in w, how fast f falls along the unit direction dir, −∇f · dir (the march's
-// planar steps).
-fn field_slope(p: vec3<f32>, dir: vec3<f32>) -> vec4<f32> {
-    let dist = distance_at(length(p.xz), p.y);
-    return vec4<f32>(field_of(p, dist.x), -dot(f_gradient(p, dist), dir));
-}
-
 // The implicit function of the solid, max(f, slab): negative inside.
 fn inside_value(p: vec3<f32>) -> f32 {
     let v = field(p);
@@ -313,7 +306,7 @@ struct March {
 //
 // Planar steps (safe stepping, float and half-float maps): within PLANAR_REACH_TEXELS of the surface, where sphere tracing
 // closes in only geometrically (slowest along grazing rays), a step goes to where the ray meets
-// the tangent plane of the surface, f / (−∇f · dir), PLANAR_OVERSHOOT beyond it (so that it
+// the tangent plane of the surface, f / (−∇f · dir) (`f_gradient`), PLANAR_OVERSHOOT beyond it (so that it
 // tends to land inside and be refined) and at most PLANAR_CAP bounds. A planar step that landed
 // outside, its two bounds not covering it, with f rising along the ray (the nearest surface
 // behind, as after passing through a thin part) is taken back to the bound's safe step.
@@ -346,9 +339,10 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         let p = origin + t * dir;
         let centre = cell_centre(p);
         let local = p - vec3<f32>(centre.x, 0.0, centre.y);
-        let v = field_slope(local, dir);
+        let dist = distance_at(length(local.xz), local.y);
+        let v = field_of(local, dist.x);
         result.steps += 1u;
-        let bound = step_bound(v.xyz, dir);
+        let bound = step_bound(v, dir);
         let value = max(v.x, v.y);
         // Inside is tested on the solid itself: the paper's d − e does not see the bevel.
         if value < 0.0 {
@@ -362,7 +356,8 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
             }
             break;
         }
-        if planar_bound >= 0.0 && planar_bound + bound < planar_step && v.w <= 0.0 {
+        // How fast f falls along the ray, −∇f · dir, is derived only where a planar step needs it.
+        if planar_bound >= 0.0 && planar_bound + bound < planar_step && -dot(f_gradient(local, dist), dir) <= 0.0 {
             t = t_outside + planar_bound;
             planar_bound = -1.0;
             continue;
@@ -376,12 +371,15 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         let least = max(min_step, footprint.x + t * footprint.y);
         var step = max(bound, least);
         planar_bound = -1.0;
-        if bound < planar_reach && v.x >= v.y && v.w > PLANAR_MIN_SLOPE {
-            // Not past the box's far side (a safe step may go there: nothing lies beyond).
-            let planar = min(min(PLANAR_OVERSHOOT * v.x / v.w, PLANAR_CAP * bound), span.y - t);
-            if planar > step {
-                step = planar;
-                planar_bound = bound;
+        if bound < planar_reach && v.x >= v.y {
+            let slope = -dot(f_gradient(local, dist), dir);
+            if slope > PLANAR_MIN_SLOPE {
+                // Not past the box's far side (a safe step may go there: nothing lies beyond).
+                let planar = min(min(PLANAR_OVERSHOOT * v.x / slope, PLANAR_CAP * bound), span.y - t);
+                if planar > step {
+                    step = planar;
+                    planar_bound = bound;
+                }
             }
         }
         step = min(step, cell_exit(p, centre, dir) + 0.01 * min_step);

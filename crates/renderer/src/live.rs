@@ -238,8 +238,8 @@ pub fn clamped_shape(maps: &RenderMaps, band: f32, changed: DirtyRect) -> Vec<[f
             .iter()
             .enumerate()
             .map(|(k, &[gr, gy, d, shape])| {
-                let (column, row) = ((k % width) as i32, (k / width) as i32);
-                let clamp = live_clamp(band_units, changed, texels_per_unit, column, row) * texels_per_unit;
+                let centre = [(k % width) as f32 + 0.5, (k / width) as f32 + 0.5];
+                let clamp = live_clamp(band_units, changed, texels_per_unit, centre, 0.0) * texels_per_unit;
                 clamped([gr, gy, d * texels_per_unit, shape], clamp, texels_per_unit)
             })
             .collect(),

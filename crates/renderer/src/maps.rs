@@ -164,14 +164,10 @@ impl RenderMaps {
     }
 
     /// The clamp of texel (column, row)'s distance while painting, object units: the band, or
-    /// beyond it the texel centre's distance from [`Self::live_changed`] (the shader's
-    /// `live_clamp`); [`crate::frame::UNLIMITED_CHAMFER`] for an exact map.
+    /// beyond it the texel centre's distance from [`Self::live_changed`];
+    /// [`crate::frame::UNLIMITED_CHAMFER`] for an exact map.
     pub fn texel_clamp(&self, column: i32, row: i32) -> f32 {
-        let band = self.distance_clamp();
-        if self.live_band_texels.is_none() {
-            return band;
-        }
-        live_clamp(band, self.live_changed, self.shape_domain.texels_per_unit, column, row)
+        self.clamp_at([column as f32 + 0.5, row as f32 + 0.5], 0.0)
     }
 
     /// The clamp of the four texels around the sample (sc, tc) (texel coordinates, centres at
@@ -179,12 +175,16 @@ impl RenderMaps {
     /// sample's distance from [`Self::live_changed`] less 1.5 texels (at most every one of the
     /// four texels' [`Self::texel_clamp`], so it reads the same new field; see `crate::live`).
     fn sample_clamp(&self, sc: f32, tc: f32) -> f32 {
+        self.clamp_at([sc + 0.5, tc + 0.5], 1.5)
+    }
+
+    /// [`live_clamp`] at `point` with these maps' band and rectangle; no clamp when exact.
+    fn clamp_at(&self, point: [f32; 2], slack_texels: f32) -> f32 {
         let band = self.distance_clamp();
         if self.live_band_texels.is_none() {
             return band;
         }
-        let beyond = distance_from(self.live_changed, sc + 0.5, tc + 0.5) - 1.5;
-        band.max(beyond / self.shape_domain.texels_per_unit)
+        live_clamp(band, self.live_changed, self.shape_domain.texels_per_unit, point, slack_texels)
     }
 
     /// Shape-map texel (column, row) decoded as the shader's `shape_texel` decodes it:
@@ -350,16 +350,17 @@ pub fn from_half(bits: u16) -> f32 {
     half::f16::from_bits(bits).to_f32()
 }
 
-/// The live clamp of texel (column, row), object units: `band` (object units), or beyond it the
-/// texel centre's distance from the rectangle `changed` (texel squares, domain coordinates).
-pub(crate) fn live_clamp(band: f32, changed: DirtyRect, texels_per_unit: f32, column: i32, row: i32) -> f32 {
-    band.max(distance_from(changed, column as f32 + 0.5, row as f32 + 0.5) / texels_per_unit)
-}
-
-/// The distance (texels) from the point (x, y) (texel coordinates) to the rectangle `rect` of
-/// texel squares; 0 inside it.
-fn distance_from(rect: DirtyRect, x: f32, y: f32) -> f32 {
-    let dx = (rect.x0 as f32 - x).max(x - rect.x1 as f32).max(0.0);
-    let dy = (rect.y0 as f32 - y).max(y - rect.y1 as f32).max(0.0);
-    (dx * dx + dy * dy).sqrt()
+/// The live clamp at `point` (texel coordinates), object units: `band` (object units), or
+/// beyond it the point's distance from the rectangle `changed` (texel squares, domain
+/// coordinates) less `slack_texels`.
+pub(crate) fn live_clamp(
+    band: f32,
+    changed: DirtyRect,
+    texels_per_unit: f32,
+    [x, y]: [f32; 2],
+    slack_texels: f32,
+) -> f32 {
+    let dx = (changed.x0 as f32 - x).max(x - changed.x1 as f32).max(0.0);
+    let dy = (changed.y0 as f32 - y).max(y - changed.y1 as f32).max(0.0);
+    band.max(((dx * dx + dy * dy).sqrt() - slack_texels) / texels_per_unit)
 }

@@ -14,9 +14,5 @@ fn fs_instances(in: Varyings) -> InstanceShaded {
     if !s.march.hit {
         discard;
     }
-    let shading_normal = bumped_normal(s.local, s.normal);
-    var out: InstanceShaded;
-    out.colour = shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
-    out.depth = fragment_depth(s.p, view_from_object_of(in));
-    return out;
+    return InstanceShaded(surface_colour(s), fragment_depth(s.p, view_from_object_of(in)));
 }

@@ -751,6 +751,12 @@ fn find_surface(in: Varyings) -> Surface {
     return s;
 }
 
+// A hit's colour: the project's shading of its bumped normal, with its self-shadow.
+fn surface_colour(s: Surface) -> vec4<f32> {
+    let shading_normal = bumped_normal(s.local, s.normal);
+    return shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
+}
+
 struct Shaded {
     @location(0) colour: vec4<f32>,
     @location(1) hit_position: vec4<f32>, // hit, x, y, z
@@ -773,8 +779,7 @@ fn fs_main(in: Varyings) -> Shaded {
         out.depth = 0.0;
         return out;
     }
-    let shading_normal = bumped_normal(s.local, s.normal);
-    out.colour = shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
+    out.colour = surface_colour(s);
     out.hit_position = vec4<f32>(1.0, s.p);
     out.normal_steps = vec4<f32>(s.normal, f32(s.march.steps));
     out.depth = fragment_depth(s.p, view_from_object_of(in));
@@ -844,8 +849,7 @@ fn fs_viewport(in: Varyings) -> @location(0) vec4<f32> {
     if !s.march.hit {
         discard;
     }
-    let shading_normal = bumped_normal(s.local, s.normal);
-    return shade(shading_normal, s.ray.dir, shadow(s.p, shading_normal));
+    return surface_colour(s);
 }
 
 // ---------------------------------------------------------------- studio ground

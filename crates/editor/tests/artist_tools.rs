@@ -9,16 +9,13 @@ use editor::app::EditorApp;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use profile_painter::coverage::composed_profile;
-use support::{click, drag, pointer, viewport_pixels, wait_for_bake};
+use support::{click, drag, editor, pointer, viewport_pixels, wait_for_bake};
 
 #[test]
 fn a_pen_path_is_drawn_its_handle_edited_and_undone_and_it_saves_and_reopens_as_the_same_profile() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pen.revbump");
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-        });
+    let mut harness = editor(egui::vec2(1100.0, 760.0), projects::Project::example(), None);
     wait_for_bake(&mut harness);
     harness.get_by_label("Pen (P)").click();
     harness.step();
@@ -100,11 +97,11 @@ fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
     let project_path = dir.path().join("traced.revbump");
     // A pure red picture, half as tall as wide.
     image::RgbaImage::from_pixel(64, 32, image::Rgba([255, 0, 0, 255])).save(&picture).unwrap();
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
-            let blank = projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None);
-            EditorApp::from_creation(creation, blank, None).unwrap()
-        });
+    let mut harness = editor(
+        egui::vec2(1100.0, 760.0),
+        projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None),
+        None,
+    );
     harness.step();
     let rect = harness.state().canvas_rect().unwrap();
     let probe = rect.lerp_inside(egui::vec2(0.5, 0.25));
@@ -158,10 +155,7 @@ fn a_reference_image_shows_under_the_canvas_and_is_saved_with_its_placement() {
 
 #[test]
 fn the_height_map_canvas_paints_the_relief_with_the_brush_and_undo_restores_it() {
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-        });
+    let mut harness = editor(egui::vec2(1100.0, 760.0), projects::Project::example(), None);
     wait_for_bake(&mut harness);
     let before = harness.state().height_map().cloned().expect("the example has a height map");
     let viewport_before = viewport_pixels(&mut harness);
@@ -197,11 +191,11 @@ fn the_height_map_canvas_paints_the_relief_with_the_brush_and_undo_restores_it()
 fn relief_generators_add_flutes_live_and_are_saved() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("fluted.revbump");
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 1400.0)).wgpu().build_eframe(|creation| {
-            let project = projects::Project { height_map: None, ..projects::Project::example() };
-            EditorApp::from_creation(creation, project, None).unwrap()
-        });
+    let mut harness = editor(
+        egui::vec2(1100.0, 1400.0),
+        projects::Project { height_map: None, ..projects::Project::example() },
+        None,
+    );
     wait_for_bake(&mut harness);
     let plain = viewport_pixels(&mut harness);
     assert!(harness.state().height_map().is_none());
@@ -234,10 +228,7 @@ fn relief_generators_add_flutes_live_and_are_saved() {
 
 #[test]
 fn clicking_a_paths_outline_inserts_a_node_alt_click_toggles_it_and_delete_removes_it() {
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-        });
+    let mut harness = editor(egui::vec2(1100.0, 760.0), projects::Project::example(), None);
     wait_for_bake(&mut harness);
     harness.get_by_label("Pen (P)").click();
     harness.step();
@@ -288,11 +279,11 @@ fn clicking_a_paths_outline_inserts_a_node_alt_click_toggles_it_and_delete_remov
 
 #[test]
 fn nodes_placed_near_the_axis_land_on_it() {
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 760.0)).wgpu().build_eframe(|creation| {
-            let blank = projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None);
-            EditorApp::from_creation(creation, blank, None).unwrap()
-        });
+    let mut harness = editor(
+        egui::vec2(1100.0, 760.0),
+        projects::Project::new(profile_painter::Profile::new(256, 256).unwrap(), None),
+        None,
+    );
     harness.step();
     harness.get_by_label("Pen (P)").click();
     harness.step();

@@ -10,12 +10,10 @@ mod support;
 use editor::app::EditorApp;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
-use support::{crop, drag, pointer, viewport_pixels, wait_for_bake};
+use support::{crop, drag, editor, pointer, viewport_pixels, wait_for_bake};
 
 fn harness() -> Harness<'static, EditorApp> {
-    Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(|creation| {
-        EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-    })
+    editor(egui::vec2(1100.0, 700.0), projects::Project::example(), None)
 }
 
 /// How many viewport pixels are lit surface rather than the dark background.
@@ -99,10 +97,7 @@ fn a_stroke_changes_the_profile_and_the_bake_follows_and_undo_redo_restore_it() 
 fn ctrl_s_saves_and_the_file_reopens_as_the_same_project() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("saved.revbump");
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 700.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), Some(path.clone())).unwrap()
-        });
+    let mut harness = editor(egui::vec2(1100.0, 700.0), projects::Project::example(), Some(path.clone()));
     wait_for_bake(&mut harness);
     // Paint something so the saved profile differs from the example's.
     let rect = harness.state().canvas_rect().unwrap();
@@ -159,10 +154,7 @@ fn moving_a_parameter_slider_changes_the_render() {
 
 #[test]
 fn the_viewport_and_canvas_match_their_snapshots() {
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(900.0, 560.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-        });
+    let mut harness = editor(egui::vec2(900.0, 560.0), projects::Project::example(), None);
     wait_for_bake(&mut harness);
     harness.step();
     let image = harness.render().expect("the wgpu test renderer renders");
@@ -550,10 +542,7 @@ fn the_turntable_turns_the_view_about_the_axis() {
 #[test]
 fn a_real_size_draws_rulers_and_is_saved_with_the_project() {
     // Tall enough that the parameter panel's Size section is on screen.
-    let mut harness =
-        Harness::builder().with_size(egui::vec2(1100.0, 1400.0)).wgpu().build_eframe(|creation| {
-            EditorApp::from_creation(creation, projects::Project::example(), None).unwrap()
-        });
+    let mut harness = editor(egui::vec2(1100.0, 1400.0), projects::Project::example(), None);
     wait_for_bake(&mut harness);
     let canvas = harness.state().canvas_rect().expect("the canvas was drawn");
     let before = harness.render().expect("the wgpu test renderer renders");

@@ -1,11 +1,24 @@
-//! What the editor's kittest binaries share: waiting for the bake thread, pointer input
-//! (events, clicks, drags), and the rendered viewport's pixels. Each binary uses a part of it.
+//! What the editor's kittest binaries share: the editor in a window, waiting for the bake
+//! thread, pointer input (events, clicks, drags), and the rendered viewport's pixels. Each binary uses a part of it.
 #![allow(dead_code)]
 
 use std::time::{Duration, Instant};
 
 use editor::app::EditorApp;
 use egui_kittest::Harness;
+
+/// The editor on `project` (saved at `path`, if any) in a window of `size` points, drawn by
+/// wgpu (lavapipe in CI).
+pub fn editor(
+    size: egui::Vec2,
+    project: projects::Project,
+    path: Option<std::path::PathBuf>,
+) -> Harness<'static, EditorApp> {
+    Harness::builder()
+        .with_size(size)
+        .wgpu()
+        .build_eframe(move |creation| EditorApp::from_creation(creation, project, path).unwrap())
+}
 
 /// Steps the UI until the newest requested bake has arrived (the bake runs on its own thread).
 pub fn wait_for_bake(harness: &mut Harness<'_, EditorApp>) {

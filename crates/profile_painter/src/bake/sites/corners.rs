@@ -93,11 +93,36 @@ impl DomainCoverage<'_> {
         }
     }
 
+    /// Which corner models the 3 × 3 pixels around pixel (x, y) can match to within
+    /// [`CORNER_COVERAGE_TOLERANCE`]: `(convex, concave)`. A convex corner's solid W is convex,
+    /// so along any translation the area it covers of a pixel, |W ∩ (q + t)|, has a concave square
+    /// root on its support (Brunn–Minkowski) and never dips: of three equally spaced pixels in a
+    /// line, the middle one's coverage is at least the lesser of the ends'. A concave corner's
+    /// empty part is convex, so there the coverage never peaks. Each of the three coverages may
+    /// be off the model by the tolerance, so the test allows twice it. On noise most pixels fail
+    /// both, and their corner search is skipped; the result is the same either way.
+    fn corner_models_possible(&self, x: i64, y: i64) -> (bool, bool) {
+        const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
+        let c: [f32; 9] = std::array::from_fn(|k| self.at(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1));
+        const LINES: [(usize, usize, usize); 8] =
+            [(0, 1, 2), (3, 4, 5), (6, 7, 8), (0, 3, 6), (1, 4, 7), (2, 5, 8), (0, 4, 8), (2, 4, 6)];
+        let (mut convex, mut concave) = (true, true);
+        for (a, middle, b) in LINES {
+            convex &= c[middle] >= c[a].min(c[b]) - SLACK;
+            concave &= c[middle] <= c[a].max(c[b]) + SLACK;
+        }
+        (convex, concave)
+    }
+
     /// `site` as a corner site where it lies at a sharp corner, else itself.
     fn corner_of(&self, site: &EdgeSite, sites: &[EdgeSite], rows: &SiteRows) -> EdgeSite {
+        let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+        let (convex_possible, concave_possible) = self.corner_models_possible(x as i64, y as i64);
+        if !convex_possible && !concave_possible {
+            return *site;
+        }
         // Sites up to two pixels away: right next to a corner the sites see both edges and
         // their normals are blends; two pixels out they are clean.
-        let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
         let mut around = [0u32; 24];
         let mut count = 0;
         rows.for_each_around(x, y, 2, |id| {
@@ -140,6 +165,9 @@ impl DomainCoverage<'_> {
         // Convex when B's foot lies inside A's half-plane: the solid is the intersection
         // of the two half-planes; concave: their union.
         let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
+        if !(if convex { convex_possible } else { concave_possible }) {
+            return *site;
+        }
         // The corner model must predict the coverage of the site's pixel and of its 8
         // neighbours: a true corner between straight edges does, a chance crossing of
         // two unrelated pieces of edge (curved or soft blobs) does not.
@@ -166,54 +194,96 @@ impl DomainCoverage<'_> {
 
 /// Of the pairs of `around` (by `of(id)`: normal and reach, 1 or 2 pixels) whose normals turn
 /// by more than 60°, the one with the largest sum of reaches, then the sharpest turn; the first
-/// in the list's order (a before b, b after a) among equals. The sums are tried from the
-/// largest down, each over the list's own normals in fixed-length lanes (no lookups, no branch
-/// per pair).
+/// in the list's order (a before b, b after a) among equals. The sites are split by reach first,
+/// so each sum scans only its own pairs (both 2 pixels out, one of each, both 1), the farthest
+/// first: along dense edges (noise) the first sum already holds a pair.
 fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -> Option<(u32, u32)> {
-    // As few lanes as hold the list (near a smooth edge, a dozen sites or so).
-    match around.len() {
-        0..=8 => sharpest_farthest_pair_in::<8>(around, of),
-        9..=16 => sharpest_farthest_pair_in::<16>(around, of),
-        _ => sharpest_farthest_pair_in::<24>(around, of),
+    // A 5 × 5 window less its centre: at most 24 sites, 16 of them 2 pixels out.
+    let mut normals = [[0.0f32; 2]; 24];
+    let (mut near, mut far) = ([0u8; 24], [0u8; 24]);
+    let (mut near_count, mut far_count) = (0, 0);
+    for (k, &id) in around.iter().enumerate().take(24) {
+        let (normal, reach) = of(id);
+        normals[k] = normal;
+        if reach >= 2 {
+            far[far_count] = k as u8;
+            far_count += 1;
+        } else {
+            near[near_count] = k as u8;
+            near_count += 1;
+        }
     }
+    let (near, far) = (&near[..near_count], &far[..far_count]);
+    let cos = |a: u8, b: u8| {
+        let (n, m) = (normals[a as usize], normals[b as usize]);
+        n[0] * m[0] + n[1] * m[1]
+    };
+    // The lowest cosine below CORNER_COS over the pairs (a, b) of `list`, a before b, the first
+    // in the list's order among equals.
+    let sharpest_within = |list: &[u8]| {
+        let (mut best, mut best_cos) = (None, CORNER_COS);
+        for (i, &a) in list.iter().enumerate() {
+            for &b in &list[i + 1..] {
+                let c = cos(a, b);
+                if c < best_cos {
+                    (best, best_cos) = (Some((a, b)), c);
+                }
+            }
+        }
+        best
+    };
+    let mixed = || {
+        // One of each reach, a before b in the list whichever reach comes first.
+        let (mut best, mut best_cos) = (None, CORNER_COS);
+        for a in 0..around.len().min(24) as u8 {
+            let others = if near.contains(&a) { far } else { near };
+            for &b in others.iter().filter(|&&b| b > a) {
+                let c = cos(a, b);
+                if c < best_cos {
+                    (best, best_cos) = (Some((a, b)), c);
+                }
+            }
+        }
+        best
+    };
+    let found = sharpest_within(far).or_else(mixed).or_else(|| sharpest_within(near));
+    found.map(|(a, b)| (around[a as usize], around[b as usize]))
 }
 
-/// [`sharpest_farthest_pair`] over `LANES` lanes (at least `around.len()`).
-#[inline(always)]
-fn sharpest_farthest_pair_in<const LANES: usize>(
-    around: &[u32],
-    of: impl Fn(u32) -> ([f32; 2], u32),
-) -> Option<(u32, u32)> {
-    // Normals by coordinate; lanes past the list have a reach no sum matches.
-    let (mut normal_x, mut normal_y) = ([0.0f32; LANES], [0.0f32; LANES]);
-    let mut reaches = [i32::MIN / 2; LANES];
-    for (k, &id) in around.iter().enumerate() {
-        let (normal, reach) = of(id);
-        (normal_x[k], normal_y[k], reaches[k]) = (normal[0], normal[1], reach as i32);
-    }
-    let order: [i32; LANES] = std::array::from_fn(|k| k as i32);
-    for sum in (2..=4).rev() {
-        // Per first site a, the sharpest turn with any later b, and only where it beats the
-        // best so far, the first such b.
-        let mut best: Option<(usize, usize)> = None;
-        let mut best_turn = f32::NEG_INFINITY;
-        for a in 0..around.len() {
-            let (ax, ay, partner_reach) = (normal_x[a], normal_y[a], sum - reaches[a]);
-            let mut turns = [f32::NEG_INFINITY; LANES];
-            for b in 0..LANES {
-                let cos = ax * normal_x[b] + ay * normal_y[b];
-                let valid = (order[b] > a as i32) & (reaches[b] == partner_reach) & (cos < CORNER_COS);
-                turns[b] = if valid { -cos } else { f32::NEG_INFINITY };
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The pair search picks what its definition says, found by trying every pair: the
+        /// largest sum of reaches, then the lowest cosine below [`CORNER_COS`], then the first
+        /// pair in the list's order.
+        #[test]
+        fn the_pair_search_picks_the_farthest_then_sharpest_pair(
+            sites in prop::collection::vec((0.0f32..std::f32::consts::TAU, 1u32..3), 0..25),
+            coarse in any::<bool>(),
+        ) {
+            // Coarse angles make equal cosines, so that the order among equals is tested too.
+            let of = |id: u32| {
+                let (angle, reach) = sites[id as usize];
+                let angle = if coarse { (angle * 2.0).round() * 0.5 } else { angle };
+                ([angle.cos(), angle.sin()], reach)
+            };
+            let around: Vec<u32> = (0..sites.len() as u32).collect();
+            let mut expected: Option<((u32, f32), (u32, u32))> = None;
+            for a in 0..around.len() as u32 {
+                for b in a + 1..around.len() as u32 {
+                    let ((na, ra), (nb, rb)) = (of(a), of(b));
+                    let cos = na[0] * nb[0] + na[1] * nb[1];
+                    let key = (ra + rb, -cos);
+                    let better = expected.is_none_or(|(best, _)| key.0 > best.0 || (key.0 == best.0 && key.1 > best.1));
+                    if cos < CORNER_COS && better {
+                        expected = Some((key, (a, b)));
+                    }
+                }
             }
-            let row_best = turns.iter().fold(f32::NEG_INFINITY, |m, &t| if t > m { t } else { m });
-            if row_best > best_turn {
-                best_turn = row_best;
-                best = turns.iter().position(|&t| t == row_best).map(|b| (a, b));
-            }
-        }
-        if let Some((a, b)) = best {
-            return Some((around[a], around[b]));
+            prop_assert_eq!(sharpest_farthest_pair(&around, of), expected.map(|(_, pair)| pair));
         }
     }
-    None
 }

@@ -99,64 +99,150 @@ impl AroundSegments {
     }
 }
 
+/// Rows of sites per task of the refinement.
+const BAND_ROWS: usize = 32;
+
+/// The first distance estimates of one band's texels (its rows and one row either side), each
+/// computed once, when a site first needs it: a texel is the 4-neighbour of up to four sites,
+/// and along dense edges (noise) nearly every texel is one. The buffers are kept from band to
+/// band; `stamp` says which entries belong to the current band, so nothing is cleared.
+#[derive(Default)]
+struct FirstEstimates {
+    around: AroundSegments,
+    signed: Vec<f32>,
+    stamp: Vec<u32>,
+    band: u32,
+    first_row: usize,
+    width: usize,
+}
+
+thread_local! {
+    /// Each bake thread's first estimates, kept from bake to bake (a band's rows of the widest
+    /// domain baked, 8 bytes a texel).
+    static ESTIMATES: std::cell::RefCell<FirstEstimates> = std::cell::RefCell::default();
+}
+
+impl FirstEstimates {
+    /// Starts a band over texel rows `rows` of a domain `width` wide.
+    fn begin(&mut self, rows: std::ops::Range<usize>, width: usize) {
+        let texels = rows.len() * width;
+        if self.signed.len() < texels {
+            self.signed.resize(texels, 0.0);
+            self.stamp.resize(texels, 0);
+        }
+        self.band = self.band.wrapping_add(1);
+        if self.band == 0 {
+            self.stamp.fill(0);
+            self.band = 1;
+        }
+        (self.first_row, self.width) = (rows.start, width);
+    }
+}
+
 impl DomainCoverage<'_> {
     /// Re-estimates every site's normal from the distance to the segments around it: the
     /// coverage gradient is a poor normal where a pixel is barely touched, while that first
-    /// distance estimate is smooth. On x86-64 CPUs with AVX2 each site's search runs compiled
-    /// for it (8 lanes a vector instead of 4), the same operations in the same order.
+    /// distance estimate is smooth. Bands of [`BAND_ROWS`] rows run in parallel; on x86-64 CPUs
+    /// with AVX2 each band runs compiled for it (8 lanes a vector instead of 4), the same
+    /// operations in the same order.
     #[allow(unsafe_code)]
     pub fn refine_normals(&self, sites: &mut [EdgeSite], rows: &SiteRows, width: usize, height: usize) {
         let build = Build::for_this_cpu();
         let all = &*sites;
         // Only the new feet and normals are held beside the sites (every site reads its
         // neighbours' first estimates), then written over them.
-        let refined: Vec<([f32; 2], [f32; 2])> = all
-            .par_iter()
-            .map_init(AroundSegments::default, |around, site| {
-                let refined = in_build!(
-                    build,
-                    self.refined_site(around, site, all, rows, [width, height]),
-                    self.refined_site_avx2(around, site, all, rows, [width, height])
-                );
-                (refined.foot, refined.normal)
+        let refined: Vec<Vec<([f32; 2], [f32; 2])>> = (0..height.div_ceil(BAND_ROWS))
+            .into_par_iter()
+            .map(|band| {
+                let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
+                let ids = rows.start[y0] as usize..rows.start[y1] as usize;
+                ESTIMATES.with_borrow_mut(|estimates| {
+                    estimates.begin(y0.saturating_sub(1)..(y1 + 1).min(height), width);
+                    in_build!(
+                        build,
+                        self.refine_band(estimates, ids, all, rows, [width, height]),
+                        self.refine_band_avx2(estimates, ids, all, rows, [width, height])
+                    )
+                })
             })
             .collect();
-        sites
-            .par_iter_mut()
-            .zip(refined)
-            .for_each(|(site, (foot, normal))| (site.foot, site.normal) = (foot, normal));
+        let mut parts = Vec::with_capacity(refined.len());
+        let mut rest = sites;
+        for band in &refined {
+            let (part, after) = rest.split_at_mut(band.len());
+            parts.push(part);
+            rest = after;
+        }
+        parts.into_par_iter().zip(refined).for_each(|(part, band)| {
+            for (site, (foot, normal)) in part.iter_mut().zip(band) {
+                (site.foot, site.normal) = (foot, normal);
+            }
+        });
     }
 
-    /// [`Self::refined_site`] compiled for AVX2.
+    /// [`Self::refine_band`] compiled for AVX2.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn refined_site_avx2(
+    fn refine_band_avx2(
         &self,
-        around: &mut AroundSegments,
-        site: &EdgeSite,
+        estimates: &mut FirstEstimates,
+        ids: std::ops::Range<usize>,
         sites: &[EdgeSite],
         rows: &SiteRows,
         size: [usize; 2],
-    ) -> EdgeSite {
-        self.refined_site(around, site, sites, rows, size)
+    ) -> Vec<([f32; 2], [f32; 2])> {
+        self.refine_band(estimates, ids, sites, rows, size)
     }
 
-    /// The first distance estimate at pixel (px, py): to the nearest of the segments
-    /// `around`, negative inside (a method, not a closure, so that it inlines into the AVX2
-    /// build).
+    /// The refined feet and normals of sites `ids` (one band's), in order.
     #[inline(always)]
-    fn local_signed(&self, around: &AroundSegments, px: usize, py: usize) -> f32 {
+    fn refine_band(
+        &self,
+        estimates: &mut FirstEstimates,
+        ids: std::ops::Range<usize>,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+        size: [usize; 2],
+    ) -> Vec<([f32; 2], [f32; 2])> {
+        ids.map(|id| {
+            let refined = self.refined_site(estimates, &sites[id], sites, rows, size);
+            (refined.foot, refined.normal)
+        })
+        .collect()
+    }
+
+    /// The first distance estimate at pixel (px, py): to the nearest segment of the sites
+    /// within 2 pixels of it (in both axes), negative inside; computed once per band.
+    #[inline(always)]
+    fn first_estimate(
+        &self,
+        estimates: &mut FirstEstimates,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+        px: usize,
+        py: usize,
+    ) -> f32 {
+        let index = (py - estimates.first_row) * estimates.width + px;
+        if estimates.stamp[index] == estimates.band {
+            return estimates.signed[index];
+        }
+        let around = &mut estimates.around;
+        around.count = 0;
+        rows.for_each_around(px, py, 2, |id| around.push(&sites[id as usize]));
+        around.pad();
         let best = around.nearest_sq([px as f32 + 0.5, py as f32 + 0.5]);
         let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
-        if solid { -best.sqrt() } else { best.sqrt() }
+        let signed = if solid { -best.sqrt() } else { best.sqrt() };
+        (estimates.signed[index], estimates.stamp[index]) = (signed, estimates.band);
+        signed
     }
 
-    /// `site` with its normal re-estimated ([`Self::refine_normals`]), `around` being scratch
-    /// memory and `[width, height]` the domain's size.
+    /// `site` with its normal re-estimated ([`Self::refine_normals`]) from the first estimates
+    /// at its four neighbours, `[width, height]` being the domain's size.
     #[inline(always)]
     fn refined_site(
         &self,
-        around: &mut AroundSegments,
+        estimates: &mut FirstEstimates,
         site: &EdgeSite,
         sites: &[EdgeSite],
         rows: &SiteRows,
@@ -165,14 +251,7 @@ impl DomainCoverage<'_> {
         let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
         let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
         let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
-        // The sites within 2 pixels (in both axes) of each of the four pixels around,
-        // gathered once (all lie within 3 pixels of this one), their segments in
-        // separate arrays so each pixel's search runs over whole lanes (it vectorizes).
-        around.count = 0;
-        rows.for_each_around(x, y, 3, |id| around.push(&sites[id as usize]));
-        around.pad();
-        let around = &*around;
-        let local_signed = |px: usize, py: usize| self.local_signed(around, px, py);
+        let mut local_signed = |px: usize, py: usize| self.first_estimate(estimates, sites, rows, px, py);
         let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
         let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
         let length = gx.hypot(gy);
@@ -210,15 +289,26 @@ mod tests {
         let sites = coverage.find_sites(width, height);
         let mut rows = SiteRows::default();
         rows.rebuild(&sites, width, height);
-        let mut around = AroundSegments::default();
-        let bits = |site: EdgeSite| [site.foot, site.normal].map(|v| v.map(f32::to_bits));
+        let bits = |refined: &[([f32; 2], [f32; 2])]| {
+            refined
+                .iter()
+                .flat_map(|(foot, normal)| [*foot, *normal])
+                .flatten()
+                .map(f32::to_bits)
+                .collect::<Vec<_>>()
+        };
         assert!(sites.len() > 500);
-        for site in &sites {
-            let portable = coverage.refined_site(&mut around, site, &sites, &rows, [width, height]);
+        let (mut portable, mut avx2) = (FirstEstimates::default(), FirstEstimates::default());
+        for band in 0..height.div_ceil(BAND_ROWS) {
+            let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
+            let ids = rows.start[y0] as usize..rows.start[y1] as usize;
+            let band_rows = y0.saturating_sub(1)..(y1 + 1).min(height);
+            portable.begin(band_rows.clone(), width);
+            avx2.begin(band_rows, width);
+            let expected = coverage.refine_band(&mut portable, ids.clone(), &sites, &rows, [width, height]);
             // SAFETY: the CPU has AVX2, checked above.
-            let avx2 =
-                unsafe { coverage.refined_site_avx2(&mut around, site, &sites, &rows, [width, height]) };
-            assert_eq!(bits(portable), bits(avx2), "site at {:?}", site.pixel);
+            let found = unsafe { coverage.refine_band_avx2(&mut avx2, ids, &sites, &rows, [width, height]) };
+            assert_eq!(bits(&expected), bits(&found), "band {band}");
         }
     }
 }

@@ -292,6 +292,11 @@ impl BandStamps<'_> {
                 let left = (tile_column * TILE) as f32;
                 let tile = &mut self.tiles[tile_row[tile_column] as usize];
                 let (best, owner) = (&mut tile.distance_sq[y % TILE], &mut tile.segment[y % TILE]);
+                // The row is read through `black_box` and written whole: written as a blend of
+                // itself, the compiler made it a masked store, and the next segment's read of
+                // the same row (its neighbour along the edge) waited for it in full.
+                let (old_best, old_owner) = (std::hint::black_box(*best), std::hint::black_box(*owner));
+                let (mut new_best, mut new_owner) = (old_best, old_owner);
                 for k in 0..TILE {
                     // The same arithmetic as `Segment::offset_from`, a tile's row at once.
                     let vx = left + lane_offset[k] - centre_x;
@@ -303,13 +308,14 @@ impl BandStamps<'_> {
                     let distance_sq = dx * dx + dy * dy;
                     // Strictly nearer: of equally near segments the first stamped stays.
                     // As a mask and bit operations: selects the compiler keeps as branches.
-                    let nearer = 0u32.wrapping_sub(u32::from(distance_sq < best[k]));
+                    let nearer = 0u32.wrapping_sub(u32::from(distance_sq < old_best[k]));
                     let select = |new: f32, old: f32| {
                         f32::from_bits((new.to_bits() & nearer) | (old.to_bits() & !nearer))
                     };
-                    best[k] = select(distance_sq, best[k]);
-                    owner[k] = select(number, owner[k]);
+                    new_best[k] = select(distance_sq, old_best[k]);
+                    new_owner[k] = select(number, old_owner[k]);
                 }
+                (*best, *owner) = (new_best, new_owner);
             }
         }
     }

@@ -14,7 +14,7 @@ use crate::bake::build::in_build;
 use rayon::prelude::*;
 
 use super::build::Build;
-use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH};
+use super::sites::{EdgeSite, SEGMENT_HALF_LENGTH, Sites};
 
 /// Distance (texels) to the nearest edge segment within which a texel takes that segment's
 /// distance rather than its nearest foot's.
@@ -87,8 +87,8 @@ struct SiteSegments {
 }
 
 impl SiteSegments {
-    fn of(site: &EdgeSite) -> Self {
-        match site.arms {
+    fn of(site: &EdgeSite, sites: &Sites) -> Self {
+        match sites.arms_of(site) {
             None => {
                 let direction = [-site.normal[1], site.normal[0]];
                 let segment = Segment { centre: site.foot, direction, half_length: SEGMENT_HALF_LENGTH };
@@ -117,7 +117,7 @@ impl NearField {
     /// Stamps the segments of `sites` into the texels of a `width × height` domain. On x86-64
     /// CPUs with AVX2 the stamps run compiled for it (a tile's row is one vector instead of two),
     /// the same operations in the same order.
-    pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+    pub fn rebuild(&mut self, sites: &Sites, width: usize, height: usize) {
         self.rebuild_with(sites, width, height, Build::for_this_cpu());
     }
 
@@ -127,7 +127,8 @@ impl NearField {
     /// into tiles of its own; those are then put one after the other. So every texel sees the
     /// same segments in the same order as one pass over all would give it.
     #[allow(unsafe_code)]
-    pub fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, build: Build) {
+    pub fn rebuild_with(&mut self, all: &Sites, width: usize, height: usize, build: Build) {
+        let sites = &all.list[..];
         self.tiles_wide = width.div_ceil(TILE);
         let tiles_wide = self.tiles_wide;
         self.tile_of.clear();
@@ -141,7 +142,7 @@ impl NearField {
             .iter()
             .map(|site| {
                 let centre_y = site.pixel.1 as f32 + 0.5;
-                let ends = match site.arms {
+                let ends = match all.arms_of(site) {
                     None => {
                         [site.foot[1] + SEGMENT_HALF_LENGTH, site.foot[1] - SEGMENT_HALF_LENGTH, site.foot[1]]
                     }
@@ -163,8 +164,8 @@ impl NearField {
                 let mut stamps = BandStamps { rows, tile_of, tiles: Vec::new(), tiles_wide };
                 in_build!(
                     build,
-                    stamps.stamp_sites(sites, first..last, width),
-                    stamps.stamp_sites_avx2(sites, first..last, width)
+                    stamps.stamp_sites(all, first..last, width),
+                    stamps.stamp_sites_avx2(all, first..last, width)
                 );
                 stamps.tiles
             })
@@ -233,15 +234,15 @@ impl BandStamps<'_> {
     /// [`Self::stamp_sites`] compiled for AVX2 (a tile's row is one vector instead of two).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn stamp_sites_avx2(&mut self, sites: &[EdgeSite], ids: std::ops::Range<usize>, width: usize) {
+    fn stamp_sites_avx2(&mut self, sites: &Sites, ids: std::ops::Range<usize>, width: usize) {
         self.stamp_sites(sites, ids, width)
     }
 
     /// Stamps the segments of sites `ids`, in site order, into the band's rows.
     #[inline(always)]
-    fn stamp_sites(&mut self, sites: &[EdgeSite], ids: std::ops::Range<usize>, width: usize) {
+    fn stamp_sites(&mut self, sites: &Sites, ids: std::ops::Range<usize>, width: usize) {
         for id in ids {
-            let site = SiteSegments::of(&sites[id]);
+            let site = SiteSegments::of(&sites.list[id], sites);
             for (arm, segment) in site.segments[..site.count].iter().enumerate() {
                 self.stamp(segment, (id * 2 + arm) as u32, width);
             }
@@ -332,10 +333,11 @@ impl NearField {
     }
 
     /// The distance (texels) from `p` to the nearest segment of any of `sites`, by brute force.
-    pub fn brute_force_distance(sites: &[EdgeSite], p: [f32; 2]) -> f32 {
+    pub fn brute_force_distance(sites: &Sites, p: [f32; 2]) -> f32 {
         let all = sites
+            .list
             .iter()
-            .map(SiteSegments::of)
+            .map(|site| SiteSegments::of(site, sites))
             .flat_map(|site| (0..site.count).map(move |k| site.segments[k]));
         all.map(|segment| segment.offset_from(p).0).fold(f32::INFINITY, f32::min).sqrt()
     }
@@ -344,7 +346,7 @@ impl NearField {
 /// Finds a texel's nearest edge segment from the stamps.
 pub(super) struct EdgeSearch<'a> {
     pub near: &'a NearField,
-    pub sites: &'a [EdgeSite],
+    pub sites: &'a Sites,
 }
 
 impl EdgeSearch<'_> {
@@ -356,7 +358,8 @@ impl EdgeSearch<'_> {
     /// without holds no segment that near, and takes its nearest foot's distance.
     pub fn nearest(&self, p: [f32; 2], solid: bool) -> Option<(f32, [f32; 2])> {
         let number = self.near.stamped(p[0] as usize, p[1] as usize)?;
-        let segment = &SiteSegments::of(&self.sites[number as usize / 2]).segments[number as usize % 2];
+        let site = &self.sites.list[number as usize / 2];
+        let segment = &SiteSegments::of(site, self.sites).segments[number as usize % 2];
         // The offset from the nearest point, by the stamps' arithmetic.
         let (distance_sq, offset) = segment.offset_from(p);
         let distance = distance_sq.sqrt();
@@ -365,7 +368,7 @@ impl EdgeSearch<'_> {
             let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
             [offset[0] * inverse, offset[1] * inverse]
         } else {
-            self.sites[number as usize / 2].normal
+            site.normal
         };
         Some((distance, gradient))
     }

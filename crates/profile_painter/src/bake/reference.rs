@@ -18,7 +18,7 @@ fn first_disagreement(profile: &Profile, options: ShapeBakeOptions, filter: bool
     baker.bake_into(profile, options, &mut map);
     let mut lap = || 0.0;
     let (domain, sites, ()) = baker.prepare(profile, options, &mut lap, |_, _| ());
-    if sites.is_empty() {
+    if sites.list.is_empty() {
         return None;
     }
     let texels_per_unit = domain.texels_per_unit;
@@ -28,7 +28,7 @@ fn first_disagreement(profile: &Profile, options: ShapeBakeOptions, filter: bool
             let segment = NearField::brute_force_distance(&sites, p);
             let foot = || {
                 let distance = |f: [f32; 2]| ((p[0] - f[0]).powi(2) + (p[1] - f[1]).powi(2)).sqrt();
-                sites.iter().map(|site| distance(site.foot)).fold(f32::INFINITY, f32::min)
+                sites.list.iter().map(|site| distance(site.foot)).fold(f32::INFINITY, f32::min)
             };
             let expected = if segment <= BAND { segment } else { foot() };
             let texel = map.texel(x, y);
@@ -40,7 +40,7 @@ fn first_disagreement(profile: &Profile, options: ShapeBakeOptions, filter: bool
                     "texel ({x}, {y}) of {}×{} (filter {filter}, {} sites): {} against {expected}",
                     domain.width,
                     domain.height,
-                    sites.len(),
+                    sites.list.len(),
                     texel[2] * texels_per_unit
                 ));
             }

@@ -28,7 +28,7 @@ use rayon::prelude::*;
 use super::far_sites;
 use super::near_field::{BAND, EdgeSearch, NearField};
 use super::pack::{ShapeMapRgba8, distance_range};
-use super::sites::{DomainCoverage, EdgeSite, SiteRows};
+use super::sites::{DomainCoverage, SiteRows, Sites};
 use super::texel::{BlueMapping, RANGE_LANES, RowScratch, TexelSolver};
 use super::voronoi::{FootVoronoi, ROW_BAND, ROW_CHUNK};
 use crate::profile::{Profile, SOLID_THRESHOLD};
@@ -190,7 +190,7 @@ impl ShapeBaker {
         });
         // With the far field's sites only, texels within the band (their distance at most
         // `BAND`) may lie in cells of sites farther away.
-        let bounds = if self.far_field_only && !sites.is_empty() {
+        let bounds = if self.far_field_only && !sites.list.is_empty() {
             let padded = domain.width > profile.width() || domain.height > profile.height();
             let solid = profile.coverage().iter().any(|&c| c >= SOLID_THRESHOLD);
             let empty = padded || profile.coverage().iter().any(|&c| c < SOLID_THRESHOLD);
@@ -235,7 +235,7 @@ impl ShapeBaker {
         options: ShapeBakeOptions,
         lap: &mut impl FnMut() -> f64,
         with_diagram: impl FnOnce(&FootVoronoi, &DomainCoverage) -> R + Send,
-    ) -> (MapDomain, Vec<EdgeSite>, R) {
+    ) -> (MapDomain, Sites, R) {
         let pad = options.pad_texels.min(MAX_PAD_TEXELS) as usize;
         let width = profile.width() as usize + pad;
         let height = profile.height() as usize + 2 * pad;
@@ -248,12 +248,12 @@ impl ShapeBaker {
         };
 
         // 1. Edge sites, numbered in row order.
-        let mut sites = coverage.find_sites(width, height);
-        self.site_rows.rebuild(&sites, width, height);
+        let mut sites = Sites { list: coverage.find_sites(width, height), arms: Vec::new() };
+        self.site_rows.rebuild(&sites.list, width, height);
         self.timings.sites_ms = lap();
 
         // 2. Better normals, then sharp corners.
-        coverage.refine_normals(&mut sites, &self.site_rows, width, height);
+        coverage.refine_normals(&mut sites.list, &self.site_rows, width, height);
         self.timings.refine_ms = lap();
         coverage.sharpen_corners(&mut sites, &self.site_rows);
         self.timings.corners_ms = lap();
@@ -264,19 +264,20 @@ impl ShapeBaker {
         // the edge), which wait until then so that the halves do not wait for them.
         // Where sites are dense, only those bordering open space (`bake::far_sites`).
         self.feet.clear();
-        self.far_field_only = far_sites::worth_filtering(sites.len(), width, height);
+        self.far_field_only = far_sites::worth_filtering(sites.list.len(), width, height);
         #[cfg(test)]
         if let Some(filter) = self.filter_override {
             self.far_field_only = filter;
         }
         if self.far_field_only {
-            let keep = far_sites::far_field_sites(&sites, width, height);
-            self.feet.extend(sites.iter().zip(keep).filter(|(_, keep)| *keep).map(|(site, _)| site.foot));
+            let keep = far_sites::far_field_sites(&sites.list, width, height);
+            self.feet
+                .extend(sites.list.iter().zip(keep).filter(|(_, keep)| *keep).map(|(site, _)| site.foot));
         } else {
-            self.feet.extend(sites.iter().map(|site| site.foot));
+            self.feet.extend(sites.list.iter().map(|site| site.foot));
         }
         self.voronoi.triangulate(&self.feet, width, height);
-        let (voronoi, near, site_list, coverage) = (&mut self.voronoi, &mut self.near, &sites[..], &coverage);
+        let (voronoi, near, site_list, coverage) = (&mut self.voronoi, &mut self.near, &sites, &coverage);
         let (diagram_result, ()) = rayon::join(
             || {
                 voronoi.build_tables();
@@ -292,7 +293,7 @@ impl ShapeBaker {
         &'a self,
         profile: &'a Profile,
         domain: MapDomain,
-        sites: &'a [EdgeSite],
+        sites: &'a Sites,
     ) -> TexelSolver<'a> {
         let (width, height) = (domain.width as usize, domain.height as usize);
         TexelSolver {

@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use super::{DomainCoverage, EdgeSite, SiteRows};
+use super::{DomainCoverage, EdgeSite, SiteRows, Sites};
 
 /// Neighbouring sites whose normals turn by more than 60° (cos < ½) meet at a corner.
 const CORNER_COS: f32 = 0.5;
@@ -76,20 +76,20 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
 }
 
 impl DomainCoverage<'_> {
-    /// Turns the sites at sharp corners into corner sites, in place (every site reads its
-    /// neighbours as they were: the corners are found first, then written).
-    pub(in super::super) fn sharpen_corners(&self, sites: &mut [EdgeSite], rows: &SiteRows) {
-        let all = &*sites;
-        let corners: Vec<(usize, EdgeSite)> = all
+    /// Turns the sites at sharp corners into corner sites, in place, their arms numbered in
+    /// site order (every site reads its neighbours as they were: the corners are found first,
+    /// then written).
+    pub(in super::super) fn sharpen_corners(&self, sites: &mut Sites, rows: &SiteRows) {
+        let all = &sites.list[..];
+        let corners: Vec<(usize, EdgeSite, [[f32; 2]; 2])> = all
             .par_iter()
             .enumerate()
-            .filter_map(|(id, site)| {
-                let corner = self.corner_of(site, all, rows);
-                corner.arms.is_some().then_some((id, corner))
-            })
+            .filter_map(|(id, site)| self.corner_of(site, all, rows).map(|(corner, arms)| (id, corner, arms)))
             .collect();
-        for (id, corner) in corners {
-            sites[id] = corner;
+        sites.arms.clear();
+        for (id, corner, arms) in corners {
+            sites.list[id] = EdgeSite { corner: sites.arms.len() as u32, ..corner };
+            sites.arms.push(arms);
         }
     }
 
@@ -114,12 +114,17 @@ impl DomainCoverage<'_> {
         (convex, concave)
     }
 
-    /// `site` as a corner site where it lies at a sharp corner, else itself.
-    fn corner_of(&self, site: &EdgeSite, sites: &[EdgeSite], rows: &SiteRows) -> EdgeSite {
+    /// `site` as a corner site, with its arms, where it lies at a sharp corner.
+    fn corner_of(
+        &self,
+        site: &EdgeSite,
+        sites: &[EdgeSite],
+        rows: &SiteRows,
+    ) -> Option<(EdgeSite, [[f32; 2]; 2])> {
         let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
         let (convex_possible, concave_possible) = self.corner_models_possible(x as i64, y as i64);
         if !convex_possible && !concave_possible {
-            return *site;
+            return None;
         }
         // Sites up to two pixels away: right next to a corner the sites see both edges and
         // their normals are blends; two pixels out they are clean.
@@ -139,7 +144,7 @@ impl DomainCoverage<'_> {
             let m = sites[id as usize].normal;
             n[0] * m[0] + n[1] * m[1] > NO_CORNER_COS
         }) {
-            return *site;
+            return None;
         }
         // Among pairs turning by more than 60°, the one farthest out (the cleanest
         // normals), then the sharpest turn: the first such pair in `around`'s order.
@@ -148,25 +153,25 @@ impl DomainCoverage<'_> {
             let reach = (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
             (other.normal, reach as u32)
         });
-        let Some((a, b)) = best else { return *site };
+        let Some((a, b)) = best else { return None };
         let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
         let (na, nb) = (sa.normal, sb.normal);
         let det = na[0] * nb[1] - na[1] * nb[0];
         if det.abs() < 0.3 {
-            return *site; // nearly parallel or opposite (a thin line): no corner
+            return None; // nearly parallel or opposite (a thin line): no corner
         }
         let ca = na[0] * sa.foot[0] + na[1] * sa.foot[1];
         let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
         let corner = [(ca * nb[1] - cb * na[1]) / det, (na[0] * cb - nb[0] * ca) / det];
         let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
         if (corner[0] - centre[0]).abs() > 0.75 || (corner[1] - centre[1]).abs() > 0.75 {
-            return *site;
+            return None;
         }
         // Convex when B's foot lies inside A's half-plane: the solid is the intersection
         // of the two half-planes; concave: their union.
         let convex = na[0] * sb.foot[0] + na[1] * sb.foot[1] < ca;
         if !(if convex { convex_possible } else { concave_possible }) {
-            return *site;
+            return None;
         }
         // The corner model must predict the coverage of the site's pixel and of its 8
         // neighbours: a true corner between straight edges does, a chance crossing of
@@ -182,13 +187,13 @@ impl DomainCoverage<'_> {
         let (px, py) = (site.pixel.0 as i64, site.pixel.1 as i64);
         for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
             if (predicted(px + dx, py + dy) - self.at(px + dx, py + dy)).abs() > CORNER_COVERAGE_TOLERANCE {
-                return *site;
+                return None;
             }
         }
         let bisector = [na[0] + nb[0], na[1] + nb[1]];
         let length = bisector[0].hypot(bisector[1]);
         let normal = if length > 1e-6 { [bisector[0] / length, bisector[1] / length] } else { site.normal };
-        EdgeSite { foot: corner, normal, pixel: site.pixel, arms: Some([sa.foot, sb.foot]) }
+        Some((EdgeSite::plain(corner, normal, site.pixel), [sa.foot, sb.foot]))
     }
 }
 

@@ -30,7 +30,7 @@ impl DomainCoverage<'_> {
         let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
         let x_end = (self.profile.width() as i64 + 1).min(width as i64);
         // A domain is at most 32 768 × 49 152 pixels (MAX_SIDE and MAX_PAD_TEXELS).
-        assert!(width <= 1 << 16 && height <= 1 << 16, "domain {width}×{height}");
+        assert!(width < 1 << 16 && height < 1 << 16, "domain {width}×{height}");
         let pixels: Vec<Vec<(u16, u16)>> = (0..height.div_ceil(BAND))
             .into_par_iter()
             .map(|band| {
@@ -44,7 +44,7 @@ impl DomainCoverage<'_> {
                 pixels
             })
             .collect();
-        let placeholder = EdgeSite { foot: [0.0; 2], normal: [1.0, 0.0], pixel: (0, 0), arms: None };
+        let placeholder = EdgeSite::plain([0.0; 2], [1.0, 0.0], (0, 0));
         let mut sites = vec![placeholder; pixels.iter().map(Vec::len).sum()];
         let mut parts = Vec::with_capacity(pixels.len());
         let mut rest = &mut sites[..];
@@ -142,7 +142,7 @@ impl DomainCoverage<'_> {
         let length = (gx * gx + gy * gy).sqrt();
         let coverage = c(0, 0);
         let centre = [x as f32 + 0.5, y as f32 + 0.5];
-        let pixel = (x as u32, y as u32);
+        let pixel = (x as u16, y as u16);
         if length < 1e-6 {
             // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
             // pixel, a checkerboard. The edge then lies on the border with a 4-neighbour on the
@@ -156,25 +156,19 @@ impl DomainCoverage<'_> {
                     let towards = [dx as f32, dy as f32];
                     // Outward runs from solid to empty: towards the border from a solid pixel.
                     let normal = if solid { towards } else { [-towards[0], -towards[1]] };
-                    EdgeSite {
-                        foot: [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
+                    EdgeSite::plain(
+                        [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
                         normal,
                         pixel,
-                        arms: None,
-                    }
+                    )
                 }
-                None => EdgeSite { foot: centre, normal: [1.0, 0.0], pixel, arms: None },
+                None => EdgeSite::plain(centre, [1.0, 0.0], pixel),
             };
         }
         // Coverage grows into the solid, so the outward normal is against its gradient.
         let normal = [-gx / length, -gy / length];
         let offset = edge_offset(normal, coverage);
-        EdgeSite {
-            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
-            normal,
-            pixel,
-            arms: None,
-        }
+        EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel)
     }
 }
 

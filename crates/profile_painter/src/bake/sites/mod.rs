@@ -19,16 +19,44 @@ pub use detect::edge_offset;
 pub(super) const SEGMENT_HALF_LENGTH: f32 = 0.5;
 
 /// One edge site: a segment one texel long through `foot`, across its outward unit normal
-/// (texel space, y down), in pixel `pixel`.
+/// (texel space, y down), in pixel `pixel` (24 bytes: noise holds about one a texel).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct EdgeSite {
     pub foot: [f32; 2],
     pub normal: [f32; 2],
-    pub pixel: (u32, u32),
-    /// A corner site ([`DomainCoverage::sharpen_corners`]): `foot` is the corner and the edge
-    /// runs from it to these two points (the neighbouring sites' feet on either edge) instead of
-    /// along one segment.
-    pub arms: Option<[[f32; 2]; 2]>,
+    /// A domain is at most 32 768 × 49 152 pixels (`MAX_SIDE` and `MAX_PAD_TEXELS`).
+    pub pixel: (u16, u16),
+    /// A corner site ([`DomainCoverage::sharpen_corners`]): its arms' number in
+    /// [`Sites::arms`]; [`NOT_A_CORNER`] for a plain site.
+    pub corner: u32,
+}
+
+/// [`EdgeSite::corner`] of a plain site.
+pub(super) const NOT_A_CORNER: u32 = u32::MAX;
+
+impl EdgeSite {
+    /// A plain site.
+    pub fn plain(foot: [f32; 2], normal: [f32; 2], pixel: (u16, u16)) -> Self {
+        Self { foot, normal, pixel, corner: NOT_A_CORNER }
+    }
+}
+
+/// A bake's edge sites, in row order, and the arms of its corner sites (corners are few: held
+/// apart, they do not widen every site).
+#[derive(Default)]
+pub(super) struct Sites {
+    pub list: Vec<EdgeSite>,
+    /// Per corner site, its edge's two arms from its foot (the corner): to the neighbouring
+    /// sites' feet on either edge, instead of one segment.
+    pub arms: Vec<[[f32; 2]; 2]>,
+}
+
+impl Sites {
+    /// The arms of `site`, a corner site; `None` for a plain one.
+    #[inline(always)]
+    pub fn arms_of(&self, site: &EdgeSite) -> Option<[[f32; 2]; 2]> {
+        (site.corner != NOT_A_CORNER).then(|| self.arms[site.corner as usize])
+    }
 }
 
 /// Coverage in [0, 1] of the padded domain, with the axis mirror and empty space beyond.
@@ -90,7 +118,7 @@ impl SiteRows {
             self.start[y + 1] += self.start[y];
         }
         self.column.clear();
-        self.column.extend(sites.iter().map(|site| site.pixel.0));
+        self.column.extend(sites.iter().map(|site| u32::from(site.pixel.0)));
         self.blocks = width.div_ceil(ROW_BLOCK) + 1;
         self.block_start.clear();
         self.block_start.resize(height * self.blocks, 0);

@@ -261,12 +261,7 @@ impl DomainCoverage<'_> {
         let normal = [gx / length, gy / length];
         let offset = edge_offset(normal, self.at(x as i64, y as i64));
         let centre = [x as f32 + 0.5, y as f32 + 0.5];
-        EdgeSite {
-            foot: [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
-            normal,
-            pixel: site.pixel,
-            arms: None,
-        }
+        EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, site.pixel)
     }
 }
 

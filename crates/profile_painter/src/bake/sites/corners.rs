@@ -153,7 +153,7 @@ impl DomainCoverage<'_> {
             let reach = (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
             (other.normal, reach as u32)
         });
-        let Some((a, b)) = best else { return None };
+        let (a, b) = best?;
         let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
         let (na, nb) = (sa.normal, sb.normal);
         let det = na[0] * nb[1] - na[1] * nb[0];

@@ -197,6 +197,10 @@ struct QuadEdges {
     /// The next directed edge counterclockwise around the same origin, and the next clockwise.
     onext: Vec<u32>,
     oprev: Vec<u32>,
+    /// Deleted edges (the even one of each pair), whose slots the next new edges take: a
+    /// merge deletes about as many edges as the triangulation keeps, and without reuse the
+    /// lists grew to twice its size.
+    free: Vec<u32>,
 }
 
 /// The reverse of directed edge `e`.
@@ -235,6 +239,13 @@ impl QuadEdges {
 
     /// A new edge from point `from` to point `to`, alone in its rings.
     fn make_edge(&mut self, from: u32, to: u32) -> u32 {
+        if let Some(e) = self.free.pop() {
+            let (i, j) = (e as usize, e as usize + 1);
+            (self.origin[i], self.origin[j]) = (from, to);
+            (self.onext[i], self.onext[j]) = (e, e + 1);
+            (self.oprev[i], self.oprev[j]) = (e, e + 1);
+            return e;
+        }
         let e = self.origin.len() as u32;
         self.origin.extend([from, to]);
         self.onext.extend([e, e + 1]);
@@ -266,6 +277,7 @@ impl QuadEdges {
         self.splice(sym(e), self.oprev(sym(e)));
         self.origin[e as usize] = NONE;
         self.origin[sym(e) as usize] = NONE;
+        self.free.push(e & !1);
     }
 
     /// Triangulates the points `ids` (into `points`; distinct, at least 2; reordered here) into
@@ -326,6 +338,7 @@ impl QuadEdges {
         self.origin.extend_from_slice(&other.origin);
         self.onext.extend(other.onext.iter().map(|&e| e + offset));
         self.oprev.extend(other.oprev.iter().map(|&e| e + offset));
+        self.free.extend(other.free.iter().map(|&e| e + offset));
         offset
     }
 
@@ -337,6 +350,7 @@ impl QuadEdges {
             list.clear();
             list.reserve(half_edges);
         }
+        self.free.clear();
     }
 
     /// Two or three points (by x then y): an edge, a triangle, or a chain of two edges

@@ -525,6 +525,8 @@ impl QuadEdges {
             }
             triangles.push([e, second, third].map(|edge| self.origin[edge as usize]));
         }
+        // Exactly the live edges (a filtered iterator would grow the list by doubling).
+        edges.reserve_exact(self.origin.len() - 2 * self.free.len());
         edges.extend((0..self.origin.len() as u32).filter(|&e| self.origin[e as usize] != NONE).map(|e| {
             DelaunayEdge {
                 from: self.origin[e as usize],

@@ -90,9 +90,22 @@ impl DomainCoverage<'_> {
 /// Columns per block of [`SiteRows`]' index into a row.
 const ROW_BLOCK: usize = 16;
 
-/// The sites of each pixel row, for lookups around a pixel without a `width × height` grid.
+/// Sites per texel from which [`SiteRows`] keeps a grid of site ids: along dense edges (noise,
+/// text) a lookup then reads the window's pixels, no search; below, the grid would cost more
+/// memory and filling than the lookups it saves.
+const GRID_SITES_PER_TEXEL: f64 = 0.25;
+
+/// No site at a pixel of [`SiteRows`]' grid.
+const NO_SITE_HERE: u32 = u32::MAX;
+
+/// The sites of each pixel row, for lookups around a pixel: where sites are sparse an index
+/// into each row, without a `width × height` grid; where they are dense, that grid.
 #[derive(Default)]
 pub(super) struct SiteRows {
+    /// Where sites are dense, every pixel's site id ([`NO_SITE_HERE`]: none), row-major; the
+    /// index below is then left empty.
+    grid: Vec<u32>,
+    width: usize,
     /// `start[y]..start[y + 1]` are the ids of row y's sites (sites are numbered in row order,
     /// columns ascending).
     start: Vec<u32>,
@@ -117,10 +130,22 @@ impl SiteRows {
         for y in 0..height {
             self.start[y + 1] += self.start[y];
         }
+        self.width = width;
+        self.grid.clear();
         self.column.clear();
+        self.block_start.clear();
+        if sites.len() as f64 >= GRID_SITES_PER_TEXEL * (width * height) as f64 {
+            self.grid.resize(width * height, NO_SITE_HERE);
+            let start = &self.start;
+            self.grid.par_chunks_mut(width.max(1)).enumerate().for_each(|(y, row)| {
+                for id in start[y]..start[y + 1] {
+                    row[sites[id as usize].pixel.0 as usize] = id;
+                }
+            });
+            return;
+        }
         self.column.extend(sites.iter().map(|site| u32::from(site.pixel.0)));
         self.blocks = width.div_ceil(ROW_BLOCK) + 1;
-        self.block_start.clear();
         self.block_start.resize(height * self.blocks, 0);
         let (start, column) = (&self.start, &self.column);
         self.block_start.par_chunks_mut(self.blocks).enumerate().for_each(|(y, blocks)| {
@@ -147,6 +172,15 @@ impl SiteRows {
     /// The sites of pixel row `row` within `reach` columns of column `x`, columns ascending.
     #[inline(always)]
     fn for_each_in_row(&self, row: usize, x: usize, reach: usize, found: &mut impl FnMut(u32)) {
+        if !self.grid.is_empty() {
+            let columns = x.saturating_sub(reach)..(x + reach + 1).min(self.width);
+            for &id in &self.grid[row * self.width..][columns] {
+                if id != NO_SITE_HERE {
+                    found(id);
+                }
+            }
+            return;
+        }
         let (x0, x1) = (x.saturating_sub(reach) as u32, (x + reach) as u32);
         let end = self.start[row + 1] as usize;
         let block = (x0 as usize / ROW_BLOCK).min(self.blocks - 1);

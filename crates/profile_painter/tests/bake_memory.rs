@@ -1,12 +1,12 @@
 //! The shape bake's peak memory per texel on each stress profile: a counting allocator measures
 //! the bytes held at once during a bake (its output map included) beyond those held before.
 //!
-//! The goal is 64 bytes per texel at any content. Where sites are dense the bake holds about
-//! 40 bytes per edge site and, for the sites bordering open space, the Delaunay triangulation
-//! and the Voronoi walk's tables (a few hundred bytes per site): the vase, the photo-like field
-//! and noise are within or near the goal, blocks and text are not (`docs/performance.md`).
-//! Each profile's bound here sits about 1.3 × above its measured figure, so a change that
-//! holds more memory fails.
+//! The goal is 64 bytes per texel at any content. Where sites are dense the bake holds 24
+//! bytes per edge site, the stamps' tiles and the output map and, for the sites bordering open
+//! space, the Delaunay triangulation and the Voronoi walk's tables (a few hundred bytes per
+//! site): the vase, noise and the photo-like field are within the goal, blocks near it (68
+//! bytes for the float bake), text is not (`docs/performance.md`). Each profile's bound here sits
+//! about 1.3 × above its measured figure, so a change that holds more memory fails.
 //!
 //! One test function only: the count is global, and tests in parallel would share it.
 
@@ -68,14 +68,14 @@ fn peak_bytes_per_texel(texels: usize, bake: impl FnOnce()) -> f64 {
     (PEAK.load(Ordering::Relaxed) - before) as f64 / texels as f64
 }
 
-/// Measured at 512² (float bake, RGBA8 bake, bytes per texel): vase 21.2 / 9.2, noise 69.7 /
-/// 60.2, blocks 82.5 / 70.5, text 179.0 / 181.0, photo 57.6 / 45.6.
+/// Measured at 512² (float bake, RGBA8 bake, bytes per texel): vase 21.7 / 8.2, noise 50.9 /
+/// 42.6, blocks 68.1 / 59.8, text 121.0 / 109.0, photo 41.3 / 29.3.
 const BOUNDS: [(StressProfile, f64); 5] = [
     (StressProfile::Vase, 28.0),
-    (StressProfile::Noise, 90.0),
-    (StressProfile::Blocks, 108.0),
-    (StressProfile::Text, 236.0),
-    (StressProfile::Photo, 76.0),
+    (StressProfile::Noise, 66.0),
+    (StressProfile::Blocks, 89.0),
+    (StressProfile::Text, 158.0),
+    (StressProfile::Photo, 54.0),
 ];
 
 #[test]

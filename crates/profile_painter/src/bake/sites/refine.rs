@@ -10,14 +10,13 @@ use super::detect::edge_offset;
 use super::{DomainCoverage, EdgeSite, SEGMENT_HALF_LENGTH, SiteRows};
 use crate::profile::SOLID_THRESHOLD;
 
-/// Most sites gathered around a site to refine its normal (a 7 × 7 window holds about 20 on
-/// an edge; a window full of sites, 49).
-const NORMAL_CANDIDATES: usize = 64;
+/// Most sites gathered around a texel for its first estimate (a 5 × 5 window holds at most 25).
+const NORMAL_CANDIDATES: usize = 32;
 
 /// Lanes of the normal refinement's segment search.
 const AROUND_LANES: usize = 8;
 
-/// Up to [`NORMAL_CANDIDATES`] plain sites' segments (feet, tangents, pixel centres) in
+/// Up to [`NORMAL_CANDIDATES`] plain sites' segments (feet and tangents) in
 /// separate arrays of [`AROUND_LANES`] lanes; entries past `count` up to a whole number of lanes
 /// lie far away (`pad`).
 #[derive(Default)]
@@ -32,8 +31,6 @@ struct AroundGroup {
     foot_y: [f32; AROUND_LANES],
     tangent_x: [f32; AROUND_LANES],
     tangent_y: [f32; AROUND_LANES],
-    pixel_x: [f32; AROUND_LANES],
-    pixel_y: [f32; AROUND_LANES],
 }
 
 impl AroundSegments {
@@ -46,33 +43,27 @@ impl AroundSegments {
             let (group, lane) = (&mut self.groups[k / AROUND_LANES], k % AROUND_LANES);
             (group.foot_x[lane], group.foot_y[lane]) = (site.foot[0], site.foot[1]);
             (group.tangent_x[lane], group.tangent_y[lane]) = (-site.normal[1], site.normal[0]);
-            (group.pixel_x[lane], group.pixel_y[lane]) = (site.pixel.0 as f32, site.pixel.1 as f32);
             self.count += 1;
         }
     }
 
-    /// Fills the lanes past the last site up to a whole number of lanes with far sites.
+    /// Fills the lanes past the last site up to a whole number of lanes with sites so far away
+    /// that no texel's nearest is among them.
     #[inline(always)]
     fn pad(&mut self) {
         for k in self.count..self.count.next_multiple_of(AROUND_LANES) {
             let (group, lane) = (&mut self.groups[k / AROUND_LANES], k % AROUND_LANES);
             (group.foot_x[lane], group.foot_y[lane]) = (1e15, 1e15);
-            (group.pixel_x[lane], group.pixel_y[lane]) = (-1e9, -1e9);
         }
     }
 
-    /// The squared distance (texels²) from `p`, the centre of a pixel, to the nearest segment of
-    /// the sites within 2 pixels of that pixel in both axes (each segment through its site's
-    /// foot along the tangent, ± [`SEGMENT_HALF_LENGTH`]); +∞ if none.
+    /// The squared distance (texels²) from `p` to the nearest of the segments (each through its
+    /// site's foot along the tangent, ± [`SEGMENT_HALF_LENGTH`]); +∞ if none.
     #[inline(always)]
     fn nearest_sq(&self, p: [f32; 2]) -> f32 {
-        let (pixel_x, pixel_y) = (p[0] - 0.5, p[1] - 0.5);
         let mut best = [f32::INFINITY; AROUND_LANES];
         for g in &self.groups[..self.count.div_ceil(AROUND_LANES)] {
             for k in 0..AROUND_LANES {
-                // `&`, not `&&`: no branch per lane.
-                let within =
-                    ((g.pixel_x[k] - pixel_x).abs() <= 2.0) & ((g.pixel_y[k] - pixel_y).abs() <= 2.0);
                 let v = [p[0] - g.foot_x[k], p[1] - g.foot_y[k]];
                 let (tx, ty) = (g.tangent_x[k], g.tangent_y[k]);
                 let along = v[0] * tx + v[1] * ty;
@@ -82,12 +73,12 @@ impl AroundSegments {
                 let foot = [g.foot_x[k] + along * tx, g.foot_y[k] + along * ty];
                 let d = [p[0] - foot[0], p[1] - foot[1]];
                 let distance_sq = d[0] * d[0] + d[1] * d[1];
-                best[k] = if within & (distance_sq < best[k]) { distance_sq } else { best[k] };
+                best[k] = if distance_sq < best[k] { distance_sq } else { best[k] };
             }
         }
         // Halving in a tree with plain comparisons: folded lane after lane through `f32::min`
         // (which carries NaN handling; the distances are never NaN) it was a chain of dependent
-        // steps, four times per site.
+        // steps.
         let mut width = AROUND_LANES;
         while width > 1 {
             width /= 2;

@@ -103,7 +103,7 @@ impl DomainCoverage<'_> {
     /// both, and their corner search is skipped; the result is the same either way.
     fn corner_models_possible(&self, x: i64, y: i64) -> (bool, bool) {
         const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
-        let c: [f32; 9] = std::array::from_fn(|k| self.at(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1));
+        let c = self.neighbourhood(x, y);
         const LINES: [(usize, usize, usize); 8] =
             [(0, 1, 2), (3, 4, 5), (6, 7, 8), (0, 3, 6), (1, 4, 7), (2, 5, 8), (0, 4, 8), (2, 4, 6)];
         let (mut convex, mut concave) = (true, true);

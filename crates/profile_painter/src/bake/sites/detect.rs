@@ -134,8 +134,27 @@ impl DomainCoverage<'_> {
         }
     }
 
+    /// Coverage of the 3 × 3 pixels around domain pixel (x, y), row by row: read straight from
+    /// the profile's rows inside it, through [`Self::at`] (the axis mirror, empty beyond) at its
+    /// borders.
+    #[inline(always)]
+    pub(super) fn neighbourhood(&self, x: i64, y: i64) -> [f32; 9] {
+        let (w, h) = (self.profile.width() as i64, self.profile.height() as i64);
+        let j = y - self.pad;
+        if x >= 1 && x + 1 < w && j >= 1 && j + 1 < h {
+            let coverage = self.profile.coverage();
+            let one = COVERAGE_ONE as f32;
+            return std::array::from_fn(|k| {
+                let (dx, dy) = (k as i64 % 3 - 1, k as i64 / 3 - 1);
+                coverage[((j + dy) * w + x + dx) as usize] as f32 / one
+            });
+        }
+        std::array::from_fn(|k| self.at(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1))
+    }
+
     pub fn site(&self, x: i64, y: i64) -> EdgeSite {
-        let c = |dx: i64, dy: i64| self.at(x + dx, y + dy);
+        let around = self.neighbourhood(x, y);
+        let c = |dx: i64, dy: i64| around[((dy + 1) * 3 + dx + 1) as usize];
         let s2 = std::f32::consts::SQRT_2;
         let gx = (c(1, -1) + s2 * c(1, 0) + c(1, 1)) - (c(-1, -1) + s2 * c(-1, 0) + c(-1, 1));
         let gy = (c(-1, 1) + s2 * c(0, 1) + c(1, 1)) - (c(-1, -1) + s2 * c(0, -1) + c(1, -1));

@@ -75,6 +75,14 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
     0.5 * twice_area.abs()
 }
 
+/// Whether [`DomainCoverage::corner_of`] skips the pixels that no corner model can match.
+#[derive(Clone, Copy)]
+enum PreTest {
+    On,
+    #[cfg_attr(not(test), allow(dead_code))]
+    Off,
+}
+
 impl DomainCoverage<'_> {
     /// Turns the sites at sharp corners into corner sites, in place, their arms numbered in
     /// site order (every site reads its neighbours as they were: the corners are found first,
@@ -84,7 +92,9 @@ impl DomainCoverage<'_> {
         let corners: Vec<(usize, EdgeSite, [[f32; 2]; 2])> = all
             .par_iter()
             .enumerate()
-            .filter_map(|(id, site)| self.corner_of(site, all, rows).map(|(corner, arms)| (id, corner, arms)))
+            .filter_map(|(id, site)| {
+                self.corner_of(site, all, rows, PreTest::On).map(|(corner, arms)| (id, corner, arms))
+            })
             .collect();
         sites.arms.clear();
         for (id, corner, arms) in corners {
@@ -114,15 +124,21 @@ impl DomainCoverage<'_> {
         (convex, concave)
     }
 
-    /// `site` as a corner site, with its arms, where it lies at a sharp corner.
+    /// `site` as a corner site, with its arms, where it lies at a sharp corner; `pre_test`
+    /// says whether pixels no corner model can match are skipped first (the bake's way) or
+    /// searched all the same (the test's reference).
     fn corner_of(
         &self,
         site: &EdgeSite,
         sites: &[EdgeSite],
         rows: &SiteRows,
+        pre_test: PreTest,
     ) -> Option<(EdgeSite, [[f32; 2]; 2])> {
         let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
-        let (convex_possible, concave_possible) = self.corner_models_possible(x as i64, y as i64);
+        let (convex_possible, concave_possible) = match pre_test {
+            PreTest::On => self.corner_models_possible(x as i64, y as i64),
+            PreTest::Off => (true, true),
+        };
         if !convex_possible && !concave_possible {
             return None;
         }
@@ -257,10 +273,106 @@ fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -
 
 #[cfg(test)]
 mod tests {
+    use super::super::SiteRows;
     use super::*;
+    use crate::profile::Profile;
     use proptest::prelude::*;
 
+    /// An anti-aliased profile of triangles (16 × 16 samples a pixel), each solid or cut out of a
+    /// full field: convex and concave corners of any angle at sub-pixel positions.
+    fn triangles_profile(size: u32, triangles: &[([f32; 6], bool)]) -> Profile {
+        let inside = |[ax, ay, bx, by, cx, cy]: [f32; 6], x: f32, y: f32| {
+            let side = |px: f32, py: f32, qx: f32, qy: f32| (qx - px) * (y - py) - (qy - py) * (x - px);
+            let (d1, d2, d3) = (side(ax, ay, bx, by), side(bx, by, cx, cy), side(cx, cy, ax, ay));
+            (d1 >= 0.0 && d2 >= 0.0 && d3 >= 0.0) || (d1 <= 0.0 && d2 <= 0.0 && d3 <= 0.0)
+        };
+        Profile::from_fn(size, size, |i, j| {
+            let mut covered = 0;
+            for k in 0..256 {
+                let (x, y) =
+                    (i as f32 + ((k % 16) as f32 + 0.5) / 16.0, j as f32 + ((k / 16) as f32 + 0.5) / 16.0);
+                let solid = triangles.iter().fold(
+                    false,
+                    |solid, &(t, cut)| {
+                        if inside(t, x, y) { !cut } else { solid }
+                    },
+                );
+                covered += u32::from(solid);
+            }
+            covered as f32 / 256.0
+        })
+        .unwrap()
+    }
+
+    /// The corner sites of `profile` (padded by 2) and the first site that the
+    /// corner search makes differently with the pre-test than without, described.
+    fn pre_test_disagreement(profile: &Profile) -> (usize, Option<String>) {
+        let coverage = DomainCoverage { profile, pad: 2 };
+        let (width, height) = (profile.width() as usize + 2, profile.height() as usize + 4);
+        let mut sites = coverage.find_sites(width, height);
+        let mut rows = SiteRows::default();
+        rows.rebuild(&sites, width, height);
+        coverage.refine_normals(&mut sites, &rows, width, height);
+        let bits = |found: Option<(EdgeSite, [[f32; 2]; 2])>| {
+            found.map(|(site, arms)| {
+                (
+                    site.foot.map(f32::to_bits),
+                    site.normal.map(f32::to_bits),
+                    arms.map(|a| a.map(f32::to_bits)),
+                )
+            })
+        };
+        let mut corners = 0;
+        for site in &sites {
+            let with = bits(coverage.corner_of(site, &sites, &rows, PreTest::On));
+            let without = bits(coverage.corner_of(site, &sites, &rows, PreTest::Off));
+            if with != without {
+                return (corners, Some(format!("site at {:?}: {with:?} against {without:?}", site.pixel)));
+            }
+            corners += usize::from(with.is_some());
+        }
+        (corners, None)
+    }
+
+    /// The pre-test keeps the corners of triangles and of triangular holes (those of the
+    /// accuracy test's corners, `aa_accuracy`): the proptest below has corners to lose.
+    #[test]
+    fn the_corner_pre_test_keeps_triangles_corners() {
+        let triangles = [[20.3, 75.6, 70.16, 75.6, 20.3, 24.6], [30.7, 20.45, 75.2, 80.8, 15.25, 70.1]];
+        for (k, triangle) in triangles.into_iter().enumerate() {
+            let solid = triangles_profile(96, &[(triangle, false)]);
+            let hole =
+                triangles_profile(96, &[([0.0, 0.0, 200.0, 0.0, 0.0, 200.0], false), (triangle, true)]);
+            for (name, profile) in [("solid", solid), ("hole", hole)] {
+                let (corners, wrong) = pre_test_disagreement(&profile);
+                assert!(wrong.is_none(), "triangle {k} ({name}): {}", wrong.unwrap_or_default());
+                assert!(corners >= 2, "triangle {k} ({name}): {corners} corner sites");
+            }
+        }
+    }
+
     proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The pre-test only skips pixels where the corner search finds no corner: on profiles
+        /// of triangles (convex and concave corners), hard rectangles, discs, thin lines and
+        /// noise, every site comes out the same with it as without.
+        #[test]
+        fn the_corner_pre_test_skips_no_corner(
+            triangles in prop::collection::vec((prop::array::uniform6(0.0f32..64.0), any::<bool>()), 1..4),
+            shapes in prop::collection::vec((0.0f32..40.0, 0.0f32..40.0, 0.5f32..12.0, 0u8..4), 0..3),
+            seed in any::<u32>(),
+            use_triangles in any::<bool>(),
+        ) {
+            let profile = if use_triangles {
+                triangles_profile(64, &triangles)
+            } else {
+                crate::bake::reference::profile_of_shapes(40, 40, &shapes, seed)
+            };
+            let (_, wrong) = pre_test_disagreement(&profile);
+            prop_assert!(wrong.is_none(), "{}", wrong.unwrap_or_default());
+        }
+
         /// The pair search picks what its definition says, found by trying every pair: the
         /// largest sum of reaches, then the lowest cosine below [`CORNER_COS`], then the first
         /// pair in the list's order.

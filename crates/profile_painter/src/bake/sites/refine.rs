@@ -260,6 +260,59 @@ impl DomainCoverage<'_> {
 mod tests {
     use super::*;
 
+    /// Every texel's first estimate, as the bands compute it once and keep it, is the distance
+    /// to the nearest segment of the sites within 2 pixels of it found by trying every site, on
+    /// a vase and on noise.
+    #[test]
+    fn first_estimates_match_brute_force() {
+        let vase = crate::demo::vase(96, 96).unwrap();
+        let noise = crate::bake::reference::profile_of_shapes(64, 64, &[(32.0, 32.0, 30.0, 3)], 7);
+        for profile in [vase, noise] {
+            let coverage = DomainCoverage { profile: &profile, pad: 2 };
+            let (width, height) = (profile.width() as usize + 2, profile.height() as usize + 4);
+            let sites = coverage.find_sites(width, height);
+            let mut rows = SiteRows::default();
+            rows.rebuild(&sites, width, height);
+            assert!(sites.len() > 200);
+            let brute_force = |px: usize, py: usize| {
+                let p = [px as f32 + 0.5, py as f32 + 0.5];
+                let nearest_sq = sites
+                    .iter()
+                    .filter(|s| {
+                        (s.pixel.0 as i64 - px as i64).abs() <= 2 && (s.pixel.1 as i64 - py as i64).abs() <= 2
+                    })
+                    .map(|s| {
+                        let (tx, ty) = (-s.normal[1], s.normal[0]);
+                        let v = [p[0] - s.foot[0], p[1] - s.foot[1]];
+                        let along = (v[0] * tx + v[1] * ty).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
+                        let d = [p[0] - (s.foot[0] + along * tx), p[1] - (s.foot[1] + along * ty)];
+                        d[0] * d[0] + d[1] * d[1]
+                    })
+                    .fold(f32::INFINITY, f32::min);
+                let solid = coverage.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
+                if solid { -nearest_sq.sqrt() } else { nearest_sq.sqrt() }
+            };
+            let mut estimates = FirstEstimates::default();
+            for band in 0..height.div_ceil(BAND_ROWS) {
+                let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
+                estimates.begin(y0.saturating_sub(1)..(y1 + 1).min(height), width);
+                for site in &sites[rows.start[y0] as usize..rows.start[y1] as usize] {
+                    let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
+                    let around = [
+                        (x.saturating_sub(1), y),
+                        ((x + 1).min(width - 1), y),
+                        (x, y.saturating_sub(1)),
+                        (x, (y + 1).min(height - 1)),
+                    ];
+                    for (px, py) in around {
+                        let found = coverage.first_estimate(&mut estimates, &sites, &rows, px, py);
+                        assert_eq!(found.to_bits(), brute_force(px, py).to_bits(), "texel ({px}, {py})");
+                    }
+                }
+            }
+        }
+    }
+
     /// The normal refinement compiled for AVX2 gives every site of a vase the same foot and
     /// normal, bit for bit, as the build for any CPU.
     #[test]

@@ -122,6 +122,12 @@ impl SiteRows {
     /// Indexes `sites` (in row order, columns ascending within a row) of a grid `width ×
     /// height`.
     pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {
+        let grid = sites.len() as f64 >= GRID_SITES_PER_TEXEL * (width * height) as f64;
+        self.rebuild_with(sites, width, height, grid);
+    }
+
+    /// [`Self::rebuild`], with the grid of site ids or with the index into each row.
+    fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, grid: bool) {
         self.start.clear();
         self.start.resize(height + 1, 0);
         for site in sites {
@@ -134,7 +140,7 @@ impl SiteRows {
         self.grid.clear();
         self.column.clear();
         self.block_start.clear();
-        if sites.len() as f64 >= GRID_SITES_PER_TEXEL * (width * height) as f64 {
+        if grid {
             self.grid.resize(width * height, NO_SITE_HERE);
             let start = &self.start;
             self.grid.par_chunks_mut(width.max(1)).enumerate().for_each(|(y, row)| {
@@ -193,6 +199,37 @@ impl SiteRows {
                 break;
             }
             found(id as u32);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grid of site ids and the index into each row find the same sites around every
+    /// pixel, in the same order, on noise (where the bake keeps the grid) and on a vase.
+    #[test]
+    fn the_grid_and_the_row_index_find_the_same_sites() {
+        let noise = crate::bake::reference::profile_of_shapes(48, 40, &[(24.0, 20.0, 22.0, 3)], 3);
+        for profile in [noise, crate::demo::vase(64, 64).unwrap()] {
+            let coverage = DomainCoverage { profile: &profile, pad: 2 };
+            let (width, height) = (profile.width() as usize + 2, profile.height() as usize + 4);
+            let sites = coverage.find_sites(width, height);
+            let (mut grid, mut index) = (SiteRows::default(), SiteRows::default());
+            grid.rebuild_with(&sites, width, height, true);
+            index.rebuild_with(&sites, width, height, false);
+            assert!(!grid.grid.is_empty() && index.grid.is_empty());
+            for y in 0..height {
+                for x in 0..width {
+                    for reach in [1, 2, 3] {
+                        let (mut from_grid, mut from_index) = (Vec::new(), Vec::new());
+                        grid.for_each_around(x, y, reach, |id| from_grid.push(id));
+                        index.for_each_around(x, y, reach, |id| from_index.push(id));
+                        assert_eq!(from_grid, from_index, "pixel ({x}, {y}), reach {reach}");
+                    }
+                }
+            }
         }
     }
 }

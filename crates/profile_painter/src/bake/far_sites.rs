@@ -20,6 +20,8 @@
 //!
 //! Both steps are box filters over the pixel grid, linear in the texels.
 
+use rayon::prelude::*;
+
 use super::near_field::BAND;
 use super::sites::EdgeSite;
 
@@ -39,7 +41,8 @@ pub(super) fn worth_filtering(sites: usize, width: usize, height: usize) -> bool
 /// module's doc).
 pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -> Vec<bool> {
     let largest_offset = sites
-        .iter()
+        .par_iter()
+        .with_min_len(4096)
         .map(|site| {
             let (dx, dy) = (
                 f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
@@ -47,7 +50,7 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
             );
             dx.hypot(dy)
         })
-        .fold(0.0, f64::max)
+        .reduce(|| 0.0, f64::max)
         + 1e-4;
     let open_distance = f64::from(BAND) - largest_offset;
     if open_distance <= 0.0 || width == 0 || height == 0 {
@@ -60,18 +63,22 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
     // Texels that may lie beyond the band: no site pixel in the square around.
     let clear_reach = (open_distance / std::f64::consts::SQRT_2).floor() as usize;
     let near_a_site = box_any(&occupied, width, height, clear_reach);
-    let open: Vec<bool> = near_a_site.iter().map(|&near| !near).collect();
+    let open: Vec<bool> = near_a_site.par_iter().map(|&near| !near).collect();
+    drop(near_a_site);
     let slack = largest_offset + std::f64::consts::FRAC_1_SQRT_2 + 1e-3;
     let step = f64::from(BAND) + slack;
     let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
     let near_open = box_any(&open, width, height, reach);
-    sites.iter().map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize]).collect()
+    sites
+        .par_iter()
+        .with_min_len(4096)
+        .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
+        .collect()
 }
 
 /// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set (two
-/// sliding counts, rows then columns).
+/// sliding counts: along every row, then down strips of columns, each a task of its own).
 fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool> {
-    use rayon::prelude::*;
     let mut across = vec![0u32; width * height];
     across.par_chunks_mut(width).zip(mask.par_chunks(width)).for_each(|(out, row)| {
         let mut count = row[..reach.min(width)].iter().filter(|&&set| set).count() as u32;
@@ -85,28 +92,47 @@ fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool
             }
         }
     });
-    let mut counts = vec![0u32; width];
-    for y in 0..reach.min(height) {
-        for (count, &c) in counts.iter_mut().zip(&across[y * width..(y + 1) * width]) {
-            *count += c;
-        }
-    }
+    // Down the columns, in strips of columns (one task each): the count of the rows within
+    // `reach`, slid one row at a time.
+    const STRIP: usize = 256;
+    let strips: Vec<Vec<bool>> = (0..width.div_ceil(STRIP))
+        .into_par_iter()
+        .map(|strip| {
+            let columns = strip * STRIP..((strip + 1) * STRIP).min(width);
+            let strip_width = columns.len();
+            let row = |y: usize| &across[y * width + columns.start..y * width + columns.end];
+            let mut counts = vec![0u32; strip_width];
+            for y in 0..reach.min(height) {
+                for (count, &c) in counts.iter_mut().zip(row(y)) {
+                    *count += c;
+                }
+            }
+            let mut any = vec![false; strip_width * height];
+            for y in 0..height {
+                if y + reach < height {
+                    for (count, &c) in counts.iter_mut().zip(row(y + reach)) {
+                        *count += c;
+                    }
+                }
+                for (out, &count) in any[y * strip_width..(y + 1) * strip_width].iter_mut().zip(&counts) {
+                    *out = count > 0;
+                }
+                if y >= reach {
+                    for (count, &c) in counts.iter_mut().zip(row(y - reach)) {
+                        *count -= c;
+                    }
+                }
+            }
+            any
+        })
+        .collect();
     let mut any = vec![false; width * height];
-    for y in 0..height {
-        if y + reach < height {
-            for (count, &c) in counts.iter_mut().zip(&across[(y + reach) * width..(y + reach + 1) * width]) {
-                *count += c;
-            }
+    any.par_chunks_mut(width).enumerate().for_each(|(y, out)| {
+        for (strip, values) in strips.iter().enumerate() {
+            let columns = strip * STRIP..((strip + 1) * STRIP).min(width);
+            out[columns.clone()].copy_from_slice(&values[y * columns.len()..(y + 1) * columns.len()]);
         }
-        for (out, &count) in any[y * width..(y + 1) * width].iter_mut().zip(&counts) {
-            *out = count > 0;
-        }
-        if y >= reach {
-            for (count, &c) in counts.iter_mut().zip(&across[(y - reach) * width..(y - reach + 1) * width]) {
-                *count -= c;
-            }
-        }
-    }
+    });
     any
 }
 

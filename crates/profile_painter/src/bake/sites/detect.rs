@@ -23,8 +23,8 @@ fn run_is_uniform(row: Option<&[u16]>, x: usize, value: u16) -> bool {
 impl DomainCoverage<'_> {
     /// Every edge site of a `width × height` domain, in row order, in a list of exactly their
     /// number: each band of rows first lists its sites' pixels (4 bytes each), then every site
-    /// is made in its place (lists of sites grown by doubling and merged held up to three
-    /// times the sites' memory).
+    /// is made straight into its place (lists of sites grown by doubling and merged held up to
+    /// three times the sites' memory).
     pub fn find_sites(&self, width: usize, height: usize) -> Vec<EdgeSite> {
         const BAND: usize = 16;
         let (pad, profile_height) = (self.pad as usize, self.profile.height() as usize);
@@ -44,20 +44,9 @@ impl DomainCoverage<'_> {
                 pixels
             })
             .collect();
-        let placeholder = EdgeSite::plain([0.0; 2], [1.0, 0.0], (0, 0));
-        let mut sites = vec![placeholder; pixels.iter().map(Vec::len).sum()];
-        let mut parts = Vec::with_capacity(pixels.len());
-        let mut rest = &mut sites[..];
-        for band in &pixels {
-            let (part, after) = rest.split_at_mut(band.len());
-            parts.push(part);
-            rest = after;
-        }
-        parts.into_par_iter().zip(&pixels).for_each(|(part, band)| {
-            for (site, &(x, y)) in part.iter_mut().zip(band) {
-                *site = self.site(i64::from(x), i64::from(y));
-            }
-        });
+        let pixels: Vec<(u16, u16)> = pixels.concat();
+        let mut sites = Vec::new();
+        pixels.par_iter().map(|&(x, y)| self.site(i64::from(x), i64::from(y))).collect_into_vec(&mut sites);
         sites
     }
     /// Calls `found(x)` for every edge site of domain row `y` with x < `x_end`.

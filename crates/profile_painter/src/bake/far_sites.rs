@@ -76,61 +76,50 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
         .collect()
 }
 
-/// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set (two
-/// sliding counts: along every row, then down strips of columns, each a task of its own).
+/// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set: along
+/// every row whether any is set within `reach` (a sliding count), then down every column the
+/// count of such rows within `reach`, slid one row at a time in bands of rows (one task each,
+/// each band's count started from the rows around its first).
 fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool> {
-    let mut across = vec![0u32; width * height];
-    across.par_chunks_mut(width).zip(mask.par_chunks(width)).for_each(|(out, row)| {
-        let mut count = row[..reach.min(width)].iter().filter(|&&set| set).count() as u32;
+    let mut across = vec![false; width * height];
+    across.par_chunks_mut(width.max(1)).zip(mask.par_chunks(width.max(1))).for_each(|(out, row)| {
+        let mut count = row[..reach.min(width)].iter().filter(|&&set| set).count();
         for x in 0..width {
             if x + reach < width && row[x + reach] {
                 count += 1;
             }
-            out[x] = count;
+            out[x] = count > 0;
             if x >= reach && row[x - reach] {
                 count -= 1;
             }
         }
     });
-    // Down the columns, in strips of columns (one task each): the count of the rows within
-    // `reach`, slid one row at a time.
-    const STRIP: usize = 256;
-    let strips: Vec<Vec<bool>> = (0..width.div_ceil(STRIP))
-        .into_par_iter()
-        .map(|strip| {
-            let columns = strip * STRIP..((strip + 1) * STRIP).min(width);
-            let strip_width = columns.len();
-            let row = |y: usize| &across[y * width + columns.start..y * width + columns.end];
-            let mut counts = vec![0u32; strip_width];
-            for y in 0..reach.min(height) {
-                for (count, &c) in counts.iter_mut().zip(row(y)) {
-                    *count += c;
-                }
-            }
-            let mut any = vec![false; strip_width * height];
-            for y in 0..height {
-                if y + reach < height {
-                    for (count, &c) in counts.iter_mut().zip(row(y + reach)) {
-                        *count += c;
-                    }
-                }
-                for (out, &count) in any[y * strip_width..(y + 1) * strip_width].iter_mut().zip(&counts) {
-                    *out = count > 0;
-                }
-                if y >= reach {
-                    for (count, &c) in counts.iter_mut().zip(row(y - reach)) {
-                        *count -= c;
-                    }
-                }
-            }
-            any
-        })
-        .collect();
+    const BAND_ROWS: usize = 64;
     let mut any = vec![false; width * height];
-    any.par_chunks_mut(width).enumerate().for_each(|(y, out)| {
-        for (strip, values) in strips.iter().enumerate() {
-            let columns = strip * STRIP..((strip + 1) * STRIP).min(width);
-            out[columns.clone()].copy_from_slice(&values[y * columns.len()..(y + 1) * columns.len()]);
+    let row = |y: usize| &across[y * width..(y + 1) * width];
+    any.par_chunks_mut((width * BAND_ROWS).max(1)).enumerate().for_each(|(band, out)| {
+        let first = band * BAND_ROWS;
+        let mut counts = vec![0u32; width];
+        for y in first.saturating_sub(reach)..(first + reach + 1).min(height) {
+            for (count, &set) in counts.iter_mut().zip(row(y)) {
+                *count += u32::from(set);
+            }
+        }
+        for (k, out) in out.chunks_exact_mut(width).enumerate() {
+            let y = first + k;
+            for (out, &count) in out.iter_mut().zip(&counts) {
+                *out = count > 0;
+            }
+            if y + 1 + reach < height {
+                for (count, &set) in counts.iter_mut().zip(row(y + 1 + reach)) {
+                    *count += u32::from(set);
+                }
+            }
+            if y >= reach {
+                for (count, &set) in counts.iter_mut().zip(row(y - reach)) {
+                    *count -= u32::from(set);
+                }
+            }
         }
     });
     any
@@ -142,9 +131,16 @@ mod tests {
 
     #[test]
     fn box_any_matches_brute_force() {
-        let (width, height) = (23, 17);
+        // One band of rows, and several (bands of 64 rows, counts started from each band's
+        // first row).
+        for (width, height) in [(23, 17), (37, 150)] {
+            box_any_matches_brute_force_at(width, height);
+        }
+    }
+
+    fn box_any_matches_brute_force_at(width: usize, height: usize) {
         let mask: Vec<bool> = (0..width * height).map(|i| (i * 7919) % 53 == 0).collect();
-        for reach in [0, 1, 2, 5, 30] {
+        for reach in [0, 1, 2, 5, 30, 70] {
             let any = box_any(&mask, width, height, reach);
             for y in 0..height {
                 for x in 0..width {

@@ -79,10 +79,10 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
 /// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set: along
 /// every row whether any is set within `reach` (a sliding count), then down every column the
 /// count of such rows within `reach`, slid one row at a time in bands of rows (one task each,
-/// each band's count started from the rows around its first).
+/// each band's count started from the rows around its first); `width` at least 1.
 fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool> {
     let mut across = vec![false; width * height];
-    across.par_chunks_mut(width.max(1)).zip(mask.par_chunks(width.max(1))).for_each(|(out, row)| {
+    across.par_chunks_mut(width).zip(mask.par_chunks(width)).for_each(|(out, row)| {
         let mut count = row[..reach.min(width)].iter().filter(|&&set| set).count();
         for x in 0..width {
             if x + reach < width && row[x + reach] {
@@ -97,7 +97,7 @@ fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool
     const BAND_ROWS: usize = 64;
     let mut any = vec![false; width * height];
     let row = |y: usize| &across[y * width..(y + 1) * width];
-    any.par_chunks_mut((width * BAND_ROWS).max(1)).enumerate().for_each(|(band, out)| {
+    any.par_chunks_mut(width * BAND_ROWS).enumerate().for_each(|(band, out)| {
         let first = band * BAND_ROWS;
         let mut counts = vec![0u32; width];
         for y in first.saturating_sub(reach)..(first + reach + 1).min(height) {

@@ -223,10 +223,12 @@ fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -
     let mut normals = [[0.0f32; 2]; 24];
     let (mut near, mut far) = ([0u8; 24], [0u8; 24]);
     let (mut near_count, mut far_count) = (0, 0);
+    let mut is_far = [false; 24];
     for (k, &id) in around.iter().enumerate().take(24) {
         let (normal, reach) = of(id);
         normals[k] = normal;
-        if reach >= 2 {
+        is_far[k] = reach >= 2;
+        if is_far[k] {
             far[far_count] = k as u8;
             far_count += 1;
         } else {
@@ -257,7 +259,7 @@ fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -
         // One of each reach, a before b in the list whichever reach comes first.
         let (mut best, mut best_cos) = (None, CORNER_COS);
         for a in 0..around.len().min(24) as u8 {
-            let others = if near.contains(&a) { far } else { near };
+            let others = if is_far[a as usize] { near } else { far };
             for &b in others.iter().filter(|&&b| b > a) {
                 let c = cos(a, b);
                 if c < best_cos {

@@ -93,6 +93,13 @@ impl AroundSegments {
 /// Rows of sites per task of the refinement.
 const BAND_ROWS: usize = 32;
 
+/// Band `band` of a domain `height` rows tall: its sites' ids, and the texel rows whose first
+/// estimates they read (its own and one row either side).
+fn band_of(rows: &SiteRows, band: usize, height: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+    let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
+    (rows.start[y0] as usize..rows.start[y1] as usize, y0.saturating_sub(1)..(y1 + 1).min(height))
+}
+
 /// The first distance estimates of one band's texels (its rows and one row either side), each
 /// computed once, when a site first needs it: a texel is the 4-neighbour of up to four sites,
 /// and along dense edges (noise) nearly every texel is one. The buffers are kept from band to
@@ -145,10 +152,9 @@ impl DomainCoverage<'_> {
         let refined: Vec<Vec<([f32; 2], [f32; 2])>> = (0..height.div_ceil(BAND_ROWS))
             .into_par_iter()
             .map(|band| {
-                let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
-                let ids = rows.start[y0] as usize..rows.start[y1] as usize;
+                let (ids, estimate_rows) = band_of(rows, band, height);
                 ESTIMATES.with_borrow_mut(|estimates| {
-                    estimates.begin(y0.saturating_sub(1)..(y1 + 1).min(height), width);
+                    estimates.begin(estimate_rows, width);
                     in_build!(
                         build,
                         self.refine_band(estimates, ids, all, rows, [width, height]),
@@ -294,9 +300,9 @@ mod tests {
             };
             let mut estimates = FirstEstimates::default();
             for band in 0..height.div_ceil(BAND_ROWS) {
-                let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
-                estimates.begin(y0.saturating_sub(1)..(y1 + 1).min(height), width);
-                for site in &sites[rows.start[y0] as usize..rows.start[y1] as usize] {
+                let (ids, estimate_rows) = band_of(&rows, band, height);
+                estimates.begin(estimate_rows, width);
+                for site in &sites[ids] {
                     let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
                     let around = [
                         (x.saturating_sub(1), y),
@@ -339,11 +345,9 @@ mod tests {
         assert!(sites.len() > 500);
         let (mut portable, mut avx2) = (FirstEstimates::default(), FirstEstimates::default());
         for band in 0..height.div_ceil(BAND_ROWS) {
-            let (y0, y1) = (band * BAND_ROWS, ((band + 1) * BAND_ROWS).min(height));
-            let ids = rows.start[y0] as usize..rows.start[y1] as usize;
-            let band_rows = y0.saturating_sub(1)..(y1 + 1).min(height);
-            portable.begin(band_rows.clone(), width);
-            avx2.begin(band_rows, width);
+            let (ids, estimate_rows) = band_of(&rows, band, height);
+            portable.begin(estimate_rows.clone(), width);
+            avx2.begin(estimate_rows, width);
             let expected = coverage.refine_band(&mut portable, ids.clone(), &sites, &rows, [width, height]);
             // SAFETY: the CPU has AVX2, checked above.
             let found = unsafe { coverage.refine_band_avx2(&mut avx2, ids, &sites, &rows, [width, height]) };

@@ -91,7 +91,12 @@ fn parse_and_validate() -> Result<(naga::Module, naga::valid::ModuleInfo), Expor
     let info = Validator::new(ValidationFlags::all(), Capabilities::empty())
         .validate(&module)
         .map_err(|e| ExportError::Shader(format!("the WGSL source does not validate: {e}")))?;
-    Ok((module, info))
+    // The pipeline-overridable constants at their defaults (every choice read from `solid` at
+    // run time: `renderer::gpu::Specialization::GENERIC`): GLSL and HLSL have no overrides.
+    let (module, info) =
+        naga::back::pipeline_constants::process_overrides(&module, &info, None, &Default::default())
+            .map_err(|e| ExportError::Shader(format!("the WGSL source's overrides: {e}")))?;
+    Ok((module.into_owned(), info.into_owned()))
 }
 
 /// One GLSL translation and naga's reflection of it.

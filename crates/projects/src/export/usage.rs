@@ -92,7 +92,13 @@ pub fn usage_guide(names: &GlslNames) -> String {
          does without its ground; a scene's own floor takes its place.\n\n\
          ### WebGPU / wgpu (WGSL)\n\n\
          `revolution.wgsl`, entry points above; the vertex input is `@location(0)` position: \
-         vec3<f32>. Depth range 0 (`view.viewport.z = 0`).\n\n\
+         vec3<f32>. Depth range 0 (`view.viewport.z = 0`). It declares five pipeline-overridable \
+         constants, `SHAPE_RGBA8` (`solid.flags.z` bit 0), `LIVE_CLAMP` (`solid.steps.z` < 1e30), \
+         `REPEATED` (`solid.counts.xy` above 1), `SELF_SHADOW` (`solid.flags.y`) and `BUMPED` \
+         (`solid.variant.w` ≠ 0): i32, −1 by default, which reads the choice \
+         from `solid` at run time. A pipeline may set each to 0 or 1 where `solid` agrees, and \
+         the compiler then drops the paths the frames never take (on a software rasterizer every \
+         path of a branch costs); the GLSL and HLSL files are the defaults.\n\n\
          ### OpenGL / GLES (GLSL)\n\n\
          `revolution.*.glsl` (GLSL 330 core) and `revolution_es300.*.glsl` (GLSL ES 300, WebGL 2), one \
          file per entry point: `vert`, `frag`, `geometry.frag`, `depth.frag`. They use the engine's \

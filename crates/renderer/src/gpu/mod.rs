@@ -1,5 +1,5 @@
 //! The wgpu side (feature `gpu`): device setup and errors here; the ray-march pipelines in
-//! `pipeline.rs`; a frame's textures, uniforms and proxy mesh in `resources.rs`; headless
+//! `pipeline.rs`, the run-time choices each fixes in `specialization.rs`; a frame's textures, uniforms and proxy mesh in `resources.rs`; headless
 //! offscreen rendering, frame timing and AOV readback in `offscreen.rs`.
 
 use std::sync::mpsc;
@@ -17,6 +17,7 @@ use crate::solid::ShapeBox;
 mod offscreen;
 mod pipeline;
 mod resources;
+mod specialization;
 
 pub use offscreen::{ColourDepthTarget, OffscreenRenderer, read_texture, time_submissions};
 pub use pipeline::{
@@ -24,6 +25,7 @@ pub use pipeline::{
     instance_vertex_layout, proxy_primitive, reversed_z_depth,
 };
 pub use resources::{FrameResources, texture_2d};
+pub use specialization::Specialization;
 
 /// Colour target format of offscreen renders (the shader writes sRGB-encoded values itself).
 pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;

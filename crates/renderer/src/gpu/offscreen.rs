@@ -169,6 +169,15 @@ impl OffscreenRenderer {
         scoped(&context.device, || Ok(Self::with_fragment(context, "fs_floor")))
     }
 
+    /// The ray-march pipeline with the shader as engines get it: every run-time choice read
+    /// from the uniforms, none fixed when the pipeline is made ([`ProxyPipelines::generic`]).
+    pub fn generic(context: &GpuContext) -> Result<Self, GpuError> {
+        scoped(&context.device, || {
+            let Self { pipelines, ground, layout } = Self::with_fragment(context, "fs_main");
+            Ok(Self { pipelines: pipelines.generic(), ground, layout })
+        })
+    }
+
     fn with_fragment(context: &GpuContext, fragment_entry: &str) -> Self {
         let targets = [COLOUR_FORMAT, AOV_FORMAT, AOV_FORMAT];
         let (pipelines, layout) = build_pipelines(

@@ -1,21 +1,101 @@
 //! The ray-march pipelines: the bind group and vertex layouts, the proxy's two cull modes,
 //! the depth state, and the offscreen and viewport pipelines built from `revolution.wgsl`.
 
+use std::collections::HashMap;
+use std::sync::{Mutex, PoisonError};
+
 use super::*;
 
-/// One pipeline's two ways of drawing the proxy: its front faces (the eye outside the box; each
-/// ray starts where it enters the proxy) and its back faces (the eye inside the box).
+/// One pipeline's ways of drawing the proxy: by its front faces (the eye outside the box; each
+/// ray starts where it enters the proxy) or its back faces (the eye inside the box), each for
+/// any [`Specialization`]. The exact, single, float-map one is compiled with the set; the others
+/// on their first draw, and kept. [`Self::generic`] makes every draw use the generic shader.
 pub struct ProxyPipelines {
-    /// Back faces culled.
-    pub front_faces: wgpu::RenderPipeline,
-    /// Front faces culled.
-    pub back_faces: wgpu::RenderPipeline,
+    device: wgpu::Device,
+    label: String,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    fragment_entry: String,
+    instanced: bool,
+    formats: Vec<wgpu::TextureFormat>,
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    compiled: Mutex<HashMap<(bool, Specialization), wgpu::RenderPipeline>>,
+    /// The specialization every draw uses, whatever it asks for ([`Self::generic`]).
+    fixed: Option<Specialization>,
 }
 
 impl ProxyPipelines {
-    /// The pipeline for `front_faces` ([`FrameUniforms::front_faces_drawn`]).
-    pub fn pick(&self, front_faces: bool) -> &wgpu::RenderPipeline {
-        if front_faces { &self.front_faces } else { &self.back_faces }
+    /// The most common specialization: an exact float map, one copy, no self-shadows, a relief.
+    const FIRST: Specialization = Specialization {
+        shape_rgba8: Some(false),
+        live_clamp: Some(false),
+        repeated: Some(false),
+        self_shadow: Some(false),
+        bumped: Some(true),
+    };
+
+    /// The pipeline for `front_faces` ([`FrameUniforms::front_faces_drawn`]) and
+    /// `specialization`, compiled now if this is its first use.
+    pub fn pick(&self, front_faces: bool, specialization: Specialization) -> wgpu::RenderPipeline {
+        let specialization = self.fixed.unwrap_or(specialization);
+        let mut compiled = self.compiled.lock().unwrap_or_else(PoisonError::into_inner);
+        compiled
+            .entry((front_faces, specialization))
+            .or_insert_with(|| self.compile(front_faces, specialization))
+            .clone()
+    }
+
+    /// Compiles both faces' pipelines of `specialization` ahead of their first draw (as a
+    /// painting stroke's first frame would need them).
+    pub fn prepare(&self, specialization: Specialization) {
+        for front_faces in [true, false] {
+            self.pick(front_faces, specialization);
+        }
+    }
+
+    /// The same pipelines drawing with the shader as engines get it, every choice read from
+    /// the uniforms at run time ([`Specialization::GENERIC`]): the reference the specialized
+    /// ones are tested against.
+    pub fn generic(mut self) -> Self {
+        self.fixed = Some(Specialization::GENERIC);
+        self.prepare(Specialization::GENERIC);
+        self
+    }
+
+    fn compile(&self, front_faces: bool, specialization: Specialization) -> wgpu::RenderPipeline {
+        let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
+        let targets: Vec<_> = self
+            .formats
+            .iter()
+            .map(|&format| {
+                Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
+            })
+            .collect();
+        let constants = specialization.constants();
+        let compilation_options =
+            wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
+        let culled = if front_faces { wgpu::Face::Back } else { wgpu::Face::Front };
+        self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&self.label),
+            layout: Some(&self.layout),
+            vertex: wgpu::VertexState {
+                module: &self.module,
+                entry_point: Some(if self.instanced { "vs_instanced" } else { "vs_main" }),
+                compilation_options: compilation_options.clone(),
+                buffers: &vertex_buffers[..if self.instanced { 2 } else { 1 }],
+            },
+            primitive: proxy_primitive(culled),
+            depth_stencil: self.depth_stencil.clone(),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &self.module,
+                entry_point: Some(&self.fragment_entry),
+                compilation_options,
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
     }
 }
 
@@ -123,10 +203,12 @@ pub struct ViewportPipeline {
 }
 
 impl ViewportPipeline {
-    /// Compiles the pipeline for colour targets of `format`.
+    /// Compiles the pipeline for colour targets of `format`, and its painting specialization
+    /// (so that a stroke's first frame does not compile it).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         let (pipelines, layout) =
             build_pipelines(device, "revbump viewport", "fs_viewport", &[format], None, false);
+        pipelines.prepare(Specialization { live_clamp: Some(true), ..ProxyPipelines::FIRST });
         Self { pipelines, layout }
     }
 
@@ -271,8 +353,8 @@ struct ProxyStages<'a> {
     instanced: bool,
 }
 
-/// Both cull modes of the proxy pipeline `stages` describes, one colour target per format (no
-/// blending), an optional depth state.
+/// The proxy pipelines `stages` describes, one colour target per format (no blending), an
+/// optional depth state; the first specialization compiled.
 fn build_proxy_pipelines(
     device: &wgpu::Device,
     label: &str,
@@ -280,35 +362,18 @@ fn build_proxy_pipelines(
     formats: &[wgpu::TextureFormat],
     depth_stencil: Option<wgpu::DepthStencilState>,
 ) -> ProxyPipelines {
-    let vertex_buffers = [Some(box_vertex_layout()), Some(instance_vertex_layout())];
-    let targets: Vec<_> = formats
-        .iter()
-        .map(|&format| {
-            Some(wgpu::ColorTargetState { format, blend: None, write_mask: wgpu::ColorWrites::ALL })
-        })
-        .collect();
-    let pipeline = |culled| {
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(label),
-            layout: Some(stages.layout),
-            vertex: wgpu::VertexState {
-                module: stages.module,
-                entry_point: Some(if stages.instanced { "vs_instanced" } else { "vs_main" }),
-                compilation_options: Default::default(),
-                buffers: &vertex_buffers[..if stages.instanced { 2 } else { 1 }],
-            },
-            primitive: proxy_primitive(culled),
-            depth_stencil: depth_stencil.clone(),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: stages.module,
-                entry_point: Some(stages.fragment_entry),
-                compilation_options: Default::default(),
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
+    let pipelines = ProxyPipelines {
+        device: device.clone(),
+        label: label.to_owned(),
+        module: stages.module.clone(),
+        layout: stages.layout.clone(),
+        fragment_entry: stages.fragment_entry.to_owned(),
+        instanced: stages.instanced,
+        formats: formats.to_vec(),
+        depth_stencil,
+        compiled: Mutex::default(),
+        fixed: None,
     };
-    ProxyPipelines { front_faces: pipeline(wgpu::Face::Back), back_faces: pipeline(wgpu::Face::Front) }
+    pipelines.prepare(ProxyPipelines::FIRST);
+    pipelines
 }

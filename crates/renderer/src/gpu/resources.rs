@@ -15,6 +15,8 @@ pub struct FrameResources {
     front_faces: std::sync::atomic::AtomicBool,
     /// Whether the frame draws the studio ground (`Solid.material.z`).
     ground: std::sync::atomic::AtomicBool,
+    /// The pipeline specialization of the last frame's uniforms ([`Specialization::code`]).
+    specialization: std::sync::atomic::AtomicU16,
 }
 
 /// The proxy mesh's vertices for `shape_box`.
@@ -124,7 +126,18 @@ impl FrameResources {
         });
         let front_faces = std::sync::atomic::AtomicBool::new(frame.front_faces_drawn());
         let ground = std::sync::atomic::AtomicBool::new(frame.ground_drawn());
-        Ok(Self { shape, bind_group, view_uniforms, solid_uniforms, vertices, indices, front_faces, ground })
+        let specialization = std::sync::atomic::AtomicU16::new(Specialization::of(&frame.solid).code());
+        Ok(Self {
+            shape,
+            bind_group,
+            view_uniforms,
+            solid_uniforms,
+            vertices,
+            indices,
+            front_faces,
+            ground,
+            specialization,
+        })
     }
 
     /// Updates the uniforms and the proxy for a new frame of the same maps (the viewport does
@@ -136,6 +149,16 @@ impl FrameResources {
         queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&proxy_vertices(shape_box)));
         self.front_faces.store(frame.front_faces_drawn(), std::sync::atomic::Ordering::Relaxed);
         self.ground.store(frame.ground_drawn(), std::sync::atomic::Ordering::Relaxed);
+        self.specialization
+            .store(Specialization::of(&frame.solid).code(), std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// The pipeline of `pipelines` for the last frame written: the faces its eye draws, the
+    /// choices its uniforms make.
+    fn pipeline(&self, pipelines: &ProxyPipelines) -> wgpu::RenderPipeline {
+        let specialization =
+            Specialization::from_code(self.specialization.load(std::sync::atomic::Ordering::Relaxed));
+        pipelines.pick(self.front_faces.load(std::sync::atomic::Ordering::Relaxed), specialization)
     }
 
     /// Uploads the shape-map texels of `rect` (domain coordinates) from `maps` again: after
@@ -173,7 +196,7 @@ impl FrameResources {
     /// Records the proxy's draw into a render pass with the one of `pipelines` for how the
     /// last frame's eye sees it.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, pipelines: &ProxyPipelines) {
-        pass.set_pipeline(pipelines.pick(self.front_faces.load(std::sync::atomic::Ordering::Relaxed)));
+        pass.set_pipeline(&self.pipeline(pipelines));
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
@@ -203,7 +226,7 @@ impl FrameResources {
         instances: &wgpu::Buffer,
         count: u32,
     ) {
-        pass.set_pipeline(pipelines.pick(self.front_faces.load(std::sync::atomic::Ordering::Relaxed)));
+        pass.set_pipeline(&self.pipeline(pipelines));
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_vertex_buffer(1, instances.slice(..));

@@ -48,6 +48,57 @@ struct Solid {
 @group(0) @binding(2) var shape_map: texture_2d<f32>;
 @group(0) @binding(3) var depth_map: texture_2d<f32>;
 
+// Pipeline-overridable constants: run-time choices that a pipeline may fix when it is made
+// (`renderer::gpu::Specialization`), so that the compiler drops the paths its frames never take.
+// A software rasterizer (lavapipe) runs both sides of every branch under a mask, so on it each
+// path costs whether taken or not. −1, the default (what engines get), reads the choice from
+// `solid` at run time; 0 (no) or 1 (yes) fixes it, and must agree with `solid`.
+// The shape map is RGBA8 (`flags.z` bit 0).
+override SHAPE_RGBA8: i32 = -1;
+// The distance is read clamped while painting (`steps.z` < 1e30).
+override LIVE_CLAMP: i32 = -1;
+// The solid is repeated on a grid of more than one cell (`counts.xy`).
+override REPEATED: i32 = -1;
+// Soft self-shadows (`flags.y`).
+override SELF_SHADOW: i32 = -1;
+// The micro-relief tilts the normal (`variant.w`, a ≠ 0).
+override BUMPED: i32 = -1;
+
+fn shape_is_rgba8() -> bool {
+    if SHAPE_RGBA8 >= 0 {
+        return SHAPE_RGBA8 == 1;
+    }
+    return (u32(solid.flags.z) & 1u) != 0u;
+}
+
+fn live_clamped() -> bool {
+    if LIVE_CLAMP >= 0 {
+        return LIVE_CLAMP == 1;
+    }
+    return solid.steps.z < 1.0e30;
+}
+
+fn repeated() -> bool {
+    if REPEATED >= 0 {
+        return REPEATED == 1;
+    }
+    return solid.counts.x > 1.0 || solid.counts.y > 1.0;
+}
+
+fn self_shadowed() -> bool {
+    if SELF_SHADOW >= 0 {
+        return SELF_SHADOW == 1;
+    }
+    return solid.flags.y != 0.0;
+}
+
+fn bumped() -> bool {
+    if BUMPED >= 0 {
+        return BUMPED == 1;
+    }
+    return solid.variant.w != 0.0;
+}
+
 // (No PI: three.js defines it as a macro in the GLSL this becomes.)
 const TAU: f32 = 6.28318530717958647692;
 const SHADOW_ITERATIONS: u32 = 48u;
@@ -75,11 +126,11 @@ const BACKGROUND: vec4<f32> = vec4<f32>(38.0 / 255.0, 40.0 / 255.0, 46.0 / 255.0
 fn shape_texel(i: i32, j: i32, clamp: f32) -> vec4<f32> {
     let raw = textureLoad(shape_map, vec2<i32>(i, j), 0);
     var texel = raw;
-    if (u32(solid.flags.z) & 1u) != 0u {
+    if shape_is_rgba8() {
         texel = vec4<f32>(raw.x * 2.0 - 1.0, raw.y * 2.0 - 1.0,
                           solid.decode.x + solid.decode.y * raw.z, raw.w);
     }
-    if abs(texel.z) >= clamp {
+    if live_clamped() && abs(texel.z) >= clamp {
         return vec4<f32>(0.0, 0.0, select(-clamp, clamp, texel.z >= 0.0), texel.w);
     }
     return texel;
@@ -92,7 +143,7 @@ fn shape_texel(i: i32, j: i32, clamp: f32) -> vec4<f32> {
 // any of the four.
 fn live_clamp(sc: f32, tc: f32) -> f32 {
     let band = solid.steps.z;
-    if band >= 1.0e30 {
+    if !live_clamped() {
         return band;
     }
     let sample = vec2<f32>(sc + 0.5, tc + 0.5);
@@ -192,6 +243,9 @@ fn relief_bilinear(u: f32, v: f32) -> vec2<f32> {
 
 // The xz centre of the repetition cell holding p.
 fn cell_centre(p: vec3<f32>) -> vec2<f32> {
+    if !repeated() {
+        return vec2<f32>(0.0);
+    }
     let pitch = solid.box_min.w;
     let n = solid.counts.xy;
     let index = clamp(floor(p.xz / pitch + 0.5 * n), vec2<f32>(0.0), n - 1.0);
@@ -205,6 +259,9 @@ fn cell_exit(p: vec3<f32>, centre: vec2<f32>, dir: vec3<f32>) -> f32 {
     let half_pitch = 0.5 * pitch;
     let inner = 0.5 * pitch * solid.counts.xy - 0.25 * pitch;
     var exit = 3.0e38;
+    if !repeated() {
+        return exit;
+    }
     if solid.counts.x > 1.0 && dir.x != 0.0 {
         let wall = centre.x + select(-half_pitch, half_pitch, dir.x > 0.0);
         if abs(wall) < inner.x {
@@ -321,7 +378,7 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     // Planar steps with safe stepping on float and half-float maps (an RGBA8 map's 8-bit
     // gradient tilts the tangent plane by up to half a degree).
     var planar_reach = PLANAR_REACH_TEXELS / solid.shape_domain.x;
-    if solid.flags.x == 1.0 || (u32(solid.flags.z) & 1u) != 0u {
+    if solid.flags.x == 1.0 || shape_is_rgba8() {
         planar_reach = 0.0;
     }
     var t = span.x;
@@ -484,7 +541,7 @@ fn geometric_normal(p: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
 // frame T (around the axis), B = n × T (down the profile).
 fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let a = solid.variant.w;
-    if a == 0.0 {
+    if !bumped() {
         return n;
     }
     let r = length(p.xz);
@@ -515,7 +572,7 @@ fn bumped_normal(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 
 // Soft self-shadow towards the light: 1 lit, 0 fully shadowed.
 fn shadow(p: vec3<f32>, n: vec3<f32>) -> f32 {
-    if solid.flags.y == 0.0 {
+    if !self_shadowed() {
         return 1.0;
     }
     return shadow_march(p, n, SHADOW_SOFTNESS);

@@ -85,7 +85,7 @@ pub fn bench_instances(
         SIZE[1]
     );
     println!(
-        "| instances | shape boxes ms | hulls ms | lathe meshes ms | mesh / boxes | mesh / hulls | goal ≥ 2 from 100 |"
+        "| instances | shape boxes ms | hulls ms | lathe meshes ms | mesh / boxes | mesh / hulls | goal: mesh / boxes ≥ 2 from 100 |"
     );
     println!("|---:|---:|---:|---:|---:|---:|---|");
     for count in [1u32, 100, 10_000] {
@@ -122,12 +122,13 @@ pub fn bench_instances(
         )
         .context("the lathe mesh baseline")?;
         let mesh_ms = median(baseline.time_frames(context, SIZE, frames)?);
-        let ratio = mesh_ms / march_ms[1];
+        // The goal is the issue's: N instanced shape boxes against N lathe meshes.
+        let ratio = mesh_ms / march_ms[0];
         println!(
-            "| {count} | {:.2} | {:.2} | {mesh_ms:.2} | {:.2} | {ratio:.2} | {} |",
+            "| {count} | {:.2} | {:.2} | {mesh_ms:.2} | {ratio:.2} | {:.2} | {} |",
             march_ms[0],
             march_ms[1],
-            mesh_ms / march_ms[0],
+            mesh_ms / march_ms[1],
             if count < 100 {
                 "—"
             } else if ratio >= 2.0 {

@@ -1,6 +1,6 @@
 //! The renderer's specialized pipelines (`renderer::gpu::Specialization`: the RGBA8 decode,
-//! the painting clamp, the repetition, the self-shadows and the relief fixed when the pipeline
-//! is made) against the shader as
+//! the painting clamp, the repetition, the self-shadows, the relief and the refinement fixed
+//! when the pipeline is made) against the shader as
 //! engines get it (every choice read from the uniforms at run time), on a real adapter
 //! (lavapipe in CI): the same hits, points, normals and colours, for each choice taken and not
 //! taken. Dropping a path that a frame takes, or taking one it does not, fails here.
@@ -30,6 +30,7 @@ fn specialized_pipelines_render_what_the_generic_shader_renders() {
         ("read clamped (painting)", base, quality, Some(16.0), false),
         ("self-shadows", base, quality, None, true),
         ("no relief", Params { bump: 0.0, ..base }, quality, None, false),
+        ("no refinement", base, Quality { refinement: 0, ..quality }, None, false),
         ("rgba8, repeated, painting", Params { repeat: [2, 2], ..base }, rgba8, Some(8.0), true),
     ];
     let texel = project.profile.texel_size();

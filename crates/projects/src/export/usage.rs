@@ -92,10 +92,10 @@ pub fn usage_guide(names: &GlslNames) -> String {
          does without its ground; a scene's own floor takes its place.\n\n\
          ### WebGPU / wgpu (WGSL)\n\n\
          `revolution.wgsl`, entry points above; the vertex input is `@location(0)` position: \
-         vec3<f32>. Depth range 0 (`view.viewport.z = 0`). It declares five pipeline-overridable \
+         vec3<f32>. Depth range 0 (`view.viewport.z = 0`). It declares six pipeline-overridable \
          constants, `SHAPE_RGBA8` (`solid.flags.z` bit 0), `LIVE_CLAMP` (`solid.steps.z` < 1e30), \
-         `REPEATED` (`solid.counts.xy` above 1), `SELF_SHADOW` (`solid.flags.y`) and `BUMPED` \
-         (`solid.variant.w` ≠ 0): i32, −1 by default, which reads the choice \
+         `REPEATED` (`solid.counts.xy` above 1), `SELF_SHADOW` (`solid.flags.y`), `BUMPED` \
+         (`solid.variant.w` ≠ 0) and `REFINED` (`solid.counts.w` ≥ 1): i32, −1 by default, which reads the choice \
          from `solid` at run time. A pipeline may set each to 0 or 1 where `solid` agrees, and \
          the compiler then drops the paths the frames never take (on a software rasterizer every \
          path of a branch costs); the GLSL and HLSL files are the defaults.\n\n\

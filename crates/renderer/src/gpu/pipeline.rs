@@ -25,13 +25,15 @@ pub struct ProxyPipelines {
 }
 
 impl ProxyPipelines {
-    /// The most common specialization: an exact float map, one copy, no self-shadows, a relief.
+    /// The default quality's specialization: an exact float map, one copy, no self-shadows, a
+    /// relief, refined hits.
     const FIRST: Specialization = Specialization {
         shape_rgba8: Some(false),
         live_clamp: Some(false),
         repeated: Some(false),
         self_shadow: Some(false),
         bumped: Some(true),
+        refined: Some(true),
     };
 
     /// The pipeline for `front_faces` ([`FrameUniforms::front_faces_drawn`]) and

@@ -1,12 +1,13 @@
 //! Which run-time choices of `revolution.wgsl` a pipeline fixes when it is made: its
-//! pipeline-overridable constants `SHAPE_RGBA8`, `LIVE_CLAMP`, `REPEATED`, `SELF_SHADOW` and
-//! `BUMPED`.
+//! pipeline-overridable constants `SHAPE_RGBA8`, `LIVE_CLAMP`, `REPEATED`, `SELF_SHADOW`,
+//! `BUMPED` and `REFINED`.
 //!
 //! Why: lavapipe (llvmpipe) runs both sides of every branch under a lane mask, so each path of
 //! the march's inner loop costs on every step whether a frame takes it or not — the RGBA8
 //! decode and the painting clamp of each of the four texels a sample reads, the clamp's
 //! distance to the changed rectangle, the repetition cell and its walls; and once a pixel, a
-//! step of the shadow march and the relief's four reads where there are none. Fixed at pipeline
+//! step of the shadow march, the relief's four reads and a refinement step where there are
+//! none. Fixed at pipeline
 //! creation, the compiler drops them; on the example's hull the march runs about a quarter
 //! faster (`bench render`, `docs/performance.md`). A hardware GPU skips an untaken uniform
 //! branch anyway, and there the pipelines only hold fewer instructions.
@@ -35,12 +36,20 @@ pub struct Specialization {
     pub self_shadow: Choice,
     /// `BUMPED`: the micro-relief tilts the normal (`solid.variant.w` ≠ 0).
     pub bumped: Choice,
+    /// `REFINED`: a hit is refined by at least one evaluation (`solid.counts.w` ≥ 1).
+    pub refined: Choice,
 }
 
 impl Specialization {
     /// Every choice read at run time: the shader as engines get it.
-    pub const GENERIC: Self =
-        Self { shape_rgba8: None, live_clamp: None, repeated: None, self_shadow: None, bumped: None };
+    pub const GENERIC: Self = Self {
+        shape_rgba8: None,
+        live_clamp: None,
+        repeated: None,
+        self_shadow: None,
+        bumped: None,
+        refined: None,
+    };
 
     /// Every choice fixed to what `solid` says, as the renderer draws it.
     pub fn of(solid: &SolidUniforms) -> Self {
@@ -50,11 +59,12 @@ impl Specialization {
             repeated: Some(solid.counts[0] > 1.0 || solid.counts[1] > 1.0),
             self_shadow: Some(solid.flags[1] != 0.0),
             bumped: Some(solid.variant[3] != 0.0),
+            refined: Some(solid.counts[3] as u32 > 0),
         }
     }
 
     /// The pipeline constants, for `wgpu::PipelineCompilationOptions::constants`.
-    pub fn constants(&self) -> [(&'static str, f64); 5] {
+    pub fn constants(&self) -> [(&'static str, f64); 6] {
         let value = |choice: Choice| match choice {
             None => -1.0,
             Some(fixed) => f64::from(u8::from(fixed)),
@@ -65,6 +75,7 @@ impl Specialization {
             ("REPEATED", value(self.repeated)),
             ("SELF_SHADOW", value(self.self_shadow)),
             ("BUMPED", value(self.bumped)),
+            ("REFINED", value(self.refined)),
         ]
     }
 
@@ -80,6 +91,7 @@ impl Specialization {
             | bits(self.repeated) << 4
             | bits(self.self_shadow) << 6
             | bits(self.bumped) << 8
+            | bits(self.refined) << 10
     }
 
     /// The specialization of [`Self::code`].
@@ -95,6 +107,7 @@ impl Specialization {
             repeated: choice(code >> 4),
             self_shadow: choice(code >> 6),
             bumped: choice(code >> 8),
+            refined: choice(code >> 10),
         }
     }
 }
@@ -106,7 +119,7 @@ mod tests {
     #[test]
     fn codes_round_trip() {
         let choices = [None, Some(false), Some(true)];
-        for code in 0..3u16.pow(5) {
+        for code in 0..3u16.pow(6) {
             let digit = |k: u32| choices[usize::from(code / 3u16.pow(k) % 3)];
             let s = Specialization {
                 shape_rgba8: digit(0),
@@ -114,6 +127,7 @@ mod tests {
                 repeated: digit(2),
                 self_shadow: digit(3),
                 bumped: digit(4),
+                refined: digit(5),
             };
             assert_eq!(Specialization::from_code(s.code()), s);
         }

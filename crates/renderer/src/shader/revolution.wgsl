@@ -63,6 +63,8 @@ override REPEATED: i32 = -1;
 override SELF_SHADOW: i32 = -1;
 // The micro-relief tilts the normal (`variant.w`, a ≠ 0).
 override BUMPED: i32 = -1;
+// A hit is refined by at least one evaluation (`counts.w` ≥ 1).
+override REFINED: i32 = -1;
 
 fn shape_is_rgba8() -> bool {
     if SHAPE_RGBA8 >= 0 {
@@ -97,6 +99,13 @@ fn bumped() -> bool {
         return BUMPED == 1;
     }
     return solid.variant.w != 0.0;
+}
+
+fn refined() -> bool {
+    if REFINED >= 0 {
+        return REFINED == 1;
+    }
+    return u32(solid.counts.w) > 0u;
 }
 
 // (No PI: three.js defines it as a macro in the GLSL this becomes.)
@@ -471,31 +480,33 @@ fn refine(origin: vec3<f32>, dir: vec3<f32>, bracket: vec2<f32>, values: vec2<f3
     var side = 0;
     let settled = REFINE_SETTLED * solid.decode.w;
     let refinement = u32(solid.counts.w);
-    for (var k = 0u; k < refinement; k += 1u) {
-        var mid = 0.5 * (lo + hi);
-        if hi - lo <= narrow {
-            mid = secant_root(lo, hi, f_lo, f_hi);
-        }
-        let p = origin + mid * dir;
-        let centre = cell_centre(p);
-        let f_mid = inside_value(p - vec3<f32>(centre.x, 0.0, centre.y));
-        if abs(f_mid) <= settled {
-            return vec2<f32>(mid, f32(k + 1u));
-        }
-        if f_mid < 0.0 {
-            hi = mid;
-            f_hi = f_mid;
-            if side == -1 {
-                f_lo = 0.5 * f_lo;
+    if refined() {
+        for (var k = 0u; k < refinement; k += 1u) {
+            var mid = 0.5 * (lo + hi);
+            if hi - lo <= narrow {
+                mid = secant_root(lo, hi, f_lo, f_hi);
             }
-            side = -1;
-        } else {
-            lo = mid;
-            f_lo = f_mid;
-            if side == 1 {
-                f_hi = 0.5 * f_hi;
+            let p = origin + mid * dir;
+            let centre = cell_centre(p);
+            let f_mid = inside_value(p - vec3<f32>(centre.x, 0.0, centre.y));
+            if abs(f_mid) <= settled {
+                return vec2<f32>(mid, f32(k + 1u));
             }
-            side = 1;
+            if f_mid < 0.0 {
+                hi = mid;
+                f_hi = f_mid;
+                if side == -1 {
+                    f_lo = 0.5 * f_lo;
+                }
+                side = -1;
+            } else {
+                lo = mid;
+                f_lo = f_mid;
+                if side == 1 {
+                    f_hi = 0.5 * f_hi;
+                }
+                side = 1;
+            }
         }
     }
     if hi - lo <= narrow {

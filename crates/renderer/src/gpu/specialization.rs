@@ -7,10 +7,9 @@
 //! decode and the painting clamp of each of the four texels a sample reads, the clamp's
 //! distance to the changed rectangle, the repetition cell and its walls; and once a pixel, a
 //! step of the shadow march, the relief's four reads and a refinement step where there are
-//! none. Fixed at pipeline
-//! creation, the compiler drops them; on the example's hull the march runs about a quarter
-//! faster (`bench render`, `docs/performance.md`). A hardware GPU skips an untaken uniform
-//! branch anyway, and there the pipelines only hold fewer instructions.
+//! none. Fixed at pipeline creation, the compiler drops them; on the example's hull the march
+//! runs about a quarter faster (`bench render`, `docs/performance.md`). A hardware GPU skips an
+//! untaken uniform branch anyway, and there the pipelines only hold fewer instructions.
 //!
 //! The values come from the frame's own uniforms ([`Specialization::of`]), picked at each draw
 //! ([`super::FrameResources::draw`]), so a pipeline never disagrees with the `solid` block it

@@ -1,9 +1,8 @@
 //! The renderer's specialized pipelines (`renderer::gpu::Specialization`: the RGBA8 decode,
 //! the painting clamp, the repetition, the self-shadows, the relief and the refinement fixed
-//! when the pipeline is made) against the shader as
-//! engines get it (every choice read from the uniforms at run time), on a real adapter
-//! (lavapipe in CI): the same hits, points, normals and colours, for each choice taken and not
-//! taken. Dropping a path that a frame takes, or taking one it does not, fails here.
+//! when the pipeline is made) against the shader as engines get it (every choice read from the
+//! uniforms at run time), on a real adapter (lavapipe in CI): the same hits, points, normals
+//! and colours, for each choice taken and not taken. Dropping a path that a frame takes, or taking one it does not, fails here.
 //!
 //! This test needs an adapter: without one it fails (it is never skipped silently).
 

@@ -1,6 +1,7 @@
 //! The wgpu side (feature `gpu`): device setup and errors here; the ray-march pipelines in
-//! `pipeline.rs`, the run-time choices each fixes in `specialization.rs`; a frame's textures, uniforms and proxy mesh in `resources.rs`; headless
-//! offscreen rendering, frame timing and AOV readback in `offscreen.rs`.
+//! `pipeline.rs`, the run-time choices each fixes in `specialization.rs`; a frame's textures,
+//! uniforms and proxy mesh in `resources.rs`; headless offscreen rendering, frame timing and
+//! AOV readback in `offscreen.rs`.
 
 use std::sync::mpsc;
 

@@ -13,10 +13,7 @@ use super::*;
 pub struct ProxyPipelines {
     device: wgpu::Device,
     label: String,
-    module: wgpu::ShaderModule,
-    layout: wgpu::PipelineLayout,
-    fragment_entry: String,
-    instanced: bool,
+    stages: ProxyStages,
     formats: Vec<wgpu::TextureFormat>,
     depth_stencil: Option<wgpu::DepthStencilState>,
     compiled: Mutex<HashMap<(bool, Specialization), wgpu::RenderPipeline>>,
@@ -77,21 +74,22 @@ impl ProxyPipelines {
         let compilation_options =
             wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
         let culled = if front_faces { wgpu::Face::Back } else { wgpu::Face::Front };
+        let stages = &self.stages;
         self.device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&self.label),
-            layout: Some(&self.layout),
+            layout: Some(&stages.layout),
             vertex: wgpu::VertexState {
-                module: &self.module,
-                entry_point: Some(if self.instanced { "vs_instanced" } else { "vs_main" }),
+                module: &stages.module,
+                entry_point: Some(if stages.instanced { "vs_instanced" } else { "vs_main" }),
                 compilation_options: compilation_options.clone(),
-                buffers: &vertex_buffers[..if self.instanced { 2 } else { 1 }],
+                buffers: &vertex_buffers[..if stages.instanced { 2 } else { 1 }],
             },
             primitive: proxy_primitive(culled),
             depth_stencil: self.depth_stencil.clone(),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module: &self.module,
-                entry_point: Some(&self.fragment_entry),
+                module: &stages.module,
+                entry_point: Some(&stages.fragment_entry),
                 compilation_options,
                 targets: &targets,
             }),
@@ -225,13 +223,13 @@ impl ViewportPipeline {
         let layout = bind_group_layout(device);
         let pipeline_layout = frame_pipeline_layout(device, "revbump instances", &layout);
         let stages = ProxyStages {
-            module: &module,
-            layout: &pipeline_layout,
-            fragment_entry: "fs_instances",
+            module,
+            layout: pipeline_layout,
+            fragment_entry: "fs_instances".to_owned(),
             instanced: true,
         };
         let pipelines =
-            build_proxy_pipelines(device, "revbump instances", &stages, &[format], Some(depth_state()));
+            build_proxy_pipelines(device, "revbump instances", stages, &[format], Some(depth_state()));
         Self { pipelines, layout }
     }
 }
@@ -342,16 +340,17 @@ pub(super) fn build_pipelines(
     let module = revolution_module(device);
     let layout = bind_group_layout(device);
     let pipeline_layout = frame_pipeline_layout(device, label, &layout);
-    let stages = ProxyStages { module: &module, layout: &pipeline_layout, fragment_entry, instanced };
-    (build_proxy_pipelines(device, label, &stages, formats, depth_stencil), layout)
+    let stages =
+        ProxyStages { module, layout: pipeline_layout, fragment_entry: fragment_entry.to_owned(), instanced };
+    (build_proxy_pipelines(device, label, stages, formats, depth_stencil), layout)
 }
 
 /// What a proxy pipeline runs: the compiled module and pipeline layout, the fragment entry, and
 /// whether the vertex stage is `vs_instanced` (with its instance buffer) or `vs_main`.
-struct ProxyStages<'a> {
-    module: &'a wgpu::ShaderModule,
-    layout: &'a wgpu::PipelineLayout,
-    fragment_entry: &'a str,
+struct ProxyStages {
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    fragment_entry: String,
     instanced: bool,
 }
 
@@ -360,17 +359,14 @@ struct ProxyStages<'a> {
 fn build_proxy_pipelines(
     device: &wgpu::Device,
     label: &str,
-    stages: &ProxyStages<'_>,
+    stages: ProxyStages,
     formats: &[wgpu::TextureFormat],
     depth_stencil: Option<wgpu::DepthStencilState>,
 ) -> ProxyPipelines {
     let pipelines = ProxyPipelines {
         device: device.clone(),
         label: label.to_owned(),
-        module: stages.module.clone(),
-        layout: stages.layout.clone(),
-        fragment_entry: stages.fragment_entry.to_owned(),
-        instanced: stages.instanced,
+        stages,
         formats: formats.to_vec(),
         depth_stencil,
         compiled: Mutex::default(),

@@ -13,7 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let profile = kind.profile(size)?;
     let mut baker = profile_painter::bake::ShapeBaker::default();
     let mut map = profile_painter::bake::ShapeMapRgba8::default();
-    let mut best = [f64::INFINITY; 6];
+    let mut best = [f64::INFINITY; 7];
     for _ in 0..5 {
         let start = std::time::Instant::now();
         baker.bake_rgba8_into(&profile, Default::default(), &mut map);
@@ -24,6 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             t.sites_ms,
             t.refine_ms,
             t.corners_ms,
+            t.far_field_ms,
             t.triangulation_ms,
             t.distance_ms,
         ]) {
@@ -31,14 +32,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, normals {:.1}, corners {:.1}, triangulation + stamps {:.1}, rows + distance + packing {:.1}), {} texels",
+        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, normals {:.1}, corners {:.1}, far-field sites {:.1}, triangulation + stamps {:.1}, rows + distance + packing {:.1}), {} texels, {} sites of which {} triangulated",
         best[0],
         best[1],
         best[2],
         best[3],
         best[4],
         best[5],
-        map.texels.len()
+        best[6],
+        map.texels.len(),
+        baker.last_timings().sites,
+        baker.last_timings().far_field_sites
     );
     Ok(())
 }

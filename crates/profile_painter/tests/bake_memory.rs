@@ -1,12 +1,11 @@
 //! The shape bake's peak memory per texel on each stress profile: a counting allocator measures
 //! the bytes held at once during a bake (its output map included) beyond those held before.
 //!
-//! The goal is 64 bytes per texel at any content. Where sites are dense the bake holds 24
-//! bytes per edge site, the stamps' tiles and the output map and, for the sites bordering open
-//! space, the Delaunay triangulation and the Voronoi walk's tables (a few hundred bytes per
-//! site): the vase, noise and the photo-like field are within the goal, blocks near it (68
-//! bytes for the float bake), text is not (`docs/performance.md`). Each profile's bound here sits
-//! about 1.3 × above its measured figure, so a change that holds more memory fails.
+//! The goal is 64 bytes per texel at any content, and every profile is held to it. Where sites
+//! are dense the bake holds 24 bytes per edge site, the near-edge stamps (4 bytes a texel near
+//! the edge) and the output map and, for the sites whose feet the far field needs, the
+//! Delaunay triangulation and the Voronoi walk's tables (a few hundred bytes per site, given
+//! back part by part as each is done with: `docs/performance.md`).
 //!
 //! One test function only: the count is global, and tests in parallel would share it.
 
@@ -68,21 +67,24 @@ fn peak_bytes_per_texel(texels: usize, bake: impl FnOnce()) -> f64 {
     (PEAK.load(Ordering::Relaxed) - before) as f64 / texels as f64
 }
 
-/// Measured at 512² (float bake, RGBA8 bake, bytes per texel): vase 21.7 / 8.2, noise 50.9 /
-/// 42.6, blocks 68.1 / 59.8, text 121.0 / 109.0, photo 41.3 / 29.3.
-const BOUNDS: [(StressProfile, f64); 5] = [
-    (StressProfile::Vase, 28.0),
-    (StressProfile::Noise, 66.0),
-    (StressProfile::Blocks, 89.0),
-    (StressProfile::Text, 158.0),
-    (StressProfile::Photo, 54.0),
+/// The goal, bytes per texel.
+const GOAL_BYTES_PER_TEXEL: f64 = 64.0;
+
+/// Measured at 512² (float bake / RGBA8 bake, bytes per texel): vase 21.2 / 7.6, noise 42.9 /
+/// 41.5, blocks 35.9 / 25.8, text 54.5 / 54.5, photo 38.1 / 26.1.
+const PROFILES: [StressProfile; 5] = [
+    StressProfile::Vase,
+    StressProfile::Noise,
+    StressProfile::Blocks,
+    StressProfile::Text,
+    StressProfile::Photo,
 ];
 
 #[test]
-fn the_bakes_peak_memory_per_texel_stays_within_its_measured_bounds() {
+fn the_bakes_peak_memory_stays_within_64_bytes_per_texel() {
     // Rayon's threads and their stacks are made once, before anything is counted.
     rayon::broadcast(|_| ());
-    for (kind, bound) in BOUNDS {
+    for kind in PROFILES {
         let profile = kind.profile(512).unwrap();
         let texels = 512 * 512;
         let float = peak_bytes_per_texel(texels, || {
@@ -95,8 +97,8 @@ fn the_bakes_peak_memory_per_texel_stays_within_its_measured_bounds() {
         });
         println!("{:>6} 512²: float bake {float:.1} B/texel, RGBA8 bake {rgba8:.1} B/texel", kind.name());
         assert!(
-            float.max(rgba8) <= bound,
-            "{kind:?}: {float:.1} / {rgba8:.1} bytes per texel, bound {bound}"
+            float.max(rgba8) <= GOAL_BYTES_PER_TEXEL,
+            "{kind:?}: {float:.1} / {rgba8:.1} bytes per texel, the goal {GOAL_BYTES_PER_TEXEL}"
         );
     }
 }

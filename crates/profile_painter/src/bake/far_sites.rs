@@ -4,25 +4,38 @@
 //! scan) most lie where every texel is near the edge, and the triangulation then costs only
 //! the sites that border open space.
 //!
-//! The test, exact by construction, with δ the largest distance from a site's foot to its
-//! pixel's centre and D(q) the distance from texel centre q to the nearest site pixel's centre:
-//! 1. Every texel t beyond the band (its nearest foot f more than [`BAND`] away) has D(t) >
-//!    [`BAND`] − δ.
-//! 2. If |t − f| ≤ L = [`BAND`] + δ + √½ (+ a rounding margin), t itself lies within L + δ of
+//! Two tests, each exact by construction (it keeps every site a texel beyond the band needs),
+//! with δ the largest distance from a site's foot to its pixel's centre and R(q) the distance
+//! from texel centre q to the nearest site pixel's centre. Every texel t beyond the band (its
+//! nearest segment, and so every foot, more than [`BAND`] away) has R(t) > [`BAND`] − δ.
+//!
+//! **The box test** (cheap: two box filters over the pixel grid):
+//! 1. If |t − f| ≤ L = [`BAND`] + δ + √½ (+ a rounding margin), t itself lies within L + δ of
 //!    f's pixel centre. Otherwise the point p at L from f towards t lies in f's Voronoi cell
 //!    (convex, holding f and t), so it is L from its nearest foot; the texel centre q nearest
 //!    to p lies within δ + √½ of it, is beyond the band, and within 2 L − [`BAND`] + δ of f's
 //!    pixel centre.
-//! 3. So a site is kept when a texel q with D(q) > [`BAND`] − δ lies within R = 2 L −
-//!    [`BAND`] + δ of its pixel (tested on the square around it). D(q) > [`BAND`] − δ holds
-//!    only where the square of half-size ⌊([`BAND`] − δ)/√2⌋ around q holds no site pixel,
-//!    so those texels are marked (a superset, which keeps more sites, never fewer).
+//! 2. So a site is kept when a texel q with R(q) > [`BAND`] − δ lies within 2 L − [`BAND`] + δ
+//!    of its pixel (tested on the square around it). R(q) > [`BAND`] − δ holds only where the
+//!    square of half-size ⌊([`BAND`] − δ)/√2⌋ around q holds no site pixel, so those texels are
+//!    marked (a superset, which keeps more sites, never fewer).
 //!
-//! Both steps are box filters over the pixel grid, linear in the texels.
+//! **The reach test** (tighter, about 20 ns a texel: two distance transforms,
+//! [`sampled_transform`]), run where the box test keeps more than
+//! [`TIGHTEN_SITES_PER_TEXEL`]: text, whose strokes and gaps are a few texels wide.
+//! 1. If f, the foot of site s, is t's nearest foot, then s's pixel centre c lies within
+//!    R(t) + 2δ of t: |t − c| ≤ |t − f| + δ, and |t − f| is at most the distance to the foot of
+//!    the site with the nearest pixel centre, at most R(t) + δ.
+//! 2. So a site is kept when some texel t with R(t) > [`BAND`] − δ has c within R(t) + 2δ
+//!    (+ a rounding margin): when min over such t of |c − t|² − (R(t) + 2δ)² ≤ 0, the
+//!    distance transform of a sampled function. R is the exact binary EDT of the site pixels.
+//!
+//! A site is kept when both tests keep it.
 
 use rayon::prelude::*;
 
 use super::near_field::BAND;
+use super::sampled_transform;
 use super::sites::EdgeSite;
 
 /// Sites per texel below which every site is triangulated: the test costs two passes over the
@@ -31,6 +44,12 @@ const MIN_SITES_PER_TEXEL: f64 = 1.0 / 16.0;
 
 /// Sites below which every site is triangulated (a millisecond or less).
 const MIN_SITES: usize = 4096;
+
+/// Sites per texel kept by the box test above which the reach test runs too. The far field
+/// holds a few hundred bytes per site it triangulates (`docs/performance.md`), so beyond about
+/// a fifth of a site per texel it outweighs the rest of the bake's memory; below it the reach
+/// test's two passes over the texels cost more time than they save.
+pub(super) const TIGHTEN_SITES_PER_TEXEL: f64 = 0.2;
 
 /// Whether the far-field test is worth running for `sites` in a `width × height` domain.
 pub(super) fn worth_filtering(sites: usize, width: usize, height: usize) -> bool {
@@ -69,11 +88,47 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
     let step = f64::from(BAND) + slack;
     let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
     let near_open = box_any(&open, width, height, reach);
-    sites
+    drop(open);
+    let mut keep: Vec<bool> = sites
         .par_iter()
         .with_min_len(4096)
         .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
-        .collect()
+        .collect();
+    drop(near_open);
+    let kept = keep.par_iter().filter(|&&keep| keep).count();
+    // (The binary EDT takes sides up to 32 768: only a pad of thousands of texels exceeds it.)
+    if (kept as f64) <= TIGHTEN_SITES_PER_TEXEL * (width * height) as f64 || width.max(height) > 1 << 15 {
+        return keep;
+    }
+    let within_reach = reach_test(&occupied, width, height, largest_offset, open_distance);
+    keep.par_iter_mut().zip(sites).with_min_len(4096).for_each(|(keep, site)| {
+        *keep &= within_reach[site.pixel.0 as usize * height + site.pixel.1 as usize];
+    });
+    keep
+}
+
+/// Texels added to the reach test's reach: the row walk's bisector crossings are single
+/// precision (a texel may take a foot up to 10⁻³ texel farther than its nearest), and the
+/// transform's samples round.
+const ROUNDING_MARGIN: f64 = 1e-2;
+
+/// The reach test (see the module's doc) of every pixel, column-major (pixel (x, y) at
+/// `x * height + y`): whether a site there would be kept.
+fn reach_test(
+    occupied: &[bool],
+    width: usize,
+    height: usize,
+    largest_offset: f64,
+    open_distance: f64,
+) -> Vec<bool> {
+    let mut weight = sampled_transform::squared_distance_to_mask(occupied, width, height);
+    let slack = (2.0 * largest_offset + ROUNDING_MARGIN) as f32;
+    let open_distance = open_distance as f32;
+    weight.par_iter_mut().for_each(|value| {
+        let reach = value.sqrt();
+        *value = if reach > open_distance { -(reach + slack) * (reach + slack) } else { f32::INFINITY };
+    });
+    sampled_transform::within_reach(&mut weight, width, height)
 }
 
 /// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set: along
@@ -128,6 +183,21 @@ fn box_any(mask: &[bool], width: usize, height: usize, reach: usize) -> Vec<bool
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bake::sites::DomainCoverage;
+
+    /// Text is where the reach test runs, and it drops sites the box test keeps (that the bake
+    /// stays exact with them dropped is `bake::reference`'s test).
+    #[test]
+    fn the_reach_test_drops_sites_of_text_that_the_box_test_keeps() {
+        let profile = crate::stress::StressProfile::Text.profile(128).unwrap();
+        let (width, height) = (profile.width() as usize, profile.height() as usize);
+        let coverage = DomainCoverage { profile: &profile, pad: 0 };
+        let sites = coverage.find_sites(width, height);
+        let kept = far_field_sites(&sites, width, height).iter().filter(|&&keep| keep).count();
+        println!("text 128²: {} sites, {kept} kept", sites.len());
+        assert!(sites.len() as f64 > TIGHTEN_SITES_PER_TEXEL * (width * height) as f64);
+        assert!((kept as f64) < 0.8 * sites.len() as f64, "{kept} of {} kept", sites.len());
+    }
 
     #[test]
     fn box_any_matches_brute_force() {

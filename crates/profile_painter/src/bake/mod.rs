@@ -24,9 +24,9 @@
 //!
 //! # Modules, in the bake's order
 //!
-//! `sites` (detect, refine, corners) → `far_sites` → `delaunay` → `voronoi` (tables, rows,
-//! bounds) ‖ `near_field` (stamps) → `texel` (distance, gradient, RGBA8 words), driven by
-//! `shape` ([`ShapeBaker`]). `edt` is the exact binary EDT, `depth` the depth map, `pack` the
+//! `sites` (detect, refine, corners) → `far_sites` (with `sampled_transform`) → `delaunay` →
+//! `voronoi` (tables, rows, bounds) ‖ `near_field` (stamps) → `texel` (distance, gradient,
+//! RGBA8 words), driven by `shape` ([`ShapeBaker`]). `edt` is the exact binary EDT, `depth` the depth map, `pack` the
 //! RGBA8 layout, `build` the choice of the AVX2 builds of hot loops.
 
 mod build;
@@ -38,6 +38,7 @@ mod near_field;
 pub mod pack;
 #[cfg(test)]
 mod reference;
+mod sampled_transform;
 pub mod shape;
 mod sites;
 mod texel;

@@ -43,6 +43,28 @@ struct Tile {
 const EMPTY_TILE: Tile =
     Tile { distance_sq: [[f32::INFINITY; TILE]; TILE], segment: [[f32::from_bits(NONE); TILE]; TILE] };
 
+/// A stamped tile as the texel pass reads it: per texel the nearest segment's number where it
+/// lies within [`BAND`], else [`NONE`] (half a [`Tile`]: the distances are done with once the
+/// stamps are).
+#[derive(Clone, Copy)]
+#[repr(C, align(64))]
+struct NearTile {
+    segment: [[u32; TILE]; TILE],
+}
+
+impl NearTile {
+    fn of(tile: &Tile) -> Self {
+        Self {
+            segment: std::array::from_fn(|row| {
+                std::array::from_fn(|k| {
+                    let within = tile.distance_sq[row][k] <= BAND * BAND;
+                    if within { tile.segment[row][k].to_bits() } else { NONE }
+                })
+            }),
+        }
+    }
+}
+
 /// One edge segment: its centre, unit direction and half length (texels, y down).
 #[derive(Clone, Copy)]
 struct Segment {
@@ -102,15 +124,20 @@ impl SiteSegments {
     }
 }
 
-/// Every texel near the edge with its nearest edge segment, rebuilt for each bake (the memory
-/// is kept).
+/// Every texel near the edge with its nearest edge segment, rebuilt for each bake (the grid of
+/// tile numbers keeps its memory; the tiles, 4 bytes a texel near the edge, are made afresh).
 #[derive(Default)]
 pub(super) struct NearField {
     /// Tiles per row of tiles.
     tiles_wide: usize,
-    /// Per tile of the domain (row-major), its index in `tiles`, or [`NONE`].
+    /// Per tile of the domain (row-major), its index in its band's tiles, or [`NONE`].
     tile_of: Vec<u32>,
-    tiles: Vec<Tile>,
+    /// Per band of [`BAND_TILE_ROWS`] rows of tiles, its tiles (kept as the bands made them:
+    /// put one after the other, they would be held twice while copied).
+    bands: Vec<Vec<NearTile>>,
+    /// The stamps as stamped, distances included, for the tests.
+    #[cfg(test)]
+    stamped: Vec<Vec<Tile>>,
 }
 
 impl NearField {
@@ -124,8 +151,8 @@ impl NearField {
     /// [`Self::rebuild`] with the stamps built as `build` says. The domain's rows of tiles are
     /// stamped in bands of [`BAND_TILE_ROWS`], in parallel: each band stamps, in site order, the
     /// segments that reach it (sites are in row order: one range of them), clipped to its rows,
-    /// into tiles of its own; those are then put one after the other. So every texel sees the
-    /// same segments in the same order as one pass over all would give it.
+    /// into tiles of its own. So every texel sees the same segments in the same order as one
+    /// pass over all would give it.
     #[allow(unsafe_code)]
     pub fn rebuild_with(&mut self, all: &Sites, width: usize, height: usize, build: Build) {
         let sites = &all.list[..];
@@ -133,7 +160,7 @@ impl NearField {
         let tiles_wide = self.tiles_wide;
         self.tile_of.clear();
         self.tile_of.resize(tiles_wide * height.div_ceil(TILE), NONE);
-        self.tiles.clear();
+        self.bands.clear();
         if tiles_wide == 0 {
             return;
         }
@@ -153,7 +180,7 @@ impl NearField {
             .fold(0.0f32, f32::max);
         let reach = (reach + BAND + STAMP_SLACK) as usize + 2;
         let band_tiles = tiles_wide * BAND_TILE_ROWS;
-        let bands: Vec<Vec<Tile>> = self
+        let bands: Vec<(Vec<NearTile>, Vec<Tile>)> = self
             .tile_of
             .par_chunks_mut(band_tiles)
             .enumerate()
@@ -167,32 +194,34 @@ impl NearField {
                     stamps.stamp_sites(all, first..last, width),
                     stamps.stamp_sites_avx2(all, first..last, width)
                 );
-                stamps.tiles
+                let near = stamps.tiles.iter().map(NearTile::of).collect();
+                #[cfg(not(test))]
+                let stamped = Vec::new();
+                #[cfg(test)]
+                let stamped = stamps.tiles;
+                (near, stamped)
             })
             .collect();
-        // The bands' tiles one after the other, their numbers moved on by those before.
-        let mut offsets = Vec::with_capacity(bands.len());
-        let mut total = 0;
-        for tiles in &bands {
-            offsets.push(total as u32);
-            total += tiles.len();
+        #[cfg(test)]
+        {
+            self.stamped = bands.iter().map(|(_, stamped)| stamped.clone()).collect();
         }
-        self.tile_of.par_chunks_mut(band_tiles).zip(&offsets).for_each(|(tile_of, &offset)| {
-            tile_of.iter_mut().filter(|t| **t != NONE).for_each(|t| *t += offset);
-        });
-        self.tiles.reserve(total);
-        for tiles in bands {
-            self.tiles.extend_from_slice(&tiles);
-        }
+        self.bands = bands.into_iter().map(|(near, _)| near).collect();
+    }
+
+    /// The tiles of the band of rows holding texel row `y`.
+    #[inline(always)]
+    fn band_of(&self, y: usize) -> &[NearTile] {
+        &self.bands[y / (TILE * BAND_TILE_ROWS)]
     }
 
     /// The segment stamped nearest to texel (x, y), if one lies within [`BAND`] of it.
     #[inline(always)]
     fn stamped(&self, x: usize, y: usize) -> Option<u32> {
         let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
-        let tile = self.tiles.get(tile as usize)?;
-        let number = tile.segment[y % TILE][x % TILE].to_bits();
-        (number != NONE && tile.distance_sq[y % TILE][x % TILE] <= BAND * BAND).then_some(number)
+        let tile = self.bands.get(y / (TILE * BAND_TILE_ROWS))?.get(tile as usize)?;
+        let number = tile.segment[y % TILE][x % TILE];
+        (number != NONE).then_some(number)
     }
 
     /// Which of the `texels` (at most 32) texels of row `y` from column `x` on (a multiple of
@@ -207,10 +236,10 @@ impl NearField {
             if tile == NONE {
                 continue;
             }
-            let distance_sq = &self.tiles[tile as usize].distance_sq[y % TILE];
+            let segment = &self.band_of(y)[tile as usize].segment[y % TILE];
             let mut bits = 0u32;
-            for (k, &d) in distance_sq.iter().enumerate() {
-                bits |= u32::from(d <= BAND * BAND) << k;
+            for (k, &number) in segment.iter().enumerate() {
+                bits |= u32::from(number != NONE) << k;
             }
             mask |= bits << (t * TILE);
         }
@@ -329,7 +358,14 @@ impl NearField {
         let tile_bits = |tile: &Tile| {
             tile.distance_sq.iter().chain(&tile.segment).flatten().map(|v| v.to_bits()).collect()
         };
-        self.tile_of.iter().map(|&t| (t != NONE).then(|| tile_bits(&self.tiles[t as usize]))).collect()
+        self.tile_of
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let band = &self.stamped[k / (self.tiles_wide * BAND_TILE_ROWS)];
+                (t != NONE).then(|| tile_bits(&band[t as usize]))
+            })
+            .collect()
     }
 
     /// The distance (texels) from `p` to the nearest segment of any of `sites`, by brute force.

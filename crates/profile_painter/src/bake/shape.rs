@@ -107,6 +107,9 @@ pub struct BakeTimings {
     pub refine_ms: f64,
     /// Making corner sites.
     pub corners_ms: f64,
+    /// Choosing the sites whose feet the far field needs (`bake::far_sites`; 0 where sites
+    /// are sparse and all are triangulated).
+    pub far_field_ms: f64,
     /// The Delaunay triangulation of the sites' feet, then the Voronoi walk's tables and the
     /// sites' neighbour lists (and for RGBA8 the distance bounds) beside the near-edge stamps.
     pub triangulation_ms: f64,
@@ -116,6 +119,10 @@ pub struct BakeTimings {
     /// How many times the RGBA8 bake packed the texels: 1, or 2 where a distance fell outside
     /// the range bounded beforehand.
     pub rgba8_passes: u32,
+    /// How many edge sites the bake found.
+    pub sites: usize,
+    /// How many of them it triangulated for the far field (`bake::far_sites`).
+    pub far_field_sites: usize,
 }
 
 /// Reusable memory of the shape bake: a baker kept between bakes (as the editor does) does not
@@ -256,6 +263,7 @@ impl ShapeBaker {
         coverage.refine_normals(&mut sites.list, &self.site_rows, width, height);
         self.timings.refine_ms = lap();
         coverage.sharpen_corners(&mut sites, &self.site_rows);
+        self.site_rows.release_grid();
         self.timings.corners_ms = lap();
 
         // 3. The Voronoi diagram of the feet, through which step 4 finds every texel's nearest:
@@ -276,6 +284,8 @@ impl ShapeBaker {
         } else {
             self.feet.extend(sites.list.iter().map(|site| site.foot));
         }
+        self.timings.far_field_ms = lap();
+        (self.timings.sites, self.timings.far_field_sites) = (sites.list.len(), self.feet.len());
         self.voronoi.triangulate(&self.feet, width, height);
         let (voronoi, near, site_list, coverage) = (&mut self.voronoi, &mut self.near, &sites, &coverage);
         let (diagram_result, ()) = rayon::join(
@@ -285,6 +295,7 @@ impl ShapeBaker {
             },
             || near.rebuild(site_list, width, height),
         );
+        self.voronoi.release_vertices();
         self.timings.triangulation_ms = lap();
         (domain, sites, diagram_result)
     }

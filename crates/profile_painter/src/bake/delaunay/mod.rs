@@ -23,7 +23,8 @@ use fixed::{FixedPoints, bounds, fixed_incircle, fixed_orient};
 
 const NONE: u32 = u32::MAX;
 
-/// A directed Delaunay edge between two points, and the triangles on either side of it.
+/// A Delaunay edge between two points, in one of its two directions, and the triangles on
+/// either side of it (the reverse has them swapped: [`Self::reversed`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct DelaunayEdge {
     pub from: u32,
@@ -35,12 +36,19 @@ pub(super) struct DelaunayEdge {
     pub right: u32,
 }
 
+impl DelaunayEdge {
+    /// The same edge directed `to` → `from`.
+    pub fn reversed(self) -> Self {
+        Self { from: self.to, to: self.from, left: self.right, right: self.left }
+    }
+}
+
 /// See [`DelaunayEdge`].
 pub(super) const NO_TRIANGLE: u32 = NONE;
 
-/// The Delaunay triangulation's memory, kept from one bake to the next (fresh arrays of this
-/// size are mapped page by page: their first touches cost more than the triangulation), up to
-/// [`KEPT_MEMORY_POINTS`] points.
+/// The Delaunay triangulation's memory, kept from one bake to the next where the caller asks
+/// (fresh arrays of this size are mapped page by page: their first touches cost more than a
+/// small triangulation), else given back as soon as each part is done with.
 #[derive(Default)]
 pub(super) struct Triangulator {
     fixed: Vec<[i64; 2]>,
@@ -54,11 +62,17 @@ pub(super) struct Triangulator {
     /// The mesh's counterclockwise hull edge leaving its first point, until it is extracted
     /// (`None`: no mesh, fewer than two distinct points).
     hull: Option<u32>,
+    /// The last mesh's memory is kept for the next (see [`Self::mesh`]).
+    keep_memory: bool,
 }
 
 impl Triangulator {
-    /// The Delaunay triangulation of `points` as a mesh, for [`Self::extract`].
-    pub fn mesh(&mut self, points: &[[f64; 2]]) {
+    /// The Delaunay triangulation of `points` as a mesh, for [`Self::extract`]; with
+    /// `keep_memory` its memory is kept for the next one, else given back part by part (the
+    /// sort's scratch once the mesh is made, the rings before the edges are listed, the rest
+    /// once they are).
+    pub fn mesh(&mut self, points: &[[f64; 2]], keep_memory: bool) {
+        self.keep_memory = keep_memory;
         // Few points are cut across x alone (no medians to find, no hulls to walk).
         self.mesh_with_cuts(points, |distinct| distinct > ALTERNATING_CUTS_POINTS);
     }
@@ -74,7 +88,7 @@ impl Triangulator {
         }
         let (low, high) = bounds(points);
         let grid = FixedPoints::new(low, high);
-        let Self { fixed, keyed, ids, mesh, right, hull, .. } = self;
+        let Self { fixed, keyed, ids, mesh, right, hull, keep_memory, .. } = self;
         fixed.clear();
         fixed.extend(points.iter().map(|&p| grid.fixed(p)));
         distinct(fixed, keyed, ids);
@@ -85,30 +99,32 @@ impl Triangulator {
         // `distinct` lists the points by x then y.
         let sorted = !alternating(ids.len());
         let (_, [first_hull, _]) = mesh.triangulate(fixed, ids, sorted, right);
-        if n > KEPT_MEMORY_POINTS {
-            // Hundreds of megabytes for noise: given back as soon as they are done with, rather
-            // than held through the extraction and the rows.
+        if !*keep_memory {
+            // Hundreds of megabytes for a dense edge: given back as soon as they are done with,
+            // rather than held through the extraction and the rows.
             (*keyed, *ids, *right) = Default::default();
         }
         *hull = Some(first_hull);
     }
 
-    /// The last mesh's edges and triangles (see [`Self::triangulate`]; none without a mesh).
+    /// The last mesh's edges (each once, in one direction) and triangles (see
+    /// [`QuadEdges::extract`]; none without a mesh).
     pub fn extract(&mut self, edges: &mut Vec<DelaunayEdge>, triangles: &mut Vec<[u32; 3]>) {
         edges.clear();
         triangles.clear();
         let Some(hull) = self.hull.take() else {
             return;
         };
-        self.mesh.extract(hull, (&mut self.face, &mut self.seen), edges, triangles);
-        if self.fixed.len() > KEPT_MEMORY_POINTS {
+        let large = !self.keep_memory;
+        if large {
+            self.fixed = Vec::new();
+        }
+        self.mesh.extract(hull, (&mut self.face, &mut self.seen), edges, triangles, large);
+        if large {
             *self = Self::default();
         }
     }
 }
-
-/// Triangulations of up to this many points keep their memory for the next bake.
-const KEPT_MEMORY_POINTS: usize = 1 << 16;
 
 /// Triangulations of more points cut across the longer side at every level (see
 /// [`QuadEdges::triangulate`]; at 1024² a smooth edge has 3 000 feet, noise a million).
@@ -489,15 +505,18 @@ impl QuadEdges {
         Some(candidate)
     }
 
-    /// The triangulation's directed edges and triangles (counterclockwise), in the layout
-    /// [`Triangulator::triangulate`] returns; `hull` is a convex hull edge with the outer face on
-    /// its right. `face` and `seen` are scratch memory.
+    /// The triangulation's edges (each once, in one direction) and triangles
+    /// (counterclockwise); `hull` is a convex hull edge with the outer face on
+    /// its right. `face` and `seen` are scratch memory. With `release` the rings around the
+    /// points and `seen` are given back once the triangles are found, before the edges are
+    /// listed (the mesh is then left without its rings).
     fn extract(
-        &self,
+        &mut self,
         hull: u32,
         (face, seen): (&mut Vec<u32>, &mut Vec<bool>),
         edges: &mut Vec<DelaunayEdge>,
         triangles: &mut Vec<[u32; 3]>,
+        release: bool,
     ) {
         face.clear();
         face.resize(self.origin.len(), NONE);
@@ -525,16 +544,23 @@ impl QuadEdges {
             }
             triangles.push([e, second, third].map(|edge| self.origin[edge as usize]));
         }
-        // Exactly the live edges (a filtered iterator would grow the list by doubling).
-        edges.reserve_exact(self.origin.len() - 2 * self.free.len());
-        edges.extend((0..self.origin.len() as u32).filter(|&e| self.origin[e as usize] != NONE).map(|e| {
-            DelaunayEdge {
-                from: self.origin[e as usize],
-                to: self.dest(e),
-                left: face[e as usize],
-                right: face[sym(e) as usize],
-            }
-        }));
+        if release {
+            (self.onext, self.oprev, *seen) = Default::default();
+        }
+        // Each live edge once, as its even direction (half the list; the reverse is the odd
+        // one), exactly as many as there are (a filtered iterator would grow the list by
+        // doubling).
+        edges.reserve_exact(self.origin.len() / 2 - self.free.len());
+        edges.extend(
+            (0..self.origin.len() as u32).step_by(2).filter(|&e| self.origin[e as usize] != NONE).map(|e| {
+                DelaunayEdge {
+                    from: self.origin[e as usize],
+                    to: self.dest(e),
+                    left: face[e as usize],
+                    right: face[sym(e) as usize],
+                }
+            }),
+        );
     }
 }
 
@@ -596,6 +622,8 @@ mod tests {
     /// See [`assert_delaunay`]; of many edges only a sample is checked against every point.
     fn assert_triangulation_is_delaunay(points: &[[f64; 2]], edges: &[DelaunayEdge], triangles: &[[u32; 3]]) {
         let points = &on_fixed_grid(points)[..];
+        // Both directions of every edge.
+        let edges = &edges.iter().flat_map(|&e| [e, e.reversed()]).collect::<Vec<_>>()[..];
         let index: std::collections::HashMap<(u32, u32), usize> =
             edges.iter().enumerate().map(|(k, e)| ((e.from, e.to), k)).collect();
         for &[a, b, c] in triangles {

@@ -119,6 +119,13 @@ pub(super) struct SiteRows {
 }
 
 impl SiteRows {
+    /// Gives back the grid of site ids (4 bytes a texel, where sites are dense) once the
+    /// lookups are done: the rest of the bake does not read it, and a map of dense sites needs
+    /// its memory most.
+    pub fn release_grid(&mut self) {
+        self.grid = Vec::new();
+    }
+
     /// Indexes `sites` (in row order, columns ascending within a row) of a grid `width ×
     /// height`.
     pub fn rebuild(&mut self, sites: &[EdgeSite], width: usize, height: usize) {

@@ -30,11 +30,19 @@ use rayon::prelude::*;
 use super::delaunay::{DelaunayEdge, Triangulator};
 use super::edt::NO_SITE;
 use rows::{RowWalk, ordered_bits};
-use tables::{NeighbourLists, RightGroup, walk_tables};
+use tables::{NeighbourLists, RightGroup, voronoi_vertices, walk_tables};
 
 /// Rows per task of the row walk (32: 33 tasks at 1024², which two threads share evenly; each
 /// band's first row walks every cell, about 1 % more instructions than bands of 64).
 pub(super) const ROW_BAND: usize = 32;
+
+/// Diagrams of up to this many feet keep their memory for the next bake (a baker reused, as
+/// the editor's is, does not fault it in afresh)...
+const KEPT_MEMORY_POINTS: usize = 1 << 16;
+
+/// ... where the map has at least this many texels per foot: a diagram holds several hundred
+/// bytes per foot through the bake, and kept beside a smaller map it would outweigh it.
+const KEPT_MEMORY_TEXELS_PER_POINT: usize = 16;
 
 /// The Voronoi diagram of the edge sites' feet, as each site's Delaunay neighbours.
 #[derive(Default)]
@@ -69,6 +77,8 @@ pub(super) struct FootVoronoi {
     entry: u32,
     width: usize,
     height: usize,
+    /// This diagram's memory is kept for the next (see [`KEPT_MEMORY_POINTS`]).
+    keep_memory: bool,
 }
 
 impl FootVoronoi {
@@ -90,10 +100,12 @@ impl FootVoronoi {
         self.points.clear();
         self.points.extend(feet.iter().map(|&[x, y]| [x as f64, y as f64]));
         let n = feet.len();
-        let Self { points, by_x, by_x_keys, rank, foot_by_rank, triangulator, .. } = self;
-        let points = &*points;
+        self.keep_memory =
+            n <= KEPT_MEMORY_POINTS && n.saturating_mul(KEPT_MEMORY_TEXELS_PER_POINT) <= width * height;
+        let Self { points, by_x, by_x_keys, rank, foot_by_rank, triangulator, keep_memory, .. } = self;
+        let (points, keep_memory) = (&*points, *keep_memory);
         rayon::join(
-            || triangulator.mesh(points),
+            || triangulator.mesh(points, keep_memory),
             || {
                 // The walk visits sites in increasing x: numbered that way (`by_x`), their data
                 // lie in the order a row reads them.
@@ -108,6 +120,9 @@ impl FootVoronoi {
                 by_x_keys.sort_unstable();
                 by_x.clear();
                 by_x.extend(by_x_keys.iter().map(|&key| key as u32));
+                if !keep_memory {
+                    *by_x_keys = Vec::new();
+                }
                 rank.clear();
                 rank.resize(n, 0);
                 for (place, &id) in by_x.iter().enumerate() {
@@ -124,14 +139,19 @@ impl FootVoronoi {
     pub fn build_tables(&mut self) {
         let n = self.points.len();
         self.triangulator.extract(&mut self.edges, &mut self.triangles);
-        let Self {
-            graph, vertices, right, code_of_rank, group_count, rank, points, edges, triangles, ..
-        } = self;
-        let (edges, triangles) = (&*edges, &*triangles);
+        voronoi_vertices(&self.points, &self.triangles, &mut self.vertices);
+        let large = !self.keep_memory;
+        if large {
+            // Done with once the vertices are made; a large diagram gives its memory back as
+            // soon as each part is done with rather than holding it through the rows.
+            self.triangles = Vec::new();
+        }
+        let Self { graph, vertices, right, code_of_rank, group_count, rank, points, edges, .. } = self;
+        let edges = &*edges;
         // The longer first: this thread starts on it, and the other joins in with the lists when
         // it is free.
         rayon::join(
-            || walk_tables(points, rank, edges, triangles, vertices, [code_of_rank, group_count], right),
+            || walk_tables(points, rank, edges, vertices, [code_of_rank, group_count], right),
             || graph.rebuild(n, edges),
         );
         // Any site with a neighbour (a duplicate foot has none), or the only site.
@@ -140,6 +160,18 @@ impl FootVoronoi {
             1 => 0,
             _ => self.edges.first().map_or(0, |edge| edge.from),
         };
+        if large {
+            // The walk reads the tables and the lists only.
+            self.edges = Vec::new();
+        }
+    }
+
+    /// Gives back the Voronoi vertices of a large diagram once [`Self::distance_bounds`] is
+    /// done with them (the rows do not read them).
+    pub fn release_vertices(&mut self) {
+        if !self.keep_memory {
+            self.vertices = Vec::new();
+        }
     }
 
     /// The Delaunay neighbours of site `id`: the sites whose Voronoi cells touch its own.

@@ -51,18 +51,9 @@ pub(super) fn group_code(first: usize, count: usize) -> u32 {
     ((first as u32) << 3) | count.min(7) as u32
 }
 
-/// The walk's tables: the Voronoi vertices (every triangle's circumcentre and radius, NaN for a
-/// degenerate one, which a Delaunay triangle of distinct points is not) and, per site in x
-/// order, its groups of right neighbours with their bisectors and edge ends.
-pub(super) fn walk_tables(
-    points: &[[f64; 2]],
-    rank: &[u32],
-    edges: &[DelaunayEdge],
-    triangles: &[[u32; 3]],
-    vertices: &mut Vec<[f64; 3]>,
-    [code_of_rank, group_count]: [&mut Vec<u32>; 2],
-    right: &mut Vec<RightGroup>,
-) {
+/// The Voronoi vertices of a triangulation: every triangle's circumcentre and radius (texel
+/// units; NaN for a degenerate triangle, which a Delaunay triangle of distinct points is not).
+pub(super) fn voronoi_vertices(points: &[[f64; 2]], triangles: &[[u32; 3]], vertices: &mut Vec<[f64; 3]>) {
     triangles
         .par_iter()
         .with_min_len(1024)
@@ -76,10 +67,26 @@ pub(super) fn walk_tables(
             })
         })
         .collect_into_vec(vertices);
-    // Each site's edges to neighbours further right, in groups.
-    let is_right = |edge: &&DelaunayEdge| points[edge.to as usize][0] > points[edge.from as usize][0];
+}
+
+/// The walk's tables, per site in x order: its groups of right neighbours with their bisectors
+/// and edge ends (from the triangulation's edges and its Voronoi vertices).
+pub(super) fn walk_tables(
+    points: &[[f64; 2]],
+    rank: &[u32],
+    edges: &[DelaunayEdge],
+    vertices: &[[f64; 3]],
+    [code_of_rank, group_count]: [&mut Vec<u32>; 2],
+    right: &mut Vec<RightGroup>,
+) {
+    // Each site's edges to neighbours further right, in groups: every edge directed from its
+    // left end (none where both ends have the same x).
+    let rightwards = |&edge: &DelaunayEdge| {
+        let (from_x, to_x) = (points[edge.from as usize][0], points[edge.to as usize][0]);
+        if to_x > from_x { Some(edge) } else { (from_x > to_x).then(|| edge.reversed()) }
+    };
     let mut right_count = vec![0u32; points.len()];
-    for edge in edges.iter().filter(is_right) {
+    for edge in edges.iter().filter_map(rightwards) {
         right_count[rank[edge.from as usize] as usize] += 1;
     }
     group_count.clear();
@@ -95,7 +102,7 @@ pub(super) fn walk_tables(
     right.resize(groups, EMPTY_GROUP);
     let centre_y = |t: u32| if t == NO_TRIANGLE { f64::NAN } else { vertices[t as usize][1] };
     right_count.fill(0);
-    for edge in edges.iter().filter(is_right) {
+    for edge in edges.iter().filter_map(rightwards) {
         let (s, t) = (edge.from as usize, edge.to as usize);
         let place = rank[s] as usize;
         let k = right_count[place] as usize;
@@ -132,23 +139,27 @@ pub(super) struct NeighbourLists {
 }
 
 impl NeighbourLists {
-    /// The lists of `n` sites from the directed edges of a graph (each edge `from` → `to`).
+    /// The lists of `n` sites from the edges of a graph (each once, in either direction; both
+    /// ends list each other, in the order of the edges).
     pub(super) fn rebuild(&mut self, n: usize, edges: &[DelaunayEdge]) {
         let Self { start, ids } = self;
         start.clear();
         start.resize(n + 1, 0);
         for edge in edges {
             start[edge.from as usize + 1] += 1;
+            start[edge.to as usize + 1] += 1;
         }
         for i in 0..n {
             start[i + 1] += start[i];
         }
         ids.clear();
-        ids.resize(edges.len(), 0);
+        ids.resize(2 * edges.len(), 0);
         let mut next = start[..n].to_vec();
         for edge in edges {
-            ids[next[edge.from as usize] as usize] = edge.to;
-            next[edge.from as usize] += 1;
+            for (from, to) in [(edge.from, edge.to), (edge.to, edge.from)] {
+                ids[next[from as usize] as usize] = to;
+                next[from as usize] += 1;
+            }
         }
     }
 

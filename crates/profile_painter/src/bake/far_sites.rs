@@ -48,7 +48,8 @@ const MIN_SITES: usize = 4096;
 /// Sites per texel kept by the box test above which the reach test runs too. The far field
 /// holds a few hundred bytes per site it triangulates (`docs/performance.md`), so beyond about
 /// a fifth of a site per texel it outweighs the rest of the bake's memory; below it the reach
-/// test's two passes over the texels cost more time than they save.
+/// test's two passes over the texels cost more time than they save (on 16-texel blocks, 0.12
+/// a texel, it drops none).
 pub(super) const TIGHTEN_SITES_PER_TEXEL: f64 = 0.2;
 
 /// Whether the far-field test is worth running for `sites` in a `width × height` domain.

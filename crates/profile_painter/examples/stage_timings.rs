@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     println!(
-        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, normals {:.1}, corners {:.1}, far-field sites {:.1}, triangulation + stamps {:.1}, rows + distance + packing {:.1}), {} texels, {} sites of which {} triangulated",
+        "{kind_name} {size}²: full RGBA8 bake {:.1} ms (best of 5; stages' best: sites {:.1}, normals {:.1}, corners {:.1}, far-field sites {:.1}, triangulation + stamps {:.1}, rows + distance + packing {:.1}), {} texels, {} sites ({} corners) of which {} triangulated",
         best[0],
         best[1],
         best[2],
@@ -42,6 +42,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         best[6],
         map.texels.len(),
         baker.last_timings().sites,
+        baker.last_timings().corner_sites,
         baker.last_timings().far_field_sites
     );
     Ok(())

@@ -123,6 +123,8 @@ pub struct BakeTimings {
     pub sites: usize,
     /// How many of them it triangulated for the far field (`bake::far_sites`).
     pub far_field_sites: usize,
+    /// How many of them are corner sites.
+    pub corner_sites: usize,
 }
 
 /// Reusable memory of the shape bake: a baker kept between bakes (as the editor does) does not
@@ -263,6 +265,7 @@ impl ShapeBaker {
         coverage.refine_normals(&mut sites.list, &self.site_rows, width, height);
         self.timings.refine_ms = lap();
         coverage.sharpen_corners(&mut sites, &self.site_rows);
+        self.timings.corner_sites = sites.arms.len();
         self.site_rows.release_grid();
         self.timings.corners_ms = lap();
 

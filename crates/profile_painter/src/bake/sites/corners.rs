@@ -41,11 +41,13 @@ impl Polygon {
     }
 }
 
-/// Area of the unit pixel with lower corner `origin` inside both half-planes `n·x ≤ c`.
-fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
+/// Area of the unit pixel [0, 1]² inside both half-planes `n·u ≤ c`, in the pixel's own
+/// coordinates u (see [`half_plane_in_pixel`]: in texel coordinates the clip's products of two
+/// coordinates near 1 000 round by a few hundredths, the corner test's tolerance itself).
+fn clipped_pixel_area(planes: &[([f32; 2], f32); 2]) -> f32 {
     let mut polygon = Polygon { vertices: [[0.0; 2]; CLIPPED_VERTICES], count: 0 };
     for corner in [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]] {
-        polygon.push([origin[0] + corner[0], origin[1] + corner[1]]);
+        polygon.push(corner);
     }
     for &(n, c) in planes {
         let mut clipped = Polygon { vertices: [[0.0; 2]; CLIPPED_VERTICES], count: 0 };
@@ -73,6 +75,13 @@ fn clipped_pixel_area(origin: [f32; 2], planes: &[([f32; 2], f32); 2]) -> f32 {
         twice_area += a[0] * b[1] - b[0] * a[1];
     }
     0.5 * twice_area.abs()
+}
+
+/// The half-plane n·x ≤ n·`point` (texel coordinates) in the coordinates of the pixel with
+/// lower corner `origin`, u = x − origin: (n, n·(point − origin)), from the point's offset
+/// from the pixel (a few texels, exact), not from two products of texel coordinates.
+fn half_plane_in_pixel(n: [f32; 2], point: [f32; 2], origin: [f32; 2]) -> ([f32; 2], f32) {
+    (n, n[0] * (point[0] - origin[0]) + n[1] * (point[1] - origin[1]))
 }
 
 /// Whether [`DomainCoverage::corner_of`] skips the pixels that no corner model can match.
@@ -195,9 +204,16 @@ impl DomainCoverage<'_> {
         let predicted = |x: i64, y: i64| {
             let origin = [x as f32, y as f32];
             if convex {
-                clipped_pixel_area(origin, &[(na, ca), (nb, cb)])
+                clipped_pixel_area(&[
+                    half_plane_in_pixel(na, sa.foot, origin),
+                    half_plane_in_pixel(nb, sb.foot, origin),
+                ])
             } else {
-                1.0 - clipped_pixel_area(origin, &[([-na[0], -na[1]], -ca), ([-nb[0], -nb[1]], -cb)])
+                let ([ma, mb], [fa, fb]) = ([[-na[0], -na[1]], [-nb[0], -nb[1]]], [sa.foot, sb.foot]);
+                1.0 - clipped_pixel_area(&[
+                    half_plane_in_pixel(ma, fa, origin),
+                    half_plane_in_pixel(mb, fb, origin),
+                ])
             }
         };
         let (px, py) = (site.pixel.0 as i64, site.pixel.1 as i64);
@@ -334,6 +350,45 @@ mod tests {
             corners += usize::from(with.is_some());
         }
         (corners, None)
+    }
+
+    /// The corner sites of `profile` (unpadded): their pixels and feet, moved back by `shift`.
+    fn corner_sites(profile: &Profile, shift: [u16; 2]) -> Vec<((u16, u16), [f32; 2])> {
+        let coverage = DomainCoverage { profile, pad: 0 };
+        let (width, height) = (profile.width() as usize, profile.height() as usize);
+        let mut sites = Sites { list: coverage.find_sites(width, height), arms: Vec::new() };
+        let mut rows = SiteRows::default();
+        rows.rebuild(&sites.list, width, height);
+        coverage.refine_normals(&mut sites.list, &rows, width, height);
+        coverage.sharpen_corners(&mut sites, &rows);
+        let shifted = |site: &EdgeSite| {
+            let pixel = (site.pixel.0 - shift[0], site.pixel.1 - shift[1]);
+            (pixel, [site.foot[0] - f32::from(shift[0]), site.foot[1] - f32::from(shift[1])])
+        };
+        sites.list.iter().filter(|site| site.corner != super::super::NOT_A_CORNER).map(shifted).collect()
+    }
+
+    /// A triangle's corners are found alike 3 000 texels from the axis and 2 500 rows down as
+    /// near the origin: the corner model's coverages are clipped in each pixel's own
+    /// coordinates (clipped in texel coordinates, they were off by up to 0.05 at (900, 700) and
+    /// 0.23 at (3000, 2500), against a tolerance of 0.06).
+    #[test]
+    fn corners_are_found_alike_anywhere_in_a_large_map() {
+        let near = triangles_profile(96, &[([20.3, 75.6, 70.16, 75.6, 20.3, 24.6], false)]);
+        let shift = [3000u16, 2500];
+        let [dx, dy] = shift.map(u32::from);
+        let far = Profile::from_fn(96 + dx, 96 + dy, |i, j| {
+            if i >= dx && j >= dy { near.coverage_at(i - dx, j - dy) } else { 0.0 }
+        })
+        .unwrap();
+        let (here, there) = (corner_sites(&near, [0, 0]), corner_sites(&far, shift));
+        assert_eq!(here.len(), 3, "the triangle's three corners: {here:?}");
+        assert_eq!(here.len(), there.len(), "{here:?} against {there:?}");
+        for ((pixel, foot), (far_pixel, far_foot)) in here.iter().zip(&there) {
+            assert_eq!(pixel, far_pixel);
+            let apart = (foot[0] - far_foot[0]).abs().max((foot[1] - far_foot[1]).abs());
+            assert!(apart < 2e-3, "{foot:?} against {far_foot:?}");
+        }
     }
 
     /// The pre-test keeps the corners of triangles and of triangular holes (those of the

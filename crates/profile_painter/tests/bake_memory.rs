@@ -1,7 +1,8 @@
 //! The shape bake's peak memory per texel on each stress profile: a counting allocator measures
 //! the bytes held at once during a bake (its output map included) beyond those held before.
 //!
-//! The goal is 64 bytes per texel at any content, and every profile is held to it. Where sites
+//! The goal is 64 bytes per texel at any content, and every profile is held to it, most to a
+//! bound below it. Where sites
 //! are dense the bake holds 24 bytes per edge site, the near-edge stamps (4 bytes a texel near
 //! the edge) and the output map and, for the sites whose feet the far field needs, the
 //! Delaunay triangulation and the Voronoi walk's tables (a few hundred bytes per site, given
@@ -70,21 +71,22 @@ fn peak_bytes_per_texel(texels: usize, bake: impl FnOnce()) -> f64 {
 /// The goal, bytes per texel.
 const GOAL_BYTES_PER_TEXEL: f64 = 64.0;
 
-/// Measured at 512² (float bake / RGBA8 bake, bytes per texel): vase 21.2 / 7.6, noise 42.9 /
-/// 41.5, blocks 35.9 / 25.8, text 54.5 / 54.5, photo 38.1 / 26.1.
-const PROFILES: [StressProfile; 5] = [
-    StressProfile::Vase,
-    StressProfile::Noise,
-    StressProfile::Blocks,
-    StressProfile::Text,
-    StressProfile::Photo,
+/// Each profile's bound: about 1.3 × its figure measured at 512² (float bake / RGBA8 bake,
+/// bytes per texel: vase 21.2 / 7.6, noise 42.9 / 41.5, blocks 35.9 / 25.8, text 54.5 / 54.5,
+/// photo 38.1 / 26.1), so that a change holding more memory fails, and never above the goal.
+const BOUNDS: [(StressProfile, f64); 5] = [
+    (StressProfile::Vase, 28.0),
+    (StressProfile::Noise, 56.0),
+    (StressProfile::Blocks, 47.0),
+    (StressProfile::Text, GOAL_BYTES_PER_TEXEL),
+    (StressProfile::Photo, 50.0),
 ];
 
 #[test]
 fn the_bakes_peak_memory_stays_within_64_bytes_per_texel() {
     // Rayon's threads and their stacks are made once, before anything is counted.
     rayon::broadcast(|_| ());
-    for kind in PROFILES {
+    for (kind, bound) in BOUNDS {
         let profile = kind.profile(512).unwrap();
         let texels = 512 * 512;
         let float = peak_bytes_per_texel(texels, || {
@@ -97,8 +99,8 @@ fn the_bakes_peak_memory_stays_within_64_bytes_per_texel() {
         });
         println!("{:>6} 512²: float bake {float:.1} B/texel, RGBA8 bake {rgba8:.1} B/texel", kind.name());
         assert!(
-            float.max(rgba8) <= GOAL_BYTES_PER_TEXEL,
-            "{kind:?}: {float:.1} / {rgba8:.1} bytes per texel, the goal {GOAL_BYTES_PER_TEXEL}"
+            float.max(rgba8) <= bound.min(GOAL_BYTES_PER_TEXEL),
+            "{kind:?}: {float:.1} / {rgba8:.1} bytes per texel, bound {bound}"
         );
     }
 }

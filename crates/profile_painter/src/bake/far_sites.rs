@@ -60,42 +60,13 @@ pub(super) fn worth_filtering(sites: usize, width: usize, height: usize) -> bool
 /// Per site, whether its foot can be the nearest foot of a texel beyond the band (see the
 /// module's doc).
 pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -> Vec<bool> {
-    let largest_offset = sites
-        .par_iter()
-        .with_min_len(4096)
-        .map(|site| {
-            let (dx, dy) = (
-                f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
-                f64::from(site.foot[1]) - (f64::from(site.pixel.1) + 0.5),
-            );
-            dx.hypot(dy)
-        })
-        .reduce(|| 0.0, f64::max)
-        + 1e-4;
+    let largest_offset = largest_foot_offset(sites);
     let open_distance = f64::from(BAND) - largest_offset;
     if open_distance <= 0.0 || width == 0 || height == 0 {
         return vec![true; sites.len()];
     }
-    let mut occupied = vec![false; width * height];
-    for site in sites {
-        occupied[site.pixel.1 as usize * width + site.pixel.0 as usize] = true;
-    }
-    // Texels that may lie beyond the band: no site pixel in the square around.
-    let clear_reach = (open_distance / std::f64::consts::SQRT_2).floor() as usize;
-    let near_a_site = box_any(&occupied, width, height, clear_reach);
-    let open: Vec<bool> = near_a_site.par_iter().map(|&near| !near).collect();
-    drop(near_a_site);
-    let slack = largest_offset + std::f64::consts::FRAC_1_SQRT_2 + 1e-3;
-    let step = f64::from(BAND) + slack;
-    let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
-    let near_open = box_any(&open, width, height, reach);
-    drop(open);
-    let mut keep: Vec<bool> = sites
-        .par_iter()
-        .with_min_len(4096)
-        .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
-        .collect();
-    drop(near_open);
+    let occupied = site_pixels(sites, width, height);
+    let mut keep = box_test(sites, &occupied, width, height, largest_offset, open_distance);
     let kept = keep.par_iter().filter(|&&keep| keep).count();
     // (The binary EDT takes sides up to 32 768: only a pad of thousands of texels exceeds it.)
     if (kept as f64) <= TIGHTEN_SITES_PER_TEXEL * (width * height) as f64 || width.max(height) > 1 << 15 {
@@ -108,9 +79,62 @@ pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -
     keep
 }
 
+/// δ of the module's doc: the largest distance (texels) from a site's foot to its pixel's
+/// centre, and a rounding margin.
+fn largest_foot_offset(sites: &[EdgeSite]) -> f64 {
+    sites
+        .par_iter()
+        .with_min_len(4096)
+        .map(|site| {
+            let (dx, dy) = (
+                f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
+                f64::from(site.foot[1]) - (f64::from(site.pixel.1) + 0.5),
+            );
+            dx.hypot(dy)
+        })
+        .reduce(|| 0.0, f64::max)
+        + 1e-4
+}
+
+/// The site pixels of a `width × height` grid, row-major.
+fn site_pixels(sites: &[EdgeSite], width: usize, height: usize) -> Vec<bool> {
+    let mut occupied = vec![false; width * height];
+    for site in sites {
+        occupied[site.pixel.1 as usize * width + site.pixel.0 as usize] = true;
+    }
+    occupied
+}
+
+/// The box test (see the module's doc) of every site; `occupied` marks the site pixels.
+fn box_test(
+    sites: &[EdgeSite],
+    occupied: &[bool],
+    width: usize,
+    height: usize,
+    largest_offset: f64,
+    open_distance: f64,
+) -> Vec<bool> {
+    // Texels that may lie beyond the band: no site pixel in the square around.
+    let clear_reach = (open_distance / std::f64::consts::SQRT_2).floor() as usize;
+    let near_a_site = box_any(occupied, width, height, clear_reach);
+    let open: Vec<bool> = near_a_site.par_iter().map(|&near| !near).collect();
+    drop(near_a_site);
+    let slack = largest_offset + std::f64::consts::FRAC_1_SQRT_2 + 1e-3;
+    let step = f64::from(BAND) + slack;
+    let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
+    let near_open = box_any(&open, width, height, reach);
+    drop(open);
+    sites
+        .par_iter()
+        .with_min_len(4096)
+        .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
+        .collect()
+}
+
 /// Texels added to the reach test's reach: the row walk's bisector crossings are single
 /// precision (a texel may take a foot up to 10⁻³ texel farther than its nearest), and the
-/// transform's samples round.
+/// transform's samples round (by at most about 0.016 R texels² at a reach of R texels, within
+/// the margin's 2 R × 0.01 for sides up to the EDT's largest, 32 768).
 const ROUNDING_MARGIN: f64 = 1e-2;
 
 /// The reach test (see the module's doc) of every pixel, column-major (pixel (x, y) at
@@ -186,18 +210,23 @@ mod tests {
     use super::*;
     use crate::bake::sites::DomainCoverage;
 
-    /// Text is where the reach test runs, and it drops sites the box test keeps (that the bake
-    /// stays exact with them dropped is `bake::reference`'s test).
+    /// Text is where the reach test runs (the box test keeps more than
+    /// [`TIGHTEN_SITES_PER_TEXEL`]), and it drops sites the box test keeps (that the bake stays
+    /// exact with them dropped is `bake::reference`'s test).
     #[test]
     fn the_reach_test_drops_sites_of_text_that_the_box_test_keeps() {
         let profile = crate::stress::StressProfile::Text.profile(128).unwrap();
         let (width, height) = (profile.width() as usize, profile.height() as usize);
         let coverage = DomainCoverage { profile: &profile, pad: 0 };
         let sites = coverage.find_sites(width, height);
-        let kept = far_field_sites(&sites, width, height).iter().filter(|&&keep| keep).count();
-        println!("text 128²: {} sites, {kept} kept", sites.len());
-        assert!(sites.len() as f64 > TIGHTEN_SITES_PER_TEXEL * (width * height) as f64);
-        assert!((kept as f64) < 0.8 * sites.len() as f64, "{kept} of {} kept", sites.len());
+        let count = |keep: Vec<bool>| keep.into_iter().filter(|&keep| keep).count();
+        let offset = largest_foot_offset(&sites);
+        let occupied = site_pixels(&sites, width, height);
+        let by_box = count(box_test(&sites, &occupied, width, height, offset, f64::from(BAND) - offset));
+        let kept = count(far_field_sites(&sites, width, height));
+        println!("text 128²: {} sites, {by_box} kept by the box test, {kept} by both", sites.len());
+        assert!(by_box as f64 > TIGHTEN_SITES_PER_TEXEL * (width * height) as f64);
+        assert!((kept as f64) < 0.8 * by_box as f64, "{kept} of {by_box} kept");
     }
 
     #[test]

@@ -28,8 +28,8 @@ pub(super) fn squared_distance_to_mask(mask: &[bool], width: usize, height: usiz
     // u16::MAX: no set pixel in the column on that side (an offset is below 2¹⁵).
     const NONE: u16 = u16::MAX;
     let mut offset = vec![NONE; mask.len()];
-    // Down, then up, whole rows at a time (every column's sweep side by side), in strips of
-    // columns on all threads.
+    // The set pixels (rows on all threads), then down and up, whole rows at a time: every
+    // column's sweep side by side, on one thread (two passes over 2 bytes a texel).
     offset.par_chunks_mut(width).zip(mask.par_chunks(width)).for_each(|(row, mask)| {
         for (value, &set) in row.iter_mut().zip(mask) {
             if set {
@@ -71,7 +71,7 @@ pub(super) fn squared_distance_to_mask(mask: &[bool], width: usize, height: usiz
 
 /// Per pixel (column-major: pixel (x, y) at `x * height + y`), whether min over t of
 /// |p − t|² + `weight[t]` ≤ 0 (`weight` row-major, +∞ samples take no part; it is left holding
-/// the row pass's result where negative, +∞ elsewhere).
+/// the row pass's result where at most 0, +∞ elsewhere).
 pub(super) fn within_reach(weight: &mut [f32], width: usize, height: usize) -> Vec<bool> {
     assert_eq!(weight.len(), width * height, "grid size");
     if width == 0 || height == 0 {
@@ -83,7 +83,7 @@ pub(super) fn within_reach(weight: &mut [f32], width: usize, height: usize) -> V
             for row in rows.chunks_exact_mut(width) {
                 samples.copy_from_slice(row);
                 envelope.transform(samples, row);
-                // Only a negative value can reach a pixel (dy² ≥ 0 is added): the others take
+                // Only a value at most 0 can reach a pixel (dy² ≥ 0 is added): the others take
                 // no part in the column pass, which then costs only the pixels near a sample.
                 for value in row.iter_mut() {
                     if *value > 0.0 {

@@ -116,13 +116,16 @@ pub(super) struct SiteRows {
     /// the whole row (a row of noise holds a site in most pixels).
     block_start: Vec<u32>,
     blocks: usize,
+    /// The grid was given back ([`Self::release_grid`]): lookups would find no site.
+    released: bool,
 }
 
 impl SiteRows {
     /// Gives back the grid of site ids (4 bytes a texel, where sites are dense) once the
     /// lookups are done: the rest of the bake does not read it, and a map of dense sites needs
-    /// its memory most.
+    /// its memory most. No lookup may follow before the next [`Self::rebuild`].
     pub fn release_grid(&mut self) {
+        self.released = !self.grid.is_empty();
         self.grid = Vec::new();
     }
 
@@ -135,6 +138,7 @@ impl SiteRows {
 
     /// [`Self::rebuild`], with the grid of site ids or with the index into each row.
     fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, grid: bool) {
+        self.released = false;
         self.start.clear();
         self.start.resize(height + 1, 0);
         for site in sites {
@@ -176,6 +180,7 @@ impl SiteRows {
     /// (itself included), rows in order, columns ascending.
     #[inline]
     pub fn for_each_around(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
+        debug_assert!(!self.released, "a site lookup after the grid was given back");
         let rows = self.start.len() - 1;
         for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
             self.for_each_in_row(row, x, reach, &mut found);

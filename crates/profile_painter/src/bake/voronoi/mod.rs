@@ -66,9 +66,10 @@ pub(super) struct FootVoronoi {
     /// texels a cell's border is one multiply-add away.
     right: Vec<RightGroup>,
     /// The Voronoi vertices: the circumcentres of the triangles and their radii (texel
-    /// units; NaN for a degenerate triangle).
+    /// units; NaN for a degenerate triangle), until [`Self::release_vertices`].
     vertices: Vec<[f64; 3]>,
-    /// The triangulation's edges and triangles, and its memory (kept between bakes).
+    /// The triangulation's memory, and its edges (each once) and triangles until the walk's
+    /// tables are made from them (kept between bakes where `keep_memory`, else given back).
     triangulator: Triangulator,
     edges: Vec<DelaunayEdge>,
     triangles: Vec<[u32; 3]>,

@@ -60,75 +60,87 @@ pub(super) fn worth_filtering(sites: usize, width: usize, height: usize) -> bool
 /// Per site, whether its foot can be the nearest foot of a texel beyond the band (see the
 /// module's doc).
 pub(super) fn far_field_sites(sites: &[EdgeSite], width: usize, height: usize) -> Vec<bool> {
-    let largest_offset = largest_foot_offset(sites);
-    let open_distance = f64::from(BAND) - largest_offset;
-    if open_distance <= 0.0 || width == 0 || height == 0 {
+    let grid = SiteGrid::of(sites, width, height);
+    if grid.open_distance <= 0.0 || width == 0 || height == 0 {
         return vec![true; sites.len()];
     }
-    let occupied = site_pixels(sites, width, height);
-    let mut keep = box_test(sites, &occupied, width, height, largest_offset, open_distance);
+    let mut keep = grid.box_test(sites);
     let kept = keep.par_iter().filter(|&&keep| keep).count();
     // (The binary EDT takes sides up to 32 768: only a pad of thousands of texels exceeds it.)
     if (kept as f64) <= TIGHTEN_SITES_PER_TEXEL * (width * height) as f64 || width.max(height) > 1 << 15 {
         return keep;
     }
-    let within_reach = reach_test(&occupied, width, height, largest_offset, open_distance);
+    let within_reach = grid.reach_test();
     keep.par_iter_mut().zip(sites).with_min_len(4096).for_each(|(keep, site)| {
         *keep &= within_reach[site.pixel.0 as usize * height + site.pixel.1 as usize];
     });
     keep
 }
 
-/// δ of the module's doc: the largest distance (texels) from a site's foot to its pixel's
-/// centre, and a rounding margin.
-fn largest_foot_offset(sites: &[EdgeSite]) -> f64 {
-    sites
-        .par_iter()
-        .with_min_len(4096)
-        .map(|site| {
-            let (dx, dy) = (
-                f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
-                f64::from(site.foot[1]) - (f64::from(site.pixel.1) + 0.5),
-            );
-            dx.hypot(dy)
-        })
-        .reduce(|| 0.0, f64::max)
-        + 1e-4
-}
-
-/// The site pixels of a `width × height` grid, row-major.
-fn site_pixels(sites: &[EdgeSite], width: usize, height: usize) -> Vec<bool> {
-    let mut occupied = vec![false; width * height];
-    for site in sites {
-        occupied[site.pixel.1 as usize * width + site.pixel.0 as usize] = true;
-    }
-    occupied
-}
-
-/// The box test (see the module's doc) of every site; `occupied` marks the site pixels.
-fn box_test(
-    sites: &[EdgeSite],
-    occupied: &[bool],
+/// What both tests start from: the site pixels of the `width × height` grid (row-major), δ of
+/// the module's doc (with a rounding margin) and [`BAND`] − δ.
+struct SiteGrid {
+    occupied: Vec<bool>,
     width: usize,
     height: usize,
     largest_offset: f64,
     open_distance: f64,
-) -> Vec<bool> {
-    // Texels that may lie beyond the band: no site pixel in the square around.
-    let clear_reach = (open_distance / std::f64::consts::SQRT_2).floor() as usize;
-    let near_a_site = box_any(occupied, width, height, clear_reach);
-    let open: Vec<bool> = near_a_site.par_iter().map(|&near| !near).collect();
-    drop(near_a_site);
-    let slack = largest_offset + std::f64::consts::FRAC_1_SQRT_2 + 1e-3;
-    let step = f64::from(BAND) + slack;
-    let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
-    let near_open = box_any(&open, width, height, reach);
-    drop(open);
-    sites
-        .par_iter()
-        .with_min_len(4096)
-        .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
-        .collect()
+}
+
+impl SiteGrid {
+    fn of(sites: &[EdgeSite], width: usize, height: usize) -> Self {
+        let largest_offset = sites
+            .par_iter()
+            .with_min_len(4096)
+            .map(|site| {
+                let (dx, dy) = (
+                    f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
+                    f64::from(site.foot[1]) - (f64::from(site.pixel.1) + 0.5),
+                );
+                dx.hypot(dy)
+            })
+            .reduce(|| 0.0, f64::max)
+            + 1e-4;
+        let mut occupied = vec![false; width * height];
+        for site in sites {
+            occupied[site.pixel.1 as usize * width + site.pixel.0 as usize] = true;
+        }
+        Self { occupied, width, height, largest_offset, open_distance: f64::from(BAND) - largest_offset }
+    }
+
+    /// The box test (see the module's doc) of every site.
+    fn box_test(&self, sites: &[EdgeSite]) -> Vec<bool> {
+        let Self { width, height, largest_offset, open_distance, .. } = *self;
+        // Texels that may lie beyond the band: no site pixel in the square around.
+        let clear_reach = (open_distance / std::f64::consts::SQRT_2).floor() as usize;
+        let near_a_site = box_any(&self.occupied, width, height, clear_reach);
+        let open: Vec<bool> = near_a_site.par_iter().map(|&near| !near).collect();
+        drop(near_a_site);
+        let slack = largest_offset + std::f64::consts::FRAC_1_SQRT_2 + 1e-3;
+        let step = f64::from(BAND) + slack;
+        let reach = (2.0 * step - f64::from(BAND) + largest_offset).ceil() as usize;
+        let near_open = box_any(&open, width, height, reach);
+        drop(open);
+        sites
+            .par_iter()
+            .with_min_len(4096)
+            .map(|site| near_open[site.pixel.1 as usize * width + site.pixel.0 as usize])
+            .collect()
+    }
+
+    /// The reach test (see the module's doc) of every pixel, column-major (pixel (x, y) at
+    /// `x * height + y`): whether a site there would be kept.
+    fn reach_test(&self) -> Vec<bool> {
+        let (width, height) = (self.width, self.height);
+        let mut weight = sampled_transform::squared_distance_to_mask(&self.occupied, width, height);
+        let slack = (2.0 * self.largest_offset + ROUNDING_MARGIN) as f32;
+        let open_distance = self.open_distance as f32;
+        weight.par_iter_mut().for_each(|value| {
+            let reach = value.sqrt();
+            *value = if reach > open_distance { -(reach + slack) * (reach + slack) } else { f32::INFINITY };
+        });
+        sampled_transform::within_reach(&mut weight, width, height)
+    }
 }
 
 /// Texels added to the reach test's reach: the row walk's bisector crossings are single
@@ -136,25 +148,6 @@ fn box_test(
 /// transform's samples round (by at most about 0.016 R texels² at a reach of R texels, within
 /// the margin's 2 R × 0.01 for sides up to the EDT's largest, 32 768).
 const ROUNDING_MARGIN: f64 = 1e-2;
-
-/// The reach test (see the module's doc) of every pixel, column-major (pixel (x, y) at
-/// `x * height + y`): whether a site there would be kept.
-fn reach_test(
-    occupied: &[bool],
-    width: usize,
-    height: usize,
-    largest_offset: f64,
-    open_distance: f64,
-) -> Vec<bool> {
-    let mut weight = sampled_transform::squared_distance_to_mask(occupied, width, height);
-    let slack = (2.0 * largest_offset + ROUNDING_MARGIN) as f32;
-    let open_distance = open_distance as f32;
-    weight.par_iter_mut().for_each(|value| {
-        let reach = value.sqrt();
-        *value = if reach > open_distance { -(reach + slack) * (reach + slack) } else { f32::INFINITY };
-    });
-    sampled_transform::within_reach(&mut weight, width, height)
-}
 
 /// Per pixel, whether any pixel of `mask` within `reach` pixels in both axes is set: along
 /// every row whether any is set within `reach` (a sliding count), then down every column the
@@ -220,9 +213,7 @@ mod tests {
         let coverage = DomainCoverage { profile: &profile, pad: 0 };
         let sites = coverage.find_sites(width, height);
         let count = |keep: Vec<bool>| keep.into_iter().filter(|&keep| keep).count();
-        let offset = largest_foot_offset(&sites);
-        let occupied = site_pixels(&sites, width, height);
-        let by_box = count(box_test(&sites, &occupied, width, height, offset, f64::from(BAND) - offset));
+        let by_box = count(SiteGrid::of(&sites, width, height).box_test(&sites));
         let kept = count(far_field_sites(&sites, width, height));
         println!("text 128²: {} sites, {by_box} kept by the box test, {kept} by both", sites.len());
         assert!(by_box as f64 > TIGHTEN_SITES_PER_TEXEL * (width * height) as f64);

@@ -97,9 +97,10 @@ impl SiteGrid {
                     f64::from(site.foot[0]) - (f64::from(site.pixel.0) + 0.5),
                     f64::from(site.foot[1]) - (f64::from(site.pixel.1) + 0.5),
                 );
-                dx.hypot(dy)
+                dx * dx + dy * dy
             })
             .reduce(|| 0.0, f64::max)
+            .sqrt()
             + 1e-4;
         let mut occupied = vec![false; width * height];
         for site in sites {

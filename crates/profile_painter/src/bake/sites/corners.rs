@@ -12,6 +12,19 @@ const CORNER_COS: f32 = 0.5;
 /// one normal turn by less than 60° pairwise.
 const NO_CORNER_COS: f32 = 0.867;
 
+/// Two edge lines whose normals' cross product (the sine of their turn) is smaller than this
+/// are nearly parallel or nearly opposite (the two sides of a thin line): they make no corner.
+const MIN_CORNER_SINE: f32 = 0.3;
+
+/// Normals with a lower cosine than this are within 16° of opposite, so their sine is below
+/// 0.28, short of [`MIN_CORNER_SINE`] by more than float error: where the sharpest pair is
+/// sought, the first such pair settles it (the sharpest is at least as opposite, so no corner),
+/// and the rest of the pairs need not be read. Along dense, ragged edges (noise) nearly every
+/// site sees both sides of a one-pixel line within two pixels.
+const OPPOSITE_COS: f32 = -0.96;
+const _: () =
+    assert!(OPPOSITE_COS * OPPOSITE_COS + (MIN_CORNER_SINE - 0.02) * (MIN_CORNER_SINE - 0.02) >= 1.0);
+
 /// Sharp corners: the per-pixel straight-edge model rounds a corner inside a pixel (a 57° rim
 /// by half a texel). Where two sites within two pixels of a site turn by more than 60°, their
 /// edge lines cross within 1.5 texels of the site, and that corner predicts the site pixel's
@@ -172,7 +185,8 @@ impl DomainCoverage<'_> {
             return None;
         }
         // Among pairs turning by more than 60°, the one farthest out (the cleanest
-        // normals), then the sharpest turn: the first such pair in `around`'s order.
+        // normals), then the sharpest turn: the first such pair in `around`'s order (none
+        // where that pair is nearly opposite).
         let best = sharpest_farthest_pair(around, |id| {
             let other = &sites[id as usize];
             let reach = (other.pixel.0 as i64 - x as i64).abs().max((other.pixel.1 as i64 - y as i64).abs());
@@ -182,8 +196,8 @@ impl DomainCoverage<'_> {
         let (sa, sb) = (&sites[a as usize], &sites[b as usize]);
         let (na, nb) = (sa.normal, sb.normal);
         let det = na[0] * nb[1] - na[1] * nb[0];
-        if det.abs() < 0.3 {
-            return None; // nearly parallel or opposite (a thin line): no corner
+        if det.abs() < MIN_CORNER_SINE {
+            return None;
         }
         let ca = na[0] * sa.foot[0] + na[1] * sa.foot[1];
         let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
@@ -231,9 +245,11 @@ impl DomainCoverage<'_> {
 
 /// Of the pairs of `around` (by `of(id)`: normal and reach, 1 or 2 pixels) whose normals turn
 /// by more than 60°, the one with the largest sum of reaches, then the sharpest turn; the first
-/// in the list's order (a before b, b after a) among equals. The sites are split by reach first,
-/// so each sum scans only its own pairs (both 2 pixels out, one of each, both 1), the farthest
-/// first: along dense edges (noise) the first sum already holds a pair.
+/// in the list's order (a before b, b after a) among equals. `None` where there is no such pair,
+/// and also where that pair's normals are within 16° of opposite ([`OPPOSITE_COS`]: no corner),
+/// found at the first pair of its sum that is. The sites are split by reach first, so each sum
+/// scans only its own pairs (both 2 pixels out, one of each, both 1), the farthest first: along
+/// dense edges (noise) the first sum already holds a pair.
 fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -> Option<(u32, u32)> {
     // A 5 × 5 window less its centre: at most 24 sites, 16 of them 2 pixels out.
     let mut normals = [[0.0f32; 2]; 24];
@@ -258,14 +274,18 @@ fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -
         n[0] * m[0] + n[1] * m[1]
     };
     // The lowest cosine below CORNER_COS over the pairs (a, b) of `list`, a before b, the first
-    // in the list's order among equals.
+    // in the list's order among equals: `Sum::Pair`; `Sum::Opposite` at the first pair below
+    // OPPOSITE_COS.
     let sharpest_within = |list: &[u8]| {
-        let (mut best, mut best_cos) = (None, CORNER_COS);
+        let (mut best, mut best_cos) = (Sum::Empty, CORNER_COS);
         for (i, &a) in list.iter().enumerate() {
             for &b in &list[i + 1..] {
                 let c = cos(a, b);
                 if c < best_cos {
-                    (best, best_cos) = (Some((a, b)), c);
+                    if c < OPPOSITE_COS {
+                        return Sum::Opposite;
+                    }
+                    (best, best_cos) = (Sum::Pair(a, b), c);
                 }
             }
         }
@@ -273,20 +293,42 @@ fn sharpest_farthest_pair(around: &[u32], of: impl Fn(u32) -> ([f32; 2], u32)) -
     };
     let mixed = || {
         // One of each reach, a before b in the list whichever reach comes first.
-        let (mut best, mut best_cos) = (None, CORNER_COS);
+        let (mut best, mut best_cos) = (Sum::Empty, CORNER_COS);
         for a in 0..around.len().min(24) as u8 {
             let others = if is_far[a as usize] { near } else { far };
             for &b in others.iter().filter(|&&b| b > a) {
                 let c = cos(a, b);
                 if c < best_cos {
-                    (best, best_cos) = (Some((a, b)), c);
+                    if c < OPPOSITE_COS {
+                        return Sum::Opposite;
+                    }
+                    (best, best_cos) = (Sum::Pair(a, b), c);
                 }
             }
         }
         best
     };
-    let found = sharpest_within(far).or_else(mixed).or_else(|| sharpest_within(near));
-    found.map(|(a, b)| (around[a as usize], around[b as usize]))
+    let mut found = sharpest_within(far);
+    if let Sum::Empty = found {
+        found = mixed();
+    }
+    if let Sum::Empty = found {
+        found = sharpest_within(near);
+    }
+    match found {
+        Sum::Pair(a, b) => Some((around[a as usize], around[b as usize])),
+        Sum::Empty | Sum::Opposite => None,
+    }
+}
+
+/// What one sum of reaches holds, in [`sharpest_farthest_pair`]: no pair turning by more than
+/// 60°, its sharpest such pair (positions in `around`), or a nearly opposite pair (so its
+/// sharpest is one too).
+#[derive(Clone, Copy)]
+enum Sum {
+    Empty,
+    Pair(u8, u8),
+    Opposite,
 }
 
 #[cfg(test)]
@@ -432,7 +474,8 @@ mod tests {
 
         /// The pair search picks what its definition says, found by trying every pair: the
         /// largest sum of reaches, then the lowest cosine below [`CORNER_COS`], then the first
-        /// pair in the list's order.
+        /// pair in the list's order; none where that pair is nearly opposite, and then its sine
+        /// is one the corner search rejects.
         #[test]
         fn the_pair_search_picks_the_farthest_then_sharpest_pair(
             sites in prop::collection::vec((0.0f32..std::f32::consts::TAU, 1u32..3), 0..25),
@@ -457,6 +500,13 @@ mod tests {
                     }
                 }
             }
+            if let Some(((_, negative_cos), (a, b))) = expected
+                && -negative_cos < OPPOSITE_COS
+            {
+                let ((na, _), (nb, _)) = (of(a), of(b));
+                prop_assert!((na[0] * nb[1] - na[1] * nb[0]).abs() < MIN_CORNER_SINE);
+            }
+            let expected = expected.filter(|((_, negative_cos), _)| -negative_cos >= OPPOSITE_COS);
             prop_assert_eq!(sharpest_farthest_pair(&around, of), expected.map(|(_, pair)| pair));
         }
     }

@@ -251,7 +251,8 @@ impl DomainCoverage<'_> {
         let mut local_signed = |px: usize, py: usize| self.first_estimate(estimates, sites, rows, px, py);
         let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
         let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
-        let length = gx.hypot(gy);
+        // In f64, as glibc's `hypotf` computes it, without its call (a few per cent of noise's bake).
+        let length = (f64::from(gx) * f64::from(gx) + f64::from(gy) * f64::from(gy)).sqrt() as f32;
         if length.is_nan() || length <= 1e-3 {
             return *site;
         }

@@ -3,10 +3,13 @@
 
 use rayon::prelude::*;
 
-use super::{DomainCoverage, EdgeSite, SiteRows, Sites};
+use super::{DomainCoverage, EdgeSite, SiteRows, Sites, binary_corners};
 
 /// Neighbouring sites whose normals turn by more than 60° (cos < ½) meet at a corner.
-const CORNER_COS: f32 = 0.5;
+pub(super) const CORNER_COS: f32 = 0.5;
+
+/// A corner lies within this many texels of its site pixel's centre, in x and in y.
+pub(super) const CORNER_REACH: f32 = 0.75;
 
 /// Above cos 30° (rounded up, so float error never skips a corner): normals all this close to
 /// one normal turn by less than 60° pairwise.
@@ -14,7 +17,7 @@ const NO_CORNER_COS: f32 = 0.867;
 
 /// Two edge lines whose normals' cross product (the sine of their turn) is smaller than this
 /// are nearly parallel or nearly opposite (the two sides of a thin line): they make no corner.
-const MIN_CORNER_SINE: f32 = 0.3;
+pub(super) const MIN_CORNER_SINE: f32 = 0.3;
 
 /// Normals with a lower cosine than this are within 16° of opposite, so their sine is below
 /// 0.28, short of [`MIN_CORNER_SINE`] by more than float error: where the sharpest pair is
@@ -33,7 +36,7 @@ const _: () =
 /// keeps curves (and unrelated pieces of edge) as they were.
 /// A crossing is only taken when the corner model predicts the coverage of the site's pixel
 /// and its 8 neighbours to within this (so two unrelated pieces of edge never make a corner).
-const CORNER_COVERAGE_TOLERANCE: f32 = 0.06;
+pub(super) const CORNER_COVERAGE_TOLERANCE: f32 = 0.06;
 
 /// Most vertices of a unit pixel clipped by two half-planes: a cut keeps the vertices inside
 /// (on the line counts as inside) and adds its two crossings.
@@ -131,8 +134,10 @@ impl DomainCoverage<'_> {
     /// root on its support (Brunn–Minkowski) and never dips: of three equally spaced pixels in a
     /// line, the middle one's coverage is at least the lesser of the ends'. A concave corner's
     /// empty part is convex, so there the coverage never peaks. Each of the three coverages may
-    /// be off the model by the tolerance, so the test allows twice it. On noise most pixels fail
-    /// both, and their corner search is skipped; the result is the same either way.
+    /// be off the model by the tolerance, so the test allows twice it. Where all nine pixels are
+    /// solid or empty, only the few patterns `binary_corners` lists can be matched at all. On
+    /// noise nearly every pixel fails both, and its corner search is skipped; the result is the
+    /// same either way.
     fn corner_models_possible(&self, x: i64, y: i64) -> (bool, bool) {
         const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
         let c = self.neighbourhood(x, y);
@@ -142,6 +147,10 @@ impl DomainCoverage<'_> {
         for (a, middle, b) in LINES {
             convex &= c[middle] >= c[a].min(c[b]) - SLACK;
             concave &= c[middle] <= c[a].max(c[b]) + SLACK;
+        }
+        if let Some(pattern) = binary_corners::binary_pattern(&c) {
+            convex &= binary_corners::convex_possible(pattern);
+            concave &= binary_corners::concave_possible(pattern);
         }
         (convex, concave)
     }
@@ -203,7 +212,7 @@ impl DomainCoverage<'_> {
         let cb = nb[0] * sb.foot[0] + nb[1] * sb.foot[1];
         let corner = [(ca * nb[1] - cb * na[1]) / det, (na[0] * cb - nb[0] * ca) / det];
         let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
-        if (corner[0] - centre[0]).abs() > 0.75 || (corner[1] - centre[1]).abs() > 0.75 {
+        if (corner[0] - centre[0]).abs() > CORNER_REACH || (corner[1] - centre[1]).abs() > CORNER_REACH {
             return None;
         }
         // Convex when B's foot lies inside A's half-plane: the solid is the intersection

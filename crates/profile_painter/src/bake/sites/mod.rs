@@ -5,6 +5,7 @@
 //! the normals from the segments around; `corners.rs` turns sites at sharp corners into corner
 //! sites. This file holds the site, the padded domain's coverage and the index of sites by row.
 
+mod binary_corners;
 mod corners;
 mod detect;
 mod refine;

@@ -138,7 +138,7 @@ impl SiteRows {
     }
 
     /// [`Self::rebuild`], with the grid of site ids or with the index into each row.
-    fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, grid: bool) {
+    pub(super) fn rebuild_with(&mut self, sites: &[EdgeSite], width: usize, height: usize, grid: bool) {
         self.released = false;
         self.start.clear();
         self.start.resize(height + 1, 0);
@@ -185,6 +185,27 @@ impl SiteRows {
         let rows = self.start.len() - 1;
         for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
             self.for_each_in_row(row, x, reach, &mut found);
+        }
+    }
+
+    /// Calls `found(id)` for every site exactly `reach` pixels from pixel (x, y) in the farther
+    /// axis (the ring around [`Self::for_each_around`]'s window one smaller), rows in order,
+    /// columns ascending.
+    #[inline]
+    pub fn for_each_on_ring(&self, x: usize, y: usize, reach: usize, mut found: impl FnMut(u32)) {
+        debug_assert!(!self.released, "a site lookup after the grid was given back");
+        let rows = self.start.len() - 1;
+        for row in y.saturating_sub(reach)..(y + reach + 1).min(rows) {
+            if row + reach == y || row == y + reach {
+                self.for_each_in_row(row, x, reach, &mut found);
+                continue;
+            }
+            if x >= reach {
+                self.for_each_in_row(row, x - reach, 0, &mut found);
+            }
+            if x + reach < self.width {
+                self.for_each_in_row(row, x + reach, 0, &mut found);
+            }
         }
     }
 
@@ -240,6 +261,16 @@ mod tests {
                         grid.for_each_around(x, y, reach, |id| from_grid.push(id));
                         index.for_each_around(x, y, reach, |id| from_index.push(id));
                         assert_eq!(from_grid, from_index, "pixel ({x}, {y}), reach {reach}");
+                        // The ring is the window less the window one smaller, in the same order.
+                        let mut inner = Vec::new();
+                        grid.for_each_around(x, y, reach - 1, |id| inner.push(id));
+                        let ring: Vec<u32> =
+                            from_grid.iter().copied().filter(|id| !inner.contains(id)).collect();
+                        for rows in [&grid, &index] {
+                            let mut on_ring = Vec::new();
+                            rows.for_each_on_ring(x, y, reach, |id| on_ring.push(id));
+                            assert_eq!(on_ring, ring, "ring at pixel ({x}, {y}), reach {reach}");
+                        }
                     }
                 }
             }

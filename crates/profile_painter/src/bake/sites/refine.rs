@@ -13,6 +13,17 @@ use crate::profile::SOLID_THRESHOLD;
 /// Most sites gathered around a texel for its first estimate (a 5 × 5 window holds at most 25).
 const NORMAL_CANDIDATES: usize = 32;
 
+/// Below this squared distance (texels²) to a segment of the 3 × 3 sites around a texel, no
+/// site two pixels out can hold a nearer one, so the first estimate need not read them. A first
+/// foot lies along its normal within √2/2 of its pixel's centre (`edge_offset`: at most
+/// (|n_x| + |n_y|)/2) and its segment reaches ½ across that normal, so a segment point lies
+/// within √(½ + ¼) ≈ 0.866 of the centre, and a segment of a site two pixels out at least
+/// 2 − 0.866 texel from the texel's centre; the bound is a thousandth below that, beyond the
+/// f32 error of the distances. Along dense edges (noise) nearly every texel settles within its
+/// 3 × 3 sites.
+const SETTLED_WITHIN_NEIGHBOURS: f32 = 2.0 - 0.8662 - 1e-3;
+const SETTLED_WITHIN_NEIGHBOURS_SQ: f32 = SETTLED_WITHIN_NEIGHBOURS * SETTLED_WITHIN_NEIGHBOURS;
+
 /// Lanes of the normal refinement's segment search.
 const AROUND_LANES: usize = 8;
 
@@ -209,7 +220,9 @@ impl DomainCoverage<'_> {
     }
 
     /// The first distance estimate at pixel (px, py): to the nearest segment of the sites
-    /// within 2 pixels of it (in both axes), negative inside; computed once per band.
+    /// within 2 pixels of it (in both axes), negative inside; computed once per band, from the
+    /// sites 2 pixels out only where those within 1 leave it unsettled
+    /// ([`SETTLED_WITHIN_NEIGHBOURS_SQ`]).
     #[inline(always)]
     fn first_estimate(
         &self,
@@ -224,10 +237,17 @@ impl DomainCoverage<'_> {
             return estimates.signed[index];
         }
         let around = &mut estimates.around;
+        let p = [px as f32 + 0.5, py as f32 + 0.5];
         around.count = 0;
-        rows.for_each_around(px, py, 2, |id| around.push(&sites[id as usize]));
+        rows.for_each_around(px, py, 1, |id| around.push(&sites[id as usize]));
         around.pad();
-        let best = around.nearest_sq([px as f32 + 0.5, py as f32 + 0.5]);
+        let mut best = around.nearest_sq(p);
+        if best >= SETTLED_WITHIN_NEIGHBOURS_SQ {
+            around.count = 0;
+            rows.for_each_on_ring(px, py, 2, |id| around.push(&sites[id as usize]));
+            around.pad();
+            best = best.min(around.nearest_sq(p));
+        }
         let solid = self.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
         let signed = if solid { -best.sqrt() } else { best.sqrt() };
         (estimates.signed[index], estimates.stamp[index]) = (signed, estimates.band);
@@ -266,43 +286,125 @@ impl DomainCoverage<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stress::StressProfile;
+
+    /// The first estimate at pixel (px, py) by trying every site within 2 pixels.
+    fn brute_force_first_estimate(
+        coverage: &DomainCoverage,
+        sites: &[EdgeSite],
+        px: usize,
+        py: usize,
+    ) -> f32 {
+        let p = [px as f32 + 0.5, py as f32 + 0.5];
+        let nearest_sq = sites
+            .iter()
+            .filter(|s| {
+                (s.pixel.0 as i64 - px as i64).abs() <= 2 && (s.pixel.1 as i64 - py as i64).abs() <= 2
+            })
+            .map(|s| {
+                let (tx, ty) = (-s.normal[1], s.normal[0]);
+                let v = [p[0] - s.foot[0], p[1] - s.foot[1]];
+                let along = (v[0] * tx + v[1] * ty).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
+                let d = [p[0] - (s.foot[0] + along * tx), p[1] - (s.foot[1] + along * ty)];
+                d[0] * d[0] + d[1] * d[1]
+            })
+            .fold(f32::INFINITY, f32::min);
+        let solid = coverage.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
+        if solid { -nearest_sq.sqrt() } else { nearest_sq.sqrt() }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Every texel's first estimate matches brute force, bit for bit, for any first sites:
+        /// one in any pixel of a 12 × 12 grid, any normal, its foot as far along the normal as
+        /// `edge_offset` puts it for any coverage. Unlike profiles' sites, these may leave a
+        /// texel's nearest segment two pixels out while those around it are farther.
+        #[test]
+        fn first_estimates_match_brute_force_for_any_sites(
+            cells in proptest::collection::vec((0u16..12, 0u16..12, 0.0f32..std::f32::consts::TAU, 0.0f32..=1.0), 1..30),
+            grid in proptest::bool::ANY,
+        ) {
+            let (width, height) = (12usize, 12usize);
+            let profile = crate::profile::Profile::from_fn(12, 8, |_, _| 0.0).unwrap();
+            let coverage = DomainCoverage { profile: &profile, pad: 2 };
+            let mut sites: Vec<EdgeSite> = cells
+                .iter()
+                .map(|&(x, y, angle, c)| {
+                    let normal = [angle.cos(), angle.sin()];
+                    let offset = edge_offset(normal, c);
+                    let centre = [x as f32 + 0.5, y as f32 + 0.5];
+                    EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, (x, y))
+                })
+                .collect();
+            sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
+            sites.dedup_by_key(|s| s.pixel);
+            let mut rows = SiteRows::default();
+            rows.rebuild_with(&sites, width, height, grid);
+            let mut estimates = FirstEstimates::default();
+            estimates.begin(0..height, width);
+            for py in 0..height {
+                for px in 0..width {
+                    let found = coverage.first_estimate(&mut estimates, &sites, &rows, px, py);
+                    let expected = brute_force_first_estimate(&coverage, &sites, px, py);
+                    proptest::prop_assert_eq!(found.to_bits(), expected.to_bits(), "texel ({}, {})", px, py);
+                }
+            }
+        }
+    }
+
+    /// The bound is tight enough to matter: texel (5, 5) whose only neighbour site holds a
+    /// segment 1.2 texels away, while a site two pixels out, its foot offset and its segment
+    /// both leaning towards the texel, holds one 1.14 away.
+    #[test]
+    fn a_segment_two_pixels_out_can_be_the_nearest() {
+        let profile = crate::profile::Profile::from_fn(12, 8, |_, _| 0.0).unwrap();
+        let coverage = DomainCoverage { profile: &profile, pad: 2 };
+        let site = |pixel: (u16, u16), normal: [f32; 2], covered: f32| {
+            let offset = edge_offset(normal, covered);
+            let centre = [pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5];
+            EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel)
+        };
+        let lean = 35.26f32.to_radians();
+        let sites = [site((4, 5), [-1.0, 0.0], 0.7), site((7, 5), [-lean.cos(), lean.sin()], 1.0)];
+        let mut rows = SiteRows::default();
+        rows.rebuild_with(&sites, 12, 12, false);
+        let mut estimates = FirstEstimates::default();
+        estimates.begin(0..12, 12);
+        let found = coverage.first_estimate(&mut estimates, &sites, &rows, 5, 5);
+        let neighbour_only = brute_force_first_estimate(&coverage, &sites[..1], 5, 5);
+        assert!((neighbour_only - 1.2).abs() < 1e-5 && found < 1.15, "{found} against {neighbour_only}");
+        assert_eq!(found.to_bits(), brute_force_first_estimate(&coverage, &sites, 5, 5).to_bits());
+    }
 
     /// Every texel's first estimate, as the bands compute it once and keep it, is the distance
-    /// to the nearest segment of the sites within 2 pixels of it found by trying every site, on
-    /// a vase and on noise.
+    /// to the nearest segment of the sites within 2 pixels of it found by trying every site, bit
+    /// for bit, on a vase, soft-edged noise and the binary stress profiles (noise, text, blocks).
     #[test]
     fn first_estimates_match_brute_force() {
         let vase = crate::demo::vase(96, 96).unwrap();
         let noise = crate::bake::reference::profile_of_shapes(64, 64, &[(32.0, 32.0, 30.0, 3)], 7);
-        for profile in [vase, noise] {
+        let stress = [StressProfile::Noise, StressProfile::Text, StressProfile::Blocks]
+            .map(|kind| kind.profile(48).unwrap());
+        for profile in [vase, noise].into_iter().chain(stress) {
             let coverage = DomainCoverage { profile: &profile, pad: 2 };
             let (width, height) = (profile.width() as usize + 2, profile.height() as usize + 4);
             let sites = coverage.find_sites(width, height);
             let mut rows = SiteRows::default();
             rows.rebuild(&sites, width, height);
             assert!(sites.len() > 200);
-            let brute_force = |px: usize, py: usize| {
-                let p = [px as f32 + 0.5, py as f32 + 0.5];
-                let nearest_sq = sites
-                    .iter()
-                    .filter(|s| {
-                        (s.pixel.0 as i64 - px as i64).abs() <= 2 && (s.pixel.1 as i64 - py as i64).abs() <= 2
-                    })
-                    .map(|s| {
-                        let (tx, ty) = (-s.normal[1], s.normal[0]);
-                        let v = [p[0] - s.foot[0], p[1] - s.foot[1]];
-                        let along = (v[0] * tx + v[1] * ty).clamp(-SEGMENT_HALF_LENGTH, SEGMENT_HALF_LENGTH);
-                        let d = [p[0] - (s.foot[0] + along * tx), p[1] - (s.foot[1] + along * ty)];
-                        d[0] * d[0] + d[1] * d[1]
-                    })
-                    .fold(f32::INFINITY, f32::min);
-                let solid = coverage.raw(px as i64, py as i64) >= SOLID_THRESHOLD;
-                if solid { -nearest_sq.sqrt() } else { nearest_sq.sqrt() }
-            };
+            let brute_force = |px: usize, py: usize| brute_force_first_estimate(&coverage, &sites, px, py);
             let mut estimates = FirstEstimates::default();
             for band in 0..height.div_ceil(BAND_ROWS) {
                 let (ids, estimate_rows) = band_of(&rows, band, height);
-                estimates.begin(estimate_rows, width);
+                estimates.begin(estimate_rows.clone(), width);
+                // Every texel of the band's rows, then (read back) the sites' neighbours.
+                for py in estimate_rows {
+                    for px in 0..width {
+                        let found = coverage.first_estimate(&mut estimates, &sites, &rows, px, py);
+                        assert_eq!(found.to_bits(), brute_force(px, py).to_bits(), "texel ({px}, {py})");
+                    }
+                }
                 for site in &sites[ids] {
                     let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
                     let around = [
@@ -316,6 +418,22 @@ mod tests {
                         assert_eq!(found.to_bits(), brute_force(px, py).to_bits(), "texel ({px}, {py})");
                     }
                 }
+            }
+        }
+    }
+
+    /// The settled bound is what its doc derives: 0.8662 is √(0.7072² + ½²) rounded up, 0.7072
+    /// the largest first foot's offset from its pixel's centre, found on the test profiles.
+    #[test]
+    fn the_settled_bound_holds_the_farthest_segment_point() {
+        assert!((0.7072f32 * 0.7072 + 0.25).sqrt() <= 0.8662);
+        for profile in [StressProfile::Noise, StressProfile::Vase].map(|kind| kind.profile(64).unwrap()) {
+            let coverage = DomainCoverage { profile: &profile, pad: 2 };
+            let sites = coverage.find_sites(profile.width() as usize + 2, profile.height() as usize + 4);
+            for site in &sites {
+                let centre = [site.pixel.0 as f32 + 0.5, site.pixel.1 as f32 + 0.5];
+                let offset = (site.foot[0] - centre[0]).hypot(site.foot[1] - centre[1]);
+                assert!(offset <= 0.7072, "site {:?}: foot {offset} from its centre", site.pixel);
             }
         }
     }

@@ -12,8 +12,7 @@
 //! skipped at nearly every site: it would gather the site's neighbours and pair their normals
 //! to find no corner.
 //!
-//! Pattern bits: bit `k` is pixel `k` of the neighbourhood, row by row from the top left
-//! (`DomainCoverage::neighbourhood`'s order), set where the pixel is solid.
+//! Pattern bits: those of [`super::binary_pattern`].
 
 /// Bit `p` (word `p / 64`, bit `p % 64`) is set where a convex corner model (the intersection of
 /// two half-planes) can predict binary pattern `p` within the corner test's tolerance: the
@@ -28,20 +27,6 @@ const CONVEX_PATTERNS: [u64; 8] = [
     0x0001_0000_0000_0001,
     0x0000_0000_0000_0000,
 ];
-
-/// The binary pattern of a neighbourhood's 9 coverages, where each is exactly 0 or 1.
-#[inline(always)]
-pub(super) fn binary_pattern(coverage: &[f32; 9]) -> Option<u16> {
-    let mut pattern = 0u16;
-    for (k, &c) in coverage.iter().enumerate() {
-        if c == 1.0 {
-            pattern |= 1 << k;
-        } else if c != 0.0 {
-            return None;
-        }
-    }
-    Some(pattern)
-}
 
 /// Whether a convex corner model can match binary `pattern`.
 #[inline(always)]

@@ -148,7 +148,7 @@ impl DomainCoverage<'_> {
             convex &= c[middle] >= c[a].min(c[b]) - SLACK;
             concave &= c[middle] <= c[a].max(c[b]) + SLACK;
         }
-        if let Some(pattern) = binary_corners::binary_pattern(&c) {
+        if let Some(pattern) = super::binary_pattern(&c) {
             convex &= binary_corners::convex_possible(pattern);
             concave &= binary_corners::concave_possible(pattern);
         }

@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use super::{DomainCoverage, EdgeSite};
+use super::{DomainCoverage, EdgeSite, binary_pattern};
 use crate::profile::{COVERAGE_ONE, SOLID_THRESHOLD};
 
 /// Pixels per run checked at once when skipping uniform parts of a row.
@@ -141,43 +141,65 @@ impl DomainCoverage<'_> {
         std::array::from_fn(|k| self.at(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1))
     }
 
+    /// The edge site at domain pixel (x, y): its first normal and foot from the 3 × 3 coverages
+    /// ([`first_normal_and_offset`]; where all nine are 0 or 1, from the table of the 512
+    /// binary patterns that the same function made).
     pub fn site(&self, x: i64, y: i64) -> EdgeSite {
         let around = self.neighbourhood(x, y);
-        let c = |dx: i64, dy: i64| around[((dy + 1) * 3 + dx + 1) as usize];
-        let s2 = std::f32::consts::SQRT_2;
-        let gx = (c(1, -1) + s2 * c(1, 0) + c(1, 1)) - (c(-1, -1) + s2 * c(-1, 0) + c(-1, 1));
-        let gy = (c(-1, 1) + s2 * c(0, 1) + c(1, 1)) - (c(-1, -1) + s2 * c(0, -1) + c(1, -1));
-        let length = (gx * gx + gy * gy).sqrt();
-        let coverage = c(0, 0);
+        let (normal, offset) = match binary_pattern(&around) {
+            Some(pattern) => binary_first_sites()[usize::from(pattern)],
+            None => first_normal_and_offset(&around, |dx, dy| self.raw(x + dx, y + dy) >= SOLID_THRESHOLD),
+        };
         let centre = [x as f32 + 0.5, y as f32 + 0.5];
-        let pixel = (x as u16, y as u16);
-        if length < 1e-6 {
-            // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
-            // pixel, a checkerboard. The edge then lies on the border with a 4-neighbour on the
-            // other side of the threshold.
-            let solid = self.raw(x, y) >= SOLID_THRESHOLD;
-            let border = [(0i64, -1i64), (0, 1), (1, 0), (-1, 0)]
-                .into_iter()
-                .find(|&(dx, dy)| (self.raw(x + dx, y + dy) >= SOLID_THRESHOLD) != solid);
-            return match border {
-                Some((dx, dy)) => {
-                    let towards = [dx as f32, dy as f32];
-                    // Outward runs from solid to empty: towards the border from a solid pixel.
-                    let normal = if solid { towards } else { [-towards[0], -towards[1]] };
-                    EdgeSite::plain(
-                        [centre[0] + 0.5 * towards[0], centre[1] + 0.5 * towards[1]],
-                        normal,
-                        pixel,
-                    )
-                }
-                None => EdgeSite::plain(centre, [1.0, 0.0], pixel),
-            };
-        }
-        // Coverage grows into the solid, so the outward normal is against its gradient.
-        let normal = [-gx / length, -gy / length];
-        let offset = edge_offset(normal, coverage);
-        EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel)
+        EdgeSite::plain(
+            [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
+            normal,
+            (x as u16, y as u16),
+        )
     }
+}
+
+/// A site's first outward normal and its edge's offset from the pixel centre (texels; the foot
+/// is the centre less offset × normal), from the 3 × 3 coverages `around` (row by row) and
+/// whether the pixel at (dx, dy) from it is solid.
+fn first_normal_and_offset(around: &[f32; 9], solid_at: impl Fn(i64, i64) -> bool) -> ([f32; 2], f32) {
+    let c = |dx: i64, dy: i64| around[((dy + 1) * 3 + dx + 1) as usize];
+    let s2 = std::f32::consts::SQRT_2;
+    let gx = (c(1, -1) + s2 * c(1, 0) + c(1, 1)) - (c(-1, -1) + s2 * c(-1, 0) + c(-1, 1));
+    let gy = (c(-1, 1) + s2 * c(0, 1) + c(1, 1)) - (c(-1, -1) + s2 * c(0, -1) + c(1, -1));
+    let length = (gx * gx + gy * gy).sqrt();
+    if length < 1e-6 {
+        // A symmetric neighbourhood has no coverage gradient: a line one pixel thick, a lone
+        // pixel, a checkerboard. The edge then lies on the border with a 4-neighbour on the
+        // other side of the threshold: half a texel towards it.
+        let solid = solid_at(0, 0);
+        let border =
+            [(0i64, -1i64), (0, 1), (1, 0), (-1, 0)].into_iter().find(|&(dx, dy)| solid_at(dx, dy) != solid);
+        return match border {
+            Some((dx, dy)) => {
+                let towards = [dx as f32, dy as f32];
+                // Outward runs from solid to empty: towards the border from a solid pixel.
+                if solid { (towards, -0.5) } else { ([-towards[0], -towards[1]], 0.5) }
+            }
+            None => ([1.0, 0.0], 0.0),
+        };
+    }
+    // Coverage grows into the solid, so the outward normal is against its gradient.
+    let normal = [-gx / length, -gy / length];
+    (normal, edge_offset(normal, c(0, 0)))
+}
+
+/// [`first_normal_and_offset`] of every binary 3 × 3 pattern ([`binary_pattern`]'s bits), made
+/// once: thresholded profiles (noise, text, scans) are all such pixels.
+fn binary_first_sites() -> &'static [([f32; 2], f32); 512] {
+    static TABLE: std::sync::OnceLock<[([f32; 2], f32); 512]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|pattern| {
+            let solid = |k: usize| pattern >> k & 1 == 1;
+            let around = std::array::from_fn(|k| if solid(k) { 1.0 } else { 0.0 });
+            first_normal_and_offset(&around, |dx, dy| solid(((dy + 1) * 3 + dx + 1) as usize))
+        })
+    })
 }
 
 /// Signed distance (texels) from a pixel's centre to a straight edge with unit normal `normal`
@@ -197,5 +219,40 @@ pub fn edge_offset(normal: [f32; 2], coverage: f32) -> f32 {
         (0.5 - coverage) * gx
     } else {
         -0.5 * (gx + gy) + (2.0 * gx * gy * (1.0 - coverage)).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stress::StressProfile;
+
+    /// The table of binary patterns gives every site of the binary stress profiles the normal
+    /// and offset that the coverages themselves give, bit for bit (the table's bits and the
+    /// neighbourhood's order agree); every site of these profiles is read from the table.
+    #[test]
+    fn binary_sites_from_the_table_match_their_coverages() {
+        for kind in [StressProfile::Noise, StressProfile::Text, StressProfile::Blocks] {
+            let profile = kind.profile(64).unwrap();
+            let coverage = DomainCoverage { profile: &profile, pad: 2 };
+            let sites = coverage.find_sites(profile.width() as usize + 2, profile.height() as usize + 4);
+            assert!(sites.len() > 100);
+            for site in &sites {
+                let (x, y) = (i64::from(site.pixel.0), i64::from(site.pixel.1));
+                let around = coverage.neighbourhood(x, y);
+                assert!(binary_pattern(&around).is_some());
+                let (normal, offset) = first_normal_and_offset(&around, |dx, dy| {
+                    coverage.raw(x + dx, y + dy) >= SOLID_THRESHOLD
+                });
+                let centre = [x as f32 + 0.5, y as f32 + 0.5];
+                let foot = [centre[0] - offset * normal[0], centre[1] - offset * normal[1]];
+                let bits = |v: [f32; 2]| v.map(f32::to_bits);
+                assert_eq!(
+                    (bits(site.normal), bits(site.foot)),
+                    (bits(normal), bits(foot)),
+                    "{kind:?} at ({x}, {y})"
+                );
+            }
+        }
     }
 }

@@ -88,6 +88,22 @@ impl DomainCoverage<'_> {
     }
 }
 
+/// The binary pattern of a neighbourhood's 9 coverages (row by row from the top left, as
+/// [`DomainCoverage::neighbourhood`] reads them) where each is exactly 0 or 1: bit `k` set
+/// where pixel `k` is solid. Thresholded profiles are all such pixels.
+#[inline(always)]
+pub(super) fn binary_pattern(coverage: &[f32; 9]) -> Option<u16> {
+    let mut pattern = 0u16;
+    for (k, &c) in coverage.iter().enumerate() {
+        if c == 1.0 {
+            pattern |= 1 << k;
+        } else if c != 0.0 {
+            return None;
+        }
+    }
+    Some(pattern)
+}
+
 /// Columns per block of [`SiteRows`]' index into a row.
 const ROW_BLOCK: usize = 16;
 

@@ -140,7 +140,13 @@ impl DomainCoverage<'_> {
     /// same either way.
     fn corner_models_possible(&self, x: i64, y: i64) -> (bool, bool) {
         const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
-        let c = self.neighbourhood(x, y);
+        let raw = self.raw_neighbourhood(x, y);
+        let pattern = super::binary_pattern(&raw);
+        // Binary coverages as 0 and 1 without dividing them (the same values).
+        let c: [f32; 9] = match pattern {
+            Some(pattern) => std::array::from_fn(|k| f32::from(pattern >> k & 1)),
+            None => super::detect::coverage_of(&raw),
+        };
         const LINES: [(usize, usize, usize); 8] =
             [(0, 1, 2), (3, 4, 5), (6, 7, 8), (0, 3, 6), (1, 4, 7), (2, 5, 8), (0, 4, 8), (2, 4, 6)];
         let (mut convex, mut concave) = (true, true);
@@ -148,7 +154,7 @@ impl DomainCoverage<'_> {
             convex &= c[middle] >= c[a].min(c[b]) - SLACK;
             concave &= c[middle] <= c[a].max(c[b]) + SLACK;
         }
-        if let Some(pattern) = super::binary_pattern(&c) {
+        if let Some(pattern) = pattern {
             convex &= binary_corners::convex_possible(pattern);
             concave &= binary_corners::concave_possible(pattern);
         }

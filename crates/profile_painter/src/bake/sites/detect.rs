@@ -123,32 +123,33 @@ impl DomainCoverage<'_> {
         }
     }
 
-    /// Coverage of the 3 × 3 pixels around domain pixel (x, y), row by row: read straight from
-    /// the profile's rows inside it, through [`Self::at`] (the axis mirror, empty beyond) at its
-    /// borders.
+    /// Stored coverage of the 3 × 3 pixels around domain pixel (x, y), row by row: read straight
+    /// from the profile's rows inside it, through [`Self::raw`] (the axis mirror, empty beyond)
+    /// at its borders.
     #[inline(always)]
-    pub(super) fn neighbourhood(&self, x: i64, y: i64) -> [f32; 9] {
+    pub(super) fn raw_neighbourhood(&self, x: i64, y: i64) -> [u16; 9] {
         let (w, h) = (self.profile.width() as i64, self.profile.height() as i64);
         let j = y - self.pad;
         if x >= 1 && x + 1 < w && j >= 1 && j + 1 < h {
             let coverage = self.profile.coverage();
-            let one = COVERAGE_ONE as f32;
             return std::array::from_fn(|k| {
                 let (dx, dy) = (k as i64 % 3 - 1, k as i64 / 3 - 1);
-                coverage[((j + dy) * w + x + dx) as usize] as f32 / one
+                coverage[((j + dy) * w + x + dx) as usize]
             });
         }
-        std::array::from_fn(|k| self.at(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1))
+        std::array::from_fn(|k| self.raw(x + k as i64 % 3 - 1, y + k as i64 / 3 - 1))
     }
 
     /// The edge site at domain pixel (x, y): its first normal and foot from the 3 × 3 coverages
     /// ([`first_normal_and_offset`]; where all nine are 0 or 1, from the table of the 512
     /// binary patterns that the same function made).
     pub fn site(&self, x: i64, y: i64) -> EdgeSite {
-        let around = self.neighbourhood(x, y);
-        let (normal, offset) = match binary_pattern(&around) {
+        let raw = self.raw_neighbourhood(x, y);
+        let (normal, offset) = match binary_pattern(&raw) {
             Some(pattern) => binary_first_sites()[usize::from(pattern)],
-            None => first_normal_and_offset(&around, |dx, dy| self.raw(x + dx, y + dy) >= SOLID_THRESHOLD),
+            None => first_normal_and_offset(&coverage_of(&raw), |dx, dy| {
+                self.raw(x + dx, y + dy) >= SOLID_THRESHOLD
+            }),
         };
         let centre = [x as f32 + 0.5, y as f32 + 0.5];
         EdgeSite::plain(
@@ -157,6 +158,12 @@ impl DomainCoverage<'_> {
             (x as u16, y as u16),
         )
     }
+}
+
+/// Stored coverages as coverages in [0, 1] (as [`DomainCoverage::at`] divides them).
+#[inline(always)]
+pub(super) fn coverage_of(raw: &[u16; 9]) -> [f32; 9] {
+    raw.map(|r| r as f32 / COVERAGE_ONE as f32)
 }
 
 /// A site's first outward normal and its edge's offset from the pixel centre (texels; the foot
@@ -239,8 +246,9 @@ mod tests {
             assert!(sites.len() > 100);
             for site in &sites {
                 let (x, y) = (i64::from(site.pixel.0), i64::from(site.pixel.1));
-                let around = coverage.neighbourhood(x, y);
-                assert!(binary_pattern(&around).is_some());
+                let raw = coverage.raw_neighbourhood(x, y);
+                assert!(binary_pattern(&raw).is_some());
+                let around = coverage_of(&raw);
                 let (normal, offset) = first_normal_and_offset(&around, |dx, dy| {
                     coverage.raw(x + dx, y + dy) >= SOLID_THRESHOLD
                 });

@@ -88,16 +88,16 @@ impl DomainCoverage<'_> {
     }
 }
 
-/// The binary pattern of a neighbourhood's 9 coverages (row by row from the top left, as
-/// [`DomainCoverage::neighbourhood`] reads them) where each is exactly 0 or 1: bit `k` set
-/// where pixel `k` is solid. Thresholded profiles are all such pixels.
+/// The binary pattern of a neighbourhood's 9 stored coverages (row by row from the top left,
+/// as [`DomainCoverage::raw_neighbourhood`] reads them) where each is 0 or [`COVERAGE_ONE`]:
+/// bit `k` set where pixel `k` is solid. Thresholded profiles are all such pixels.
 #[inline(always)]
-pub(super) fn binary_pattern(coverage: &[f32; 9]) -> Option<u16> {
+pub(super) fn binary_pattern(raw: &[u16; 9]) -> Option<u16> {
     let mut pattern = 0u16;
-    for (k, &c) in coverage.iter().enumerate() {
-        if c == 1.0 {
+    for (k, &c) in raw.iter().enumerate() {
+        if c == COVERAGE_ONE {
             pattern |= 1 << k;
-        } else if c != 0.0 {
+        } else if c != 0 {
             return None;
         }
     }

@@ -1,26 +1,27 @@
 //! Which binary 3 × 3 neighbourhoods a corner model can match: the corner search's pre-test
 //! where every pixel is solid or empty, as thresholded images (scans, text, stippling) are.
 //!
-//! The corner search (`corners.rs`) accepts a corner only where its model — a wedge with its apex
-//! within 0.75 texel of the site pixel's centre (Chebyshev), its two edges turning by more than
-//! 60° and crossing at a sine of at least 0.3 — predicts each of the 9 pixels' coverage within
-//! 0.06. Where the coverages are all 0 or 1, the wedge's edges may then cross pixels only in
-//! slivers, so few of the 512 patterns are possible at all: [`CONVEX_PATTERNS`] lists 21 (the
-//! empty one, one or two pixels along the block's border, and the 2 × 2 quadrants of
-//! pixel-aligned corners), a superset found by a branch and bound over every wedge (the test
-//! below). A concave corner's empty part is such a wedge. On binary noise the search is then
-//! skipped at nearly every site: it would gather the site's neighbours and pair their normals
-//! to find no corner.
+//! The corner search (`corners.rs`) accepts a corner only where its model — a wedge with its
+//! apex within 0.75 texel of the site pixel's centre (Chebyshev), its two edges turning by more
+//! than 60° and crossing at a sine of at least 0.3 — predicts each of the 9 pixels' coverage
+//! within 0.06. Where the coverages are all 0 or 1, the wedge's edges may then cross pixels only
+//! in slivers, so few of the 512 patterns are possible at all: [`CONVEX_PATTERNS`] lists 17 (no
+//! pixel, one corner pixel, two pixels along the block's border, and the 2 × 2 quadrants of
+//! pixel-aligned corners), a superset of those some wedge matches, found by a branch and bound
+//! over every wedge (the test below). A concave corner's empty part is such a wedge. On binary
+//! noise the search is then skipped at nearly every site: it would gather the site's neighbours
+//! and pair their normals to find no corner.
 //!
 //! Pattern bits: those of [`super::binary_pattern`].
 
 /// Bit `p` (word `p / 64`, bit `p % 64`) is set where a convex corner model (the intersection of
-/// two half-planes) can predict binary pattern `p` within the corner test's tolerance: the
-/// branch and bound `the_binary_patterns_are_those_a_wedge_can_match` finds exactly these.
+/// two half-planes) may predict binary pattern `p` within the corner test's tolerance: the
+/// patterns the branch and bound `the_binary_patterns_are_those_a_wedge_can_match` cannot rule
+/// out (a superset: it stops splitting boxes of wedges at a finite size).
 const CONVEX_PATTERNS: [u64; 8] = [
-    0x0040_0011_0800_035f,
+    0x0040_0010_0800_025b,
     0x0000_0000_0000_0101,
-    0x0000_0000_0000_0001,
+    0x0000_0000_0000_0000,
     0x0000_0000_0100_0001,
     0x0000_0001_0000_0001,
     0x0000_0000_0000_0000,
@@ -49,13 +50,21 @@ mod tests {
     use rayon::prelude::*;
     use std::f64::consts::{FRAC_1_SQRT_2, PI, SQRT_2, TAU};
 
-    /// The corner test's coverage tolerance, with a margin for its f32 arithmetic.
+    /// The corner test's coverage tolerance, with a margin for its f32 arithmetic (it clips
+    /// each pixel in the pixel's own coordinates).
     const TOLERANCE: f64 = CORNER_COVERAGE_TOLERANCE as f64 + 1e-3;
+
+    /// How far beyond [`CORNER_REACH`] a model's apex may lie: the search checks the reach on
+    /// the crossing computed in f32 texel coordinates, while the model's edges pass through
+    /// the feet; near 32 768 texels an ulp is 0.004 and the crossing's error, divided by a sine
+    /// down to 0.3, up to about 0.03.
+    const APEX_ROUNDING: f64 = 0.05;
 
     /// A box of wedges is split until its pixels' coverages are decided and spread less than
     /// this: the smaller, the fewer patterns listed that no wedge matches, and the longer the
-    /// search (0.2: 53 patterns; 0.1: 21 patterns, 4.4 million boxes; 0.05: 17).
-    const DECIDED_SPREAD: f64 = 0.1;
+    /// search (0.1: 25 patterns, among them three pixels in a line, which every straight edge
+    /// along pixel borders shows; 0.05: 17 patterns in 20 million boxes).
+    const DECIDED_SPREAD: f64 = 0.05;
 
     /// Area of pixel [ox, ox + 1] × [oy, oy + 1] inside both half-planes n·(x − apex) ≤ 0.
     fn wedge_area(apex: [f64; 2], normals: [[f64; 2]; 2], origin: [f64; 2]) -> f64 {
@@ -219,13 +228,14 @@ mod tests {
     }
 
     /// The patterns [`CONVEX_PATTERNS`] lists are exactly those the branch and bound finds a
-    /// wedge may match (apex within [`CORNER_REACH`] of the site pixel's centre; the pixel spans
-    /// [0, 1]²). The search covers the apexes of one quarter, [0.5, 1.25]², above its diagonal;
+    /// wedge may match (apex within [`CORNER_REACH`] and [`APEX_ROUNDING`] of the site pixel's
+    /// centre; the pixel spans [0, 1]²). The search covers the apexes of one quarter, [0.5, 1.3]²,
+    /// above its diagonal;
     /// turning the wedges by 90° about the pixel's centre and mirroring them in the diagonal
     /// covers the rest (the limits on their turn do not change) and moves the patterns alike.
     #[test]
     fn the_binary_patterns_are_those_a_wedge_can_match() {
-        let half = f64::from(CORNER_REACH) / 2.0;
+        let half = (f64::from(CORNER_REACH) + APEX_ROUNDING) / 2.0;
         let start = Wedges {
             apex: [0.5 + half, 0.5 + half],
             apex_half: half,

@@ -19,14 +19,14 @@ const NO_CORNER_COS: f32 = 0.867;
 /// are nearly parallel or nearly opposite (the two sides of a thin line): they make no corner.
 pub(super) const MIN_CORNER_SINE: f32 = 0.3;
 
-/// Normals with a lower cosine than this are within 16° of opposite, so their sine is below
+/// Normals with a lower cosine than this are within 16.3° of opposite, so their sine is below
 /// 0.28, short of [`MIN_CORNER_SINE`] by more than float error: where the sharpest pair is
 /// sought, the first such pair settles it (the sharpest is at least as opposite, so no corner),
 /// and the rest of the pairs need not be read. Along dense, ragged edges (noise) nearly every
 /// site sees both sides of a one-pixel line within two pixels.
 const OPPOSITE_COS: f32 = -0.96;
-const _: () =
-    assert!(OPPOSITE_COS * OPPOSITE_COS + (MIN_CORNER_SINE - 0.02) * (MIN_CORNER_SINE - 0.02) >= 1.0);
+// sin² = 1 − cos² at the bound (0.0784) stays below MIN_CORNER_SINE² less a margin.
+const _: () = assert!(1.0 - OPPOSITE_COS * OPPOSITE_COS < MIN_CORNER_SINE * MIN_CORNER_SINE - 0.01);
 
 /// Sharp corners: the per-pixel straight-edge model rounds a corner inside a pixel (a 57° rim
 /// by half a texel). Where two sites within two pixels of a site turn by more than 60°, their
@@ -261,7 +261,7 @@ impl DomainCoverage<'_> {
 /// Of the pairs of `around` (by `of(id)`: normal and reach, 1 or 2 pixels) whose normals turn
 /// by more than 60°, the one with the largest sum of reaches, then the sharpest turn; the first
 /// in the list's order (a before b, b after a) among equals. `None` where there is no such pair,
-/// and also where that pair's normals are within 16° of opposite ([`OPPOSITE_COS`]: no corner),
+/// and also where that pair's normals are within 16.3° of opposite ([`OPPOSITE_COS`]: no corner),
 /// found at the first pair of its sum that is. The sites are split by reach first, so each sum
 /// scans only its own pairs (both 2 pixels out, one of each, both 1), the farthest first: along
 /// dense edges (noise) the first sum already holds a pair.

@@ -18,9 +18,11 @@ const NORMAL_CANDIDATES: usize = 32;
 /// foot lies along its normal within √2/2 of its pixel's centre (`edge_offset`: at most
 /// (|n_x| + |n_y|)/2) and its segment reaches ½ across that normal, so a segment point lies
 /// within √(½ + ¼) ≈ 0.866 of the centre, and a segment of a site two pixels out at least
-/// 2 − 0.866 texel from the texel's centre; the bound is a thousandth below that, beyond the
-/// f32 error of the distances. Along dense edges (noise) nearly every texel settles within its
-/// 3 × 3 sites.
+/// 2 − 0.866 texel from the texel's centre; the bound is a thousandth below that. The largest
+/// offset arises only at 45°, so the nearest such a segment can come is 1.1398 texels (a
+/// normal at 38°, coverage 0): the bound leaves 7·10⁻³ texel for the rounding of the feet and
+/// distances, more than f32 loses at the largest domain's coordinates (≈ 5·10⁻³ at 49 152).
+/// Along dense edges (noise) nearly every texel settles within its 3 × 3 sites.
 const SETTLED_WITHIN_NEIGHBOURS: f32 = 2.0 - 0.8662 - 1e-3;
 const SETTLED_WITHIN_NEIGHBOURS_SQ: f32 = SETTLED_WITHIN_NEIGHBOURS * SETTLED_WITHIN_NEIGHBOURS;
 
@@ -271,7 +273,8 @@ impl DomainCoverage<'_> {
         let mut local_signed = |px: usize, py: usize| self.first_estimate(estimates, sites, rows, px, py);
         let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
         let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
-        // In f64, as glibc's `hypotf` computes it, without its call (a few per cent of noise's bake).
+        // In f64, as glibc's `hypotf` computes it (so the same bits there; another libm may
+        // round the last bit otherwise), without its call (a few per cent of noise's bake).
         let length = (f64::from(gx) * f64::from(gx) + f64::from(gy) * f64::from(gy)).sqrt() as f32;
         if length.is_nan() || length <= 1e-3 {
             return *site;

@@ -3,7 +3,9 @@
 //!
 //! Files: `detect.rs` finds the sites and their first normals and feet; `refine.rs` re-estimates
 //! the normals from the segments around; `corners.rs` turns sites at sharp corners into corner
-//! sites. This file holds the site, the padded domain's coverage and the index of sites by row.
+//! sites, skipping the binary neighbourhoods no corner model can match (`binary_corners.rs`).
+//! This file holds the site, the padded domain's coverage, the binary pattern of a 3 × 3
+//! neighbourhood and the index of sites by row.
 
 mod binary_corners;
 mod corners;

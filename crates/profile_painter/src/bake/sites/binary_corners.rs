@@ -14,11 +14,11 @@
 //!
 //! Pattern bits: those of [`super::binary_pattern`].
 
-/// Bit `p` (word `p / 64`, bit `p % 64`) is set where a convex corner model (the intersection of
-/// two half-planes) may predict binary pattern `p` within the corner test's tolerance: the
-/// patterns the branch and bound `the_binary_patterns_are_those_a_wedge_can_match` cannot rule
-/// out (a superset: it stops splitting boxes of wedges at a finite size).
-const CONVEX_PATTERNS: [u64; 8] = [
+/// The patterns that a convex corner model (the intersection of two half-planes) may predict
+/// within the corner test's tolerance: those the branch and bound
+/// `the_binary_patterns_are_those_a_wedge_can_match` cannot rule out (a superset: it stops
+/// splitting boxes of wedges at a finite size).
+const CONVEX_PATTERNS: PatternSet = [
     0x0040_0010_0800_025b,
     0x0000_0000_0000_0101,
     0x0000_0000_0000_0000,
@@ -29,10 +29,19 @@ const CONVEX_PATTERNS: [u64; 8] = [
     0x0000_0000_0000_0000,
 ];
 
+/// A set of binary patterns, bit `p % 64` of word `p / 64` for pattern `p`.
+type PatternSet = [u64; 8];
+
+/// Whether `set` holds `pattern`.
+#[inline(always)]
+fn holds(set: &PatternSet, pattern: u16) -> bool {
+    set[usize::from(pattern) / 64] >> (pattern % 64) & 1 == 1
+}
+
 /// Whether a convex corner model can match binary `pattern`.
 #[inline(always)]
 pub(super) fn convex_possible(pattern: u16) -> bool {
-    CONVEX_PATTERNS[usize::from(pattern) / 64] >> (pattern % 64) & 1 == 1
+    holds(&CONVEX_PATTERNS, pattern)
 }
 
 /// Whether a concave corner model (the union of two half-planes) can match binary `pattern`:
@@ -162,7 +171,7 @@ mod tests {
     /// by at most |v| times the line's length near the pixel, and a turn dθ of the line about
     /// the apex by at most dθ R². Wedges with the angles swapped, or with the apex below the
     /// diagonal x = y, are the same or mirrored ones and are skipped.
-    fn search(wedges: Wedges, found: &mut [u64; 8]) -> u64 {
+    fn search(wedges: Wedges, found: &mut PatternSet) -> u64 {
         let Wedges { apex, apex_half, angles, angle_half } = wedges;
         let turn = angles[0] - angles[1];
         let skipped = angles[0] - angle_half[0] > angles[1] + angle_half[1]
@@ -208,15 +217,18 @@ mod tests {
         }
         // Decided (or so small that it will not be): every pattern its undecided pixels allow.
         if widest < 0.02 || (ambiguous == 0 && widest < DECIDED_SPREAD) {
-            for p in 0..512u16 {
-                if p & !ambiguous == pattern {
-                    found[usize::from(p) / 64] |= 1 << (p % 64);
-                }
+            for p in (0..512u16).filter(|p| p & !ambiguous == pattern) {
+                insert(found, p);
             }
             return 1;
         }
         let parts = wedges.split(widest_translation >= widest - widest_translation);
         1 + parts.into_iter().map(|part| search(part, found)).sum::<u64>()
+    }
+
+    /// Adds `pattern` to `set`.
+    fn insert(set: &mut PatternSet, pattern: u16) {
+        set[usize::from(pattern) / 64] |= 1 << (pattern % 64);
     }
 
     /// `pattern` with pixel (dx, dy) moved to `to(dx, dy)`.
@@ -249,17 +261,19 @@ mod tests {
         let (quarter, boxes) = parts
             .into_par_iter()
             .map(|part| {
-                let mut found = [0u64; 8];
+                let mut found = PatternSet::default();
                 let boxes = search(part, &mut found);
                 (found, boxes)
             })
-            .reduce(|| ([0; 8], 0), |(a, m), (b, n)| (std::array::from_fn(|w| a[w] | b[w]), m + n));
-        let mut found = [0u64; 8];
-        for p in (0..512u16).filter(|&p| quarter[usize::from(p) / 64] >> (p % 64) & 1 == 1) {
-            for q in [p, moved(p, |x, y| (y, x))] {
-                let mut q = q;
+            .reduce(
+                || (PatternSet::default(), 0),
+                |(a, m), (b, n)| (std::array::from_fn(|w| a[w] | b[w]), m + n),
+            );
+        let mut found = PatternSet::default();
+        for p in (0..512u16).filter(|&p| holds(&quarter, p)) {
+            for mut q in [p, moved(p, |x, y| (y, x))] {
                 for _ in 0..4 {
-                    found[usize::from(q) / 64] |= 1 << (q % 64);
+                    insert(&mut found, q);
                     q = moved(q, |x, y| (-y, x));
                 }
             }

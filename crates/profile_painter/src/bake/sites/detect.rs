@@ -151,12 +151,7 @@ impl DomainCoverage<'_> {
                 self.raw(x + dx, y + dy) >= SOLID_THRESHOLD
             }),
         };
-        let centre = [x as f32 + 0.5, y as f32 + 0.5];
-        EdgeSite::plain(
-            [centre[0] - offset * normal[0], centre[1] - offset * normal[1]],
-            normal,
-            (x as u16, y as u16),
-        )
+        EdgeSite::at_offset((x as u16, y as u16), normal, offset)
     }
 }
 
@@ -166,8 +161,8 @@ pub(super) fn coverage_of(raw: &[u16; 9]) -> [f32; 9] {
     raw.map(|r| r as f32 / COVERAGE_ONE as f32)
 }
 
-/// A site's first outward normal and its edge's offset from the pixel centre (texels; the foot
-/// is the centre less offset × normal), from the 3 × 3 coverages `around` (row by row) and
+/// A site's first outward normal and its edge's offset from the pixel centre (texels, as
+/// [`EdgeSite::at_offset`] takes them), from the 3 × 3 coverages `around` (row by row) and
 /// whether the pixel at (dx, dy) from it is solid.
 fn first_normal_and_offset(around: &[f32; 9], solid_at: impl Fn(i64, i64) -> bool) -> ([f32; 2], f32) {
     let c = |dx: i64, dy: i64| around[((dy + 1) * 3 + dx + 1) as usize];
@@ -252,12 +247,11 @@ mod tests {
                 let (normal, offset) = first_normal_and_offset(&around, |dx, dy| {
                     coverage.raw(x + dx, y + dy) >= SOLID_THRESHOLD
                 });
-                let centre = [x as f32 + 0.5, y as f32 + 0.5];
-                let foot = [centre[0] - offset * normal[0], centre[1] - offset * normal[1]];
+                let direct = EdgeSite::at_offset(site.pixel, normal, offset);
                 let bits = |v: [f32; 2]| v.map(f32::to_bits);
                 assert_eq!(
                     (bits(site.normal), bits(site.foot)),
-                    (bits(normal), bits(foot)),
+                    (bits(direct.normal), bits(direct.foot)),
                     "{kind:?} at ({x}, {y})"
                 );
             }

@@ -42,6 +42,14 @@ impl EdgeSite {
     pub fn plain(foot: [f32; 2], normal: [f32; 2], pixel: (u16, u16)) -> Self {
         Self { foot, normal, pixel, corner: NOT_A_CORNER }
     }
+
+    /// A plain site in `pixel` whose straight edge lies `offset` texels from the pixel's centre
+    /// along `normal` (positive where the centre is outside, as [`edge_offset`] gives it): its
+    /// foot is the centre less offset × normal.
+    pub fn at_offset(pixel: (u16, u16), normal: [f32; 2], offset: f32) -> Self {
+        let centre = [pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5];
+        Self::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel)
+    }
 }
 
 /// A bake's edge sites, in row order, and the arms of its corner sites (corners are few: held

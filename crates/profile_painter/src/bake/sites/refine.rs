@@ -280,9 +280,7 @@ impl DomainCoverage<'_> {
             return *site;
         }
         let normal = [gx / length, gy / length];
-        let offset = edge_offset(normal, self.at(x as i64, y as i64));
-        let centre = [x as f32 + 0.5, y as f32 + 0.5];
-        EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, site.pixel)
+        EdgeSite::at_offset(site.pixel, normal, edge_offset(normal, self.at(x as i64, y as i64)))
     }
 }
 
@@ -335,9 +333,7 @@ mod tests {
                 .iter()
                 .map(|&(x, y, angle, c)| {
                     let normal = [angle.cos(), angle.sin()];
-                    let offset = edge_offset(normal, c);
-                    let centre = [x as f32 + 0.5, y as f32 + 0.5];
-                    EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, (x, y))
+                    EdgeSite::at_offset((x, y), normal, edge_offset(normal, c))
                 })
                 .collect();
             sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
@@ -363,11 +359,7 @@ mod tests {
     fn a_segment_two_pixels_out_can_be_the_nearest() {
         let profile = crate::profile::Profile::from_fn(12, 8, |_, _| 0.0).unwrap();
         let coverage = DomainCoverage { profile: &profile, pad: 2 };
-        let site = |pixel: (u16, u16), normal: [f32; 2], covered: f32| {
-            let offset = edge_offset(normal, covered);
-            let centre = [pixel.0 as f32 + 0.5, pixel.1 as f32 + 0.5];
-            EdgeSite::plain([centre[0] - offset * normal[0], centre[1] - offset * normal[1]], normal, pixel)
-        };
+        let site = |pixel, normal, covered| EdgeSite::at_offset(pixel, normal, edge_offset(normal, covered));
         let lean = 35.26f32.to_radians();
         let sites = [site((4, 5), [-1.0, 0.0], 0.7), site((7, 5), [-lean.cos(), lean.sin()], 1.0)];
         let mut rows = SiteRows::default();

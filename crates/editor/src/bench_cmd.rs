@@ -10,7 +10,8 @@ use anyhow::Context as _;
 use clap::{Args, Subcommand};
 use renderer::gpu::{GpuContext, OffscreenRenderer};
 use renderer::{
-    Backend, FrameSettings, FrameUniforms, Params, Quality, RenderImage, RenderMaps, Renderer, Stepping,
+    Backend, FrameSettings, FrameUniforms, Params, Quality, RenderImage, RenderMaps, Renderer, ShapeBox,
+    Stepping,
 };
 
 /// `revbump bench` arguments.
@@ -62,19 +63,28 @@ fn variants() -> [(String, Params); 4] {
     renderer::presets::VARIANT_PRESETS.map(|preset| (preset.label(), preset.params(base)))
 }
 
-/// The pixels a proxy was rasterized on (every fragment takes at least one step).
-fn covered_pixels(image: &RenderImage) -> usize {
-    image.aov.iter().filter(|a| a[7] >= 1.0).count()
+/// The fragments a proxy rasterizes: the pixels of its fill-rate-floor render (`floor`, whose
+/// shader writes one step on every fragment). A march render cannot count them: a ray that
+/// misses the cylinder holding the solid takes no step.
+fn rasterized_pixels(
+    floor: &OffscreenRenderer,
+    context: &GpuContext,
+    maps: &RenderMaps,
+    frame: &FrameUniforms,
+    proxy: &ShapeBox,
+) -> anyhow::Result<usize> {
+    Ok(floor.render(context, maps, frame, proxy)?.aov.iter().filter(|a| a[7] >= 1.0).count())
 }
 
-/// Mean steps over the pixels the proxy covers (steps ≥ 1) and over hits.
-fn mean_steps(image: &RenderImage) -> (f64, f64) {
-    let mean = |filter: &dyn Fn(&[f32; 8]) -> bool| {
-        let (sum, count) =
-            image.aov.iter().filter(|a| filter(a)).fold((0.0, 0usize), |(s, n), a| (s + a[7] as f64, n + 1));
-        sum / count.max(1) as f64
-    };
-    (mean(&|a| a[7] >= 1.0), mean(&|a| a[0] != 0.0))
+/// All the steps of a render's rays, and their mean over its hits.
+fn step_totals(image: &RenderImage) -> (f64, f64) {
+    let total = image.aov.iter().map(|a| a[7] as f64).sum();
+    let (hit_sum, hits) = image
+        .aov
+        .iter()
+        .filter(|a| a[0] != 0.0)
+        .fold((0.0, 0usize), |(sum, n), a| (sum + a[7] as f64, n + 1));
+    (total, hit_sum / hits.max(1) as f64)
 }
 
 /// Runs `revbump bench`.
@@ -344,13 +354,13 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             // Steps are read from a frame that writes misses too (the timed one discards them).
             let counted =
                 FrameUniforms::new(&maps, &hull_box, &FrameSettings { write_misses: true, ..settings });
-            let box_fragments = covered_pixels(&march.render(&context, &maps, &counted, &plain_box)?);
+            let box_fragments = rasterized_pixels(&floor, &context, &maps, &counted, &plain_box)?;
             for (proxy, shape_box) in [("box", plain_box), ("hull", hull_box)] {
                 let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
                 let image = march.render(&context, &maps, &counted, &shape_box)?;
-                let (steps, hit_steps) = mean_steps(&image);
-                let fragments = covered_pixels(&image);
-                let steps_over_box = steps * fragments as f64 / box_fragments.max(1) as f64;
+                let (steps, hit_steps) = step_totals(&image);
+                let fragments = rasterized_pixels(&floor, &context, &maps, &counted, &shape_box)?;
+                let steps_over_box = steps / box_fragments.max(1) as f64;
                 let started = Instant::now();
                 cpu.render_frame(&maps, &frame, &shape_box, Backend::Cpu);
                 let cpu_ms = started.elapsed().as_secs_f64() * 1e3;
@@ -391,6 +401,13 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             write_misses: true,
         };
         let shape_box = maps.shape_box(&params);
+        let hull_fragments = rasterized_pixels(
+            &floor,
+            &context,
+            &maps,
+            &FrameUniforms::new(&maps, &shape_box, &settings(Quality::default())),
+            &shape_box,
+        )?;
         let reference_quality = Quality { iterations: 4096, refinement: 32, ..Quality::default() };
         let reference = cpu.render(&maps, &settings(reference_quality), Backend::Cpu).image;
         for stepping in [Stepping::Safe, Stepping::Paper] {
@@ -413,7 +430,7 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             println!(
                 "| {name} | {stepping:?} | {:.3} % | {median_error:.4} | {max:.2} | {march_ms:.2} | {:.1} |",
                 100.0 * mismatches as f64 / reference.hit_count().max(1) as f64,
-                mean_steps(&image).0
+                step_totals(&image).0 / hull_fragments.max(1) as f64
             );
         }
     }

@@ -254,6 +254,22 @@ impl<'a> CpuShader<'a> {
         (v.x / lipschitz).max(v.y)
     }
 
+    /// The ray's interval where the solid may lie, (t_enter ≥ 0, t_exit), empty when t_exit <
+    /// t_enter: the shape box, and for one copy also the cylinder r ≤ R_max holding the revolved
+    /// solid; see the shader's `solid_interval`.
+    pub fn solid_interval(&self, origin: Vec3, dir: Vec3) -> Vec2 {
+        let span = self.box_interval(origin, dir);
+        if self.repeated() {
+            return span;
+        }
+        clip_to_cylinder(span, origin, dir, self.box_max.w)
+    }
+
+    /// Whether the solid is repeated on a grid of more than one copy.
+    fn repeated(&self) -> bool {
+        self.counts.x > 1.0 || self.counts.y > 1.0
+    }
+
     /// The ray's interval inside the shape box, (t_enter ≥ 0, t_exit).
     pub fn box_interval(&self, origin: Vec3, dir: Vec3) -> Vec2 {
         let tiny = Vec3::splat(1.0e-30);
@@ -278,7 +294,7 @@ impl<'a> CpuShader<'a> {
     /// `march` (planar steps included).
     pub fn march(&self, origin: Vec3, dir: Vec3, footprint: Vec2) -> March {
         let mut result = March { hit: false, t: 0.0, steps: 0 };
-        let span = self.box_interval(origin, dir);
+        let span = self.solid_interval(origin, dir);
         if span.y < span.x {
             return result;
         }
@@ -453,7 +469,7 @@ impl<'a> CpuShader<'a> {
         let epsilon = self.decode.w;
         let min_step = self.steps.x;
         let origin = p + n * (4.0 * epsilon + min_step);
-        let span = self.box_interval(origin, dir);
+        let span = self.solid_interval(origin, dir);
         let mut lit = 1.0f32;
         let mut t = span.x.max(min_step);
         for _ in 0..SHADOW_ITERATIONS {
@@ -598,7 +614,7 @@ impl<'a> CpuShader<'a> {
     /// drawn the point itself where that is farther; see the shader's `find_surface`.
     fn march_origin(&self, point: Vec3) -> (Vec3, Vec3) {
         let (through, dir) = self.ray_through(point);
-        let mut t_start = self.box_interval(through, dir).x;
+        let mut t_start = self.solid_interval(through, dir).x;
         if self.front_faces_drawn() {
             t_start = t_start.max((point - through).dot(dir));
         }
@@ -685,6 +701,27 @@ pub fn eye_in_object_space(view: &ViewUniforms) -> Vec4 {
     inverse_linear_times(&view_from_object, eye_in_view - w * view_from_object.w_axis.xyz()).extend(w)
 }
 
+/// `span` cut to where the ray lies within `radius` of the y axis, `(span.x, −1)` where it never
+/// does; see the shader's `clip_to_cylinder`.
+fn clip_to_cylinder(span: Vec2, origin: Vec3, dir: Vec3, radius: f32) -> Vec2 {
+    let (origin_xz, dir_xz) = (Vec2::new(origin.x, origin.z), Vec2::new(dir.x, dir.z));
+    let across = dir_xz.dot(dir_xz);
+    if across < 1.0e-12 {
+        if origin_xz.dot(origin_xz) > radius * radius {
+            return Vec2::new(span.x, -1.0);
+        }
+        return span;
+    }
+    let t_closest = -origin_xz.dot(dir_xz) / across;
+    let closest = origin_xz + t_closest * dir_xz;
+    let half_chord_sq = radius * radius - closest.dot(closest);
+    if half_chord_sq < 0.0 {
+        return Vec2::new(span.x, -1.0);
+    }
+    let half_span = (half_chord_sq / across).sqrt();
+    Vec2::new(span.x.max(t_closest - half_span), span.y.min(t_closest + half_span))
+}
+
 /// The smallest step's pixel term; see the shader's `pixel_footprint`.
 fn pixel_footprint(view: &ViewUniforms, min_step_pixels: f32) -> Vec2 {
     let pixel = 2.0 / (view.clip_from_view[1][1] * view.viewport[1]) * min_step_pixels;
@@ -735,5 +772,56 @@ mod ground_tests {
         ] {
             assert!(wgsl.contains(&line), "revolution.wgsl lacks `{line}`");
         }
+    }
+}
+
+#[cfg(test)]
+mod cylinder_clip_tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn radius_at(origin: Vec3, dir: Vec3, t: f32) -> f32 {
+        let p = origin + t * dir;
+        Vec2::new(p.x, p.z).length()
+    }
+
+    proptest! {
+        /// Against sampling the ray: the clipped interval holds every point of the span within
+        /// the radius and none beyond it (up to f32 rounding of the chord's ends).
+        #[test]
+        fn the_clip_keeps_exactly_the_span_within_the_radius(
+            origin in prop::array::uniform3(-20.0f32..20.0),
+            dir in prop::array::uniform3(-1.0f32..1.0),
+            radius in 0.05f32..5.0,
+        ) {
+            let dir = Vec3::from(dir);
+            prop_assume!(dir.length() > 0.1);
+            let dir = dir.normalize();
+            let origin = Vec3::from(origin);
+            let span = Vec2::new(0.0, 60.0);
+            let clipped = clip_to_cylinder(span, origin, dir, radius);
+            let slack = 1e-3 * (1.0 + origin.length());
+            for k in 0..=2000 {
+                let t = span.y * k as f32 / 2000.0;
+                let r = radius_at(origin, dir, t);
+                let kept = t >= clipped.x && t <= clipped.y;
+                if r < radius - slack {
+                    prop_assert!(kept, "t = {t} at r = {r} < {radius} was cut: {clipped:?}");
+                }
+                if r > radius + slack {
+                    prop_assert!(!kept, "t = {t} at r = {r} > {radius} was kept: {clipped:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rays_along_the_axis_are_kept_inside_and_cut_outside() {
+        let span = Vec2::new(1.0, 3.0);
+        assert_eq!(clip_to_cylinder(span, Vec3::new(0.5, 9.0, 0.0), -Vec3::Y, 1.0), span);
+        let outside = clip_to_cylinder(span, Vec3::new(1.5, 9.0, 0.0), -Vec3::Y, 1.0);
+        assert!(outside.y < outside.x, "{outside:?}");
+        let missing = clip_to_cylinder(span, Vec3::new(-5.0, 0.0, 2.0), Vec3::X, 1.0);
+        assert!(missing.y < missing.x, "{missing:?}");
     }
 }

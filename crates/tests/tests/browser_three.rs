@@ -300,7 +300,7 @@ fn the_three_js_package_renders_like_revbump_render() {
                         "" => (Vec3::from(SUN).normalize(), f32::INFINITY),
                         _ => ((Vec3::from(BULB) - start).normalize(), (Vec3::from(BULB) - start).length()),
                     };
-                    let span = shader.box_interval(start, towards);
+                    let span = shader.solid_interval(start, towards);
                     let origin = start + span.x * towards;
                     let m = shader.march(origin, towards, Vec2::ZERO);
                     let blocked = span.y >= span.x && m.hit && span.x + m.t < reach;

@@ -344,6 +344,39 @@ fn safe_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
     return max(v.x / lipschitz, v.y);
 }
 
+// The ray's parameter interval where the solid may lie, (t_enter, t_exit); empty when t_exit <
+// t_enter. t_enter ≥ 0, so an eye inside starts at the eye. The shape box, and for one copy
+// also the cylinder r ≤ R_max (`box_max.w`) that holds a revolved solid: rays through the
+// box's corners beyond it, and the lengths of ray there, are not marched.
+fn solid_interval(origin: vec3<f32>, dir: vec3<f32>) -> vec2<f32> {
+    let span = box_interval(origin, dir);
+    if repeated() {
+        return span;
+    }
+    return clip_to_cylinder(span, origin, dir, solid.box_max.w);
+}
+
+// `span` cut to where the ray lies within `radius` of the y axis; (span.x, −1) where it
+// never does. Solved about the ray's closest approach to the axis, which keeps far eyes precise.
+fn clip_to_cylinder(span: vec2<f32>, origin: vec3<f32>, dir: vec3<f32>, radius: f32) -> vec2<f32> {
+    let across = dot(dir.xz, dir.xz);
+    if across < 1.0e-12 {
+        // Along the axis: inside the cylinder throughout, or never.
+        if dot(origin.xz, origin.xz) > radius * radius {
+            return vec2<f32>(span.x, -1.0);
+        }
+        return span;
+    }
+    let t_closest = -dot(origin.xz, dir.xz) / across;
+    let closest = origin.xz + t_closest * dir.xz;
+    let half_chord_sq = radius * radius - dot(closest, closest);
+    if half_chord_sq < 0.0 {
+        return vec2<f32>(span.x, -1.0);
+    }
+    let half_span = sqrt(half_chord_sq / across);
+    return vec2<f32>(max(span.x, t_closest - half_span), min(span.y, t_closest + half_span));
+}
+
 // The ray's parameter interval inside the shape box, (t_enter, t_exit); empty when t_exit <
 // t_enter. t_enter ≥ 0, so an eye inside the box starts at the eye.
 fn box_interval(origin: vec3<f32>, dir: vec3<f32>) -> vec2<f32> {
@@ -378,7 +411,7 @@ struct March {
 // behind, as after passing through a thin part) is taken back to the bound's safe step.
 fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
     var result = March(false, 0.0, 0u);
-    let span = box_interval(origin, dir);
+    let span = solid_interval(origin, dir);
     if span.y < span.x {
         return result;
     }
@@ -596,7 +629,7 @@ fn shadow_march(p: vec3<f32>, n: vec3<f32>, softness: f32) -> f32 {
     let epsilon = solid.decode.w;
     let min_step = solid.steps.x;
     let origin = p + n * (4.0 * epsilon + min_step);
-    let span = box_interval(origin, dir);
+    let span = solid_interval(origin, dir);
     var lit = 1.0;
     var t = max(span.x, min_step);
     for (var i = 0u; i < SHADOW_ITERATIONS; i += 1u) {
@@ -802,7 +835,7 @@ fn find_surface(in: Varyings) -> Surface {
     let through = ray_through(in.object_position, in.eye);
     // March from the box or proxy entry, not the eye: far eyes keep their precision near the
     // solid.
-    var t_start = box_interval(through.origin, through.dir).x;
+    var t_start = solid_interval(through.origin, through.dir).x;
     if solid.steps.w == 1.0 {
         t_start = max(t_start, dot(in.object_position - through.origin, through.dir));
     }
@@ -898,13 +931,14 @@ fn fs_depth(in: Varyings) -> DepthOnly {
     return DepthOnly(vec4<f32>(vec3<f32>(depth), 1.0), depth);
 }
 
-// The fill-rate floor for benchmarks: the same box, targets and depth write, no march.
+// The fill-rate floor for benchmarks: the same box, targets and depth write, no march. Its
+// steps AOV is 1 on every fragment, so a render of it counts the fragments a proxy rasterizes.
 @fragment
 fn fs_floor(in: Varyings) -> Shaded {
     var out: Shaded;
     out.colour = BACKGROUND;
     out.hit_position = vec4<f32>(0.0);
-    out.normal_steps = vec4<f32>(0.0);
+    out.normal_steps = vec4<f32>(0.0, 0.0, 0.0, 1.0);
     out.depth = in.clip.z;
     return out;
 }

@@ -205,7 +205,7 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
             let mut full_frame: Vec<f64> =
                 (0..3).map(|_| render(&gpu, &ui_maps, VIEWPORT, &mut target)).collect::<Result<_, _>>()?;
             let exact_frame_ms = median(&mut full_frame);
-            let mut preview_scale = preview::initial_scale(VIEWPORT, Some((exact_frame_ms, VIEWPORT)));
+            let mut preview_scale = preview::DynamicScale::start(VIEWPORT, Some((exact_frame_ms, VIEWPORT)));
             let mut preview_size = VIEWPORT;
             let brush = Brush { radius: side as f32 / 64.0, ..Brush::default() };
             let scale = side as f32;
@@ -266,9 +266,9 @@ fn bench_edit(steps: u32) -> anyhow::Result<()> {
                 let step_ms = (done - started).as_secs_f64() * 1e3;
                 total.push(step_ms);
                 if path == PreviewPath::LivePatch {
-                    preview_size = preview::scaled(VIEWPORT, preview_scale).unwrap_or(VIEWPORT);
+                    preview_size = preview::scaled(VIEWPORT, preview_scale.scale).unwrap_or(VIEWPORT);
                     let previewed = step_ms + render(&gpu, &ui_maps, preview_size, &mut target)?;
-                    preview_scale = preview::adapt(preview_scale, previewed);
+                    preview_scale = preview_scale.after_frame(previewed);
                     with_preview.push(previewed);
                     with_full.push(step_ms + render(&gpu, &ui_maps, VIEWPORT, &mut target)?);
                 }

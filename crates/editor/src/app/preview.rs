@@ -2,10 +2,13 @@
 //! (orbit, pan, zoom, a stroke, a slider) and for a moment after, the frame is marched smaller
 //! and scaled up; once everything holds still for [`HOLD`], the next frame refines to the
 //! panel's full resolution. The scale starts from the frame meter's last full-frame measurement
-//! (its time scaled by the pixel count) and then follows the frames actually drawn: each
-//! preview frame's time moves it toward [`TARGET_FRAME_MS`] (dynamic resolution), since on a
-//! software GPU a frame's cost does not follow the pixel count alone (large maps cost more per
-//! pixel).
+//! (its time scaled by the pixel count, [`START_MARGIN`] dearer: the frames of a change cost more
+//! than the still one measured) and then follows the frames actually drawn (dynamic
+//! resolution), since on a software GPU a frame's cost does not follow the pixel count alone
+//! (large maps cost more per pixel). It shrinks at once after a slower frame and grows slowly
+//! after faster ones ([`DynamicScale`]): frame times scatter by a fifth or more on a shared
+//! CPU, and a scale that jumps to each frame's estimate turns that scatter into frames over
+//! [`TARGET_FRAME_MS`]'s budget.
 
 use std::time::Duration;
 
@@ -19,6 +22,12 @@ pub const TARGET_FRAME_MS: f64 = 25.0;
 
 /// The smallest preview scale (of each side).
 pub const MIN_SCALE: f64 = 0.1;
+
+/// The first preview frame is planned as this much dearer per pixel than the still frame the
+/// frame meter measured: a stroke's frames read the map clamped near the stroke, where rays
+/// take short steps (`revbump bench edit` at 1024²: 45.9 ms a full frame during the stroke,
+/// 28.8 ms before it).
+pub const START_MARGIN: f64 = 1.6;
 
 /// What the viewport shows: any change starts a preview.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,7 +55,7 @@ pub struct PreviewPolicy {
     /// `ctx.input().time` of the last change, seconds.
     changed_at: f64,
     /// The current preview scale; `None` while the view holds still.
-    scale: Option<f64>,
+    scale: Option<DynamicScale>,
 }
 
 impl PreviewPolicy {
@@ -73,36 +82,59 @@ impl PreviewPolicy {
         }
         let remaining = Duration::from_secs_f64(HOLD.as_secs_f64() - held);
         let scale = match self.scale {
-            Some(scale) => adapt(scale, last_frame_ms),
-            None => initial_scale(key.size, measured),
+            Some(scale) => scale.after_frame(last_frame_ms),
+            None => DynamicScale::start(key.size, measured),
         };
         self.scale = Some(scale);
-        (scaled(key.size, scale), Some(remaining))
+        (scaled(key.size, scale.scale), Some(remaining))
     }
 }
 
-/// The first preview scale of a panel of `size` pixels: each side scaled so that the frame
-/// meter's measurement `(ms, at size)`, scaled by the pixel count, takes [`TARGET_FRAME_MS`];
-/// half size without a measurement.
-pub fn initial_scale(size: [u32; 2], measured: Option<(f64, [u32; 2])>) -> f64 {
-    match measured {
-        Some((ms, at)) if ms > 0.0 => {
-            let per_pixel = ms / (at[0] as f64 * at[1] as f64).max(1.0);
-            let full_ms = per_pixel * size[0] as f64 * size[1] as f64;
-            (TARGET_FRAME_MS / full_ms).sqrt().clamp(MIN_SCALE, 1.0)
+/// The preview scale and what it is planned from: an estimate of the full-size frame's time,
+/// which rises at once to a slower frame's and falls a fifth of the way toward a faster one's
+/// a frame, so the frames after a fast one do not overrun the budget.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DynamicScale {
+    /// Each side's scale, [`MIN_SCALE`]..=1.
+    pub scale: f64,
+    /// The estimated time of a full-size frame, milliseconds; `None` until measured.
+    full_frame_ms: Option<f64>,
+}
+
+impl DynamicScale {
+    /// How far a faster frame moves the estimate toward its own, per frame.
+    const FALL: f64 = 0.2;
+
+    /// The first preview scale of a panel of `size` pixels: each side scaled so that the frame
+    /// meter's measurement `(ms, at size)`, scaled by the pixel count and by [`START_MARGIN`],
+    /// takes [`TARGET_FRAME_MS`]; half size without a measurement.
+    pub fn start(size: [u32; 2], measured: Option<(f64, [u32; 2])>) -> Self {
+        match measured {
+            Some((ms, at)) if ms > 0.0 => {
+                let per_pixel = ms / (at[0] as f64 * at[1] as f64).max(1.0);
+                Self::planned(START_MARGIN * per_pixel * size[0] as f64 * size[1] as f64)
+            }
+            _ => Self { scale: 0.5, full_frame_ms: None },
         }
-        _ => 0.5,
     }
-}
 
-/// The next scale after a frame of `frame_ms` at `scale`: toward [`TARGET_FRAME_MS`], by at
-/// most a factor 1.5 either way per frame.
-pub fn adapt(scale: f64, frame_ms: f64) -> f64 {
-    if frame_ms <= 0.0 {
-        return scale;
+    fn planned(full_frame_ms: f64) -> Self {
+        let scale = (TARGET_FRAME_MS / full_frame_ms).sqrt().clamp(MIN_SCALE, 1.0);
+        Self { scale, full_frame_ms: Some(full_frame_ms) }
     }
-    let factor = (TARGET_FRAME_MS / frame_ms).sqrt().clamp(1.0 / 1.5, 1.5);
-    (scale * factor).clamp(MIN_SCALE, 1.0)
+
+    /// The scale after a frame of `frame_ms` at the current scale.
+    pub fn after_frame(self, frame_ms: f64) -> Self {
+        if frame_ms <= 0.0 {
+            return self;
+        }
+        let observed = frame_ms / (self.scale * self.scale);
+        let estimate = match self.full_frame_ms {
+            Some(estimate) if observed < estimate => estimate + Self::FALL * (observed - estimate),
+            _ => observed,
+        };
+        Self::planned(estimate)
+    }
 }
 
 /// The preview size at `scale`; `None` (full resolution) where the scale is nearly 1.
@@ -130,11 +162,11 @@ mod tests {
     fn changes_preview_and_stillness_refines() {
         let mut policy = PreviewPolicy::default();
         assert_eq!(policy.size(key(0), 0.0, None, 16.0).0, None, "the first frame is full");
-        // 200 ms measured at full size: an eighth of the pixels is predicted at 25 ms.
+        // 200 ms measured at full size: the first preview plans for START_MARGIN × that.
         let measured = Some((200.0, [600, 800]));
         let (size, repaint) = policy.size(key(1), 1.0, measured, 16.0);
         let size = size.expect("a change previews");
-        let predicted = 200.0 * (size[0] * size[1]) as f64 / (600.0 * 800.0);
+        let predicted = START_MARGIN * 200.0 * (size[0] * size[1]) as f64 / (600.0 * 800.0);
         assert!((predicted - TARGET_FRAME_MS).abs() < 1.0, "{size:?} → {predicted} ms");
         assert!(repaint.is_some());
         // Frames slower than the target shrink the preview, faster ones grow it.
@@ -145,11 +177,60 @@ mod tests {
         assert_eq!(policy.size(key(1), 1.1 + HOLD.as_secs_f64(), measured, 5.0).0, None, "held still: full");
     }
 
+    /// A frame's cost at `scale`: `full_ms` at full size times the pixel fraction, scattered
+    /// by ±`scatter` (a fixed pseudo-random sequence).
+    struct Plant {
+        full_ms: f64,
+        scatter: f64,
+        state: u64,
+    }
+
+    impl Plant {
+        fn frame_ms(&mut self, scale: f64) -> f64 {
+            self.state = self.state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let unit = (self.state >> 11) as f64 / (1u64 << 53) as f64;
+            self.full_ms * scale * scale * (1.0 + self.scatter * (2.0 * unit - 1.0))
+        }
+    }
+
+    #[test]
+    fn scattered_frame_times_keep_the_preview_within_budget() {
+        // A still frame measured at 60 ms; the change's frames cost 1.5 × that per pixel, and
+        // each scatters by ±25 %.
+        for seed in 0..20 {
+            let mut plant = Plant { full_ms: 90.0, scatter: 0.25, state: seed };
+            let mut scale = DynamicScale::start([600, 800], Some((60.0, [600, 800])));
+            let mut times = Vec::new();
+            for _ in 0..200 {
+                let ms = plant.frame_ms(scale.scale);
+                times.push(ms);
+                scale = scale.after_frame(ms);
+            }
+            times.sort_by(f64::total_cmp);
+            let p95 = times[times.len() * 95 / 100];
+            let median = times[times.len() / 2];
+            assert!(p95 <= 33.0, "seed {seed}: p95 {p95:.1} ms");
+            assert!(
+                median >= 0.6 * TARGET_FRAME_MS,
+                "seed {seed}: median {median:.1} ms: the preview starves"
+            );
+            assert!(
+                times[times.len() - 1] <= 1.6 * TARGET_FRAME_MS,
+                "seed {seed}: worst {:.1} ms",
+                times[199]
+            );
+        }
+    }
+
     #[test]
     fn the_scale_stays_within_its_bounds() {
-        assert_eq!(adapt(MIN_SCALE, 1000.0), MIN_SCALE);
-        assert_eq!(adapt(1.0, 1.0), 1.0);
+        let smallest = DynamicScale::start([600, 800], Some((1.0e6, [600, 800])));
+        assert_eq!(smallest.scale, MIN_SCALE);
+        assert_eq!(smallest.after_frame(1000.0).scale, MIN_SCALE);
+        let full = DynamicScale::start([600, 800], Some((1.0, [600, 800])));
+        assert_eq!(full.scale, 1.0);
+        assert_eq!(full.after_frame(1.0).scale, 1.0);
         assert_eq!(scaled([600, 800], 0.95), None);
-        assert_eq!(initial_scale([600, 800], None), 0.5);
+        assert_eq!(DynamicScale::start([600, 800], None).scale, 0.5);
     }
 }

@@ -78,7 +78,7 @@ pub fn bench_instances(
     let params = Params { bump: 0.0, ..Params::default() };
     let shape_box = maps.shape_box(&params);
     println!(
-        "\nInstances anywhere: N copies at random positions, rotations and scales, hardware instancing of the shape box (12 triangles each) and of the hull ({} triangles each), per-instance matrix, against the lathe mesh ({} triangles each, per-instance matrix), reversed-Z depth test, {} × {}, median of {frames} frames\n",
+        "\nInstances anywhere: N copies at random positions, rotations and scales, hardware instancing of the shape box (12 triangles each) and of the hull ({} triangles each), per-instance matrix, against the lathe mesh ({} triangles each, per-instance matrix), reversed-Z depth test, {} × {}; {frames} rounds of one frame of each after its warm-up: times are medians over the rounds, ratios the medians of the rounds' own ratios\n",
         renderer::hull::HULL_TRIANGLES,
         mesh.indices.len() / 3,
         SIZE[0],
@@ -106,11 +106,10 @@ pub fn bench_instances(
             contents: bytemuck::cast_slice(&columns),
             usage: wgpu::BufferUsages::VERTEX,
         });
-        let mut march_ms = [0.0; 2];
-        for (ms, proxy) in march_ms.iter_mut().zip([shape_box.with_box_proxy(), shape_box]) {
-            let resources = FrameResources::new(context, &pipeline.layout, maps, &frame, &proxy)?;
-            *ms = median(time_instanced_march(context, &pipeline, &resources, &instances, count, frames)?);
-        }
+        let proxies = [shape_box.with_box_proxy(), shape_box]
+            .map(|proxy| FrameResources::new(context, &pipeline.layout, maps, &frame, &proxy));
+        let [boxes, hulls] = proxies;
+        let (boxes, hulls) = (boxes?, hulls?);
         let baseline = MeshBaseline::new(
             context,
             &mesh.positions,
@@ -121,14 +120,23 @@ pub fn bench_instances(
             frame.solid.light,
         )
         .context("the lathe mesh baseline")?;
-        let mesh_ms = median(baseline.time_frames(context, SIZE, frames)?);
+        // Rounds of one frame of each (after its own warm-up), so that each round's ratios see
+        // the three at one speed of this machine, whose speed drifts between seconds.
+        let (mut box_ms, mut hull_ms, mut mesh_ms) = (vec![], vec![], vec![]);
+        for _ in 0..frames {
+            box_ms.extend(time_instanced_march(context, &pipeline, &boxes, &instances, count, 1)?);
+            hull_ms.extend(time_instanced_march(context, &pipeline, &hulls, &instances, count, 1)?);
+            mesh_ms.extend(baseline.time_frames(context, SIZE, 1)?);
+        }
+        let ratios =
+            |march: &[f64]| median(mesh_ms.iter().zip(march).map(|(mesh, march)| mesh / march).collect());
         // The goal is the issue's: N instanced shape boxes against N lathe meshes.
-        let ratio = mesh_ms / march_ms[0];
+        let (ratio, hull_ratio) = (ratios(&box_ms), ratios(&hull_ms));
         println!(
-            "| {count} | {:.2} | {:.2} | {mesh_ms:.2} | {ratio:.2} | {:.2} | {} |",
-            march_ms[0],
-            march_ms[1],
-            mesh_ms / march_ms[1],
+            "| {count} | {:.2} | {:.2} | {:.2} | {ratio:.2} | {hull_ratio:.2} | {} |",
+            median(box_ms),
+            median(hull_ms),
+            median(mesh_ms),
             if count < 100 {
                 "—"
             } else if ratio >= 2.0 {

@@ -351,9 +351,14 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             let plain_box = hull_box.with_box_proxy();
             let frame = FrameUniforms::new(&maps, &hull_box, &settings);
             let floor_ms = median(&mut floor.time_frames(&context, &maps, &frame, &plain_box, frames)?);
-            // Steps are read from a frame that writes misses too (the timed one discards them).
-            let counted =
-                FrameUniforms::new(&maps, &hull_box, &FrameSettings { write_misses: true, ..settings });
+            // Steps are read from a frame that writes misses too (the timed one discards them),
+            // without the studio ground, whose depth test would hide misses written at depth 0.
+            let light = renderer::Light { ground: false, ..settings.light };
+            let counted = FrameUniforms::new(
+                &maps,
+                &hull_box,
+                &FrameSettings { write_misses: true, light, ..settings },
+            );
             let box_fragments = rasterized_pixels(&floor, &context, &maps, &counted, &plain_box)?;
             for (proxy, shape_box) in [("box", plain_box), ("hull", hull_box)] {
                 let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);

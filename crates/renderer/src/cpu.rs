@@ -730,6 +730,22 @@ fn pixel_footprint(view: &ViewUniforms, min_step_pixels: f32) -> Vec2 {
     Vec2::new(orthographic * pixel / units_per_object_unit, (1.0 - orthographic) * pixel)
 }
 
+/// The pixels of a frame whose ray meets `shape_box`'s proxy, as drawn on the GPU: the
+/// denominator of steps per pixel (a ray the cylinder clip drops takes no step, but its pixel
+/// is covered).
+pub fn proxy_pixel_count(frame: &FrameUniforms, maps: &RenderMaps, shape_box: &ShapeBox) -> usize {
+    let shader = CpuShader::with_proxy(frame, maps, shape_box);
+    let [width, height] = frame.size();
+    (0..height)
+        .into_par_iter()
+        .map(|row| {
+            (0..width)
+                .filter(|&col| shader.proxy_point(Vec2::new(col as f32 + 0.5, row as f32 + 0.5)).is_some())
+                .count()
+        })
+        .sum()
+}
+
 /// Renders a whole image on the CPU (all cores), `shape_box`'s proxy drawn as on the GPU.
 /// Pixels whose ray misses the proxy are the background with zero AOVs, as on the GPU where
 /// nothing is rasterized there.

@@ -5,8 +5,8 @@
 use glam::Vec2;
 use profile_painter::stress::StressProfile;
 use projects::Project;
-use renderer::cpu::render_cpu;
-use renderer::{Camera, FrameSettings, FrameUniforms, Params, RenderImage, RenderMaps};
+use renderer::cpu::{proxy_pixel_count, render_cpu};
+use renderer::{Camera, FrameSettings, FrameUniforms, Params, RenderMaps};
 
 struct Agreement {
     hits: usize,
@@ -17,12 +17,6 @@ struct Agreement {
     moved: Vec<f32>,
     hull_pixels: usize,
     box_pixels: usize,
-}
-
-/// Pixels the proxy was rasterized on: the CPU twin leaves the others at zero steps and zero
-/// hit (misses inside the proxy count at least one step).
-fn covered(image: &RenderImage) -> usize {
-    image.aov.iter().filter(|aov| aov[7] > 0.0).count()
 }
 
 fn compare(maps: &RenderMaps, params: Params, camera: Camera) -> Agreement {
@@ -46,8 +40,8 @@ fn compare(maps: &RenderMaps, params: Params, camera: Camera) -> Agreement {
         mismatched: 0,
         moved: Vec::new(),
         added: 0,
-        hull_pixels: covered(&through_hull),
-        box_pixels: covered(&through_box),
+        hull_pixels: proxy_pixel_count(&frame, maps, &hull_box),
+        box_pixels: proxy_pixel_count(&frame, maps, &plain_box),
     };
     for (a, b) in through_hull.aov.iter().zip(&through_box.aov) {
         if (a[0] > 0.5) != (b[0] > 0.5) {

@@ -20,7 +20,7 @@ pub const SETTLE: Duration = Duration::from_millis(400);
 pub struct FrameCost {
     /// GPU frame time of the ray march at the viewport's size, milliseconds (median of 3).
     pub frame_ms: f64,
-    /// Mean ray-march steps (march iterations + refinement) per pixel the shape box covers.
+    /// Mean ray-march steps (march iterations + refinement) per pixel the proxy covers.
     pub steps_per_pixel: f64,
     /// The measured image size, pixels.
     pub size: [u32; 2],
@@ -116,11 +116,9 @@ fn measure(context: &GpuContext, renderer: &OffscreenRenderer, job: &Job) -> any
     let counted =
         FrameUniforms::new(&job.maps, &shape_box, &FrameSettings { write_misses: true, ..job.settings });
     let image = renderer.render(context, &job.maps, &counted, &shape_box)?;
-    let (sum, covered) = image
-        .aov
-        .iter()
-        .filter(|a| a[7] >= 1.0)
-        .fold((0.0f64, 0usize), |(sum, n), a| (sum + a[7] as f64, n + 1));
+    let sum: f64 = image.aov.iter().map(|a| a[7] as f64).sum();
+    // Counted on the proxy, not on the rays that stepped: those the cylinder clip drops take none.
+    let covered = renderer::cpu::proxy_pixel_count(&counted, &job.maps, &shape_box);
     Ok(FrameCost {
         frame_ms: times[times.len() / 2],
         steps_per_pixel: sum / covered.max(1) as f64,

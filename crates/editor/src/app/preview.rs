@@ -105,12 +105,17 @@ impl DynamicScale {
     /// How far a faster frame moves the estimate toward its own, per frame.
     const FALL: f64 = 0.2;
 
+    /// The most one frame raises the estimate: ×2.25, so a side shrinks by at most 1.5 a frame
+    /// (the editor's frame time is egui's time between frames, where one idle gap or hitch is no
+    /// measure of the next frame's cost).
+    const MAX_RISE: f64 = 2.25;
+
     /// The first preview scale of a panel of `size` pixels: each side scaled so that the frame
     /// meter's measurement `(ms, at size)`, scaled by the pixel count and by [`START_MARGIN`],
     /// takes [`TARGET_FRAME_MS`]; half size without a measurement.
     pub fn start(size: [u32; 2], measured: Option<(f64, [u32; 2])>) -> Self {
         match measured {
-            Some((ms, at)) if ms > 0.0 => {
+            Some((ms, at)) if ms > 0.0 && ms.is_finite() => {
                 let per_pixel = ms / (at[0] as f64 * at[1] as f64).max(1.0);
                 Self::planned(START_MARGIN * per_pixel * size[0] as f64 * size[1] as f64)
             }
@@ -123,15 +128,18 @@ impl DynamicScale {
         Self { scale, full_frame_ms: Some(full_frame_ms) }
     }
 
-    /// The scale after a frame of `frame_ms` at the current scale.
+    /// The scale after a frame of `frame_ms` drawn at the current scale (a frame that is not a
+    /// positive finite time leaves it).
     pub fn after_frame(self, frame_ms: f64) -> Self {
-        if frame_ms <= 0.0 {
+        if !(frame_ms > 0.0 && frame_ms.is_finite()) {
             return self;
         }
-        let observed = frame_ms / (self.scale * self.scale);
+        let drawn = if scaled([1, 1], self.scale).is_some() { self.scale } else { 1.0 };
+        let observed = frame_ms / (drawn * drawn);
         let estimate = match self.full_frame_ms {
             Some(estimate) if observed < estimate => estimate + Self::FALL * (observed - estimate),
-            _ => observed,
+            Some(estimate) => observed.min(Self::MAX_RISE * estimate),
+            None => observed,
         };
         Self::planned(estimate)
     }
@@ -193,33 +201,56 @@ mod tests {
         }
     }
 
+    /// Runs the controller from a frame meter's measurement of `measured_ms` over `frames` of
+    /// `plant`, whose cost changes to `later_full_ms` halfway; the frame times of the second
+    /// half, sorted, after its first 20 (settling).
+    fn settled_times(measured_ms: f64, plant: &mut Plant, later_full_ms: f64) -> Vec<f64> {
+        let mut scale = DynamicScale::start([600, 800], Some((measured_ms, [600, 800])));
+        let mut times = Vec::new();
+        for frame in 0..400 {
+            if frame == 200 {
+                plant.full_ms = later_full_ms;
+            }
+            let drawn = if scaled([600, 800], scale.scale).is_some() { scale.scale } else { 1.0 };
+            let ms = plant.frame_ms(drawn);
+            if frame >= 220 {
+                times.push(ms);
+            }
+            scale = scale.after_frame(ms);
+        }
+        times.sort_by(f64::total_cmp);
+        times
+    }
+
     #[test]
     fn scattered_frame_times_keep_the_preview_within_budget() {
-        // A still frame measured at 60 ms; the change's frames cost 1.5 × that per pixel, and
-        // each scatters by ±25 %.
+        // A misleading measurement (a tenth or ten times the frames' real cost), then the cost
+        // doubles or halves halfway; each frame scatters by ±25 %.
         for seed in 0..20 {
-            let mut plant = Plant { full_ms: 90.0, scatter: 0.25, state: seed };
-            let mut scale = DynamicScale::start([600, 800], Some((60.0, [600, 800])));
-            let mut times = Vec::new();
-            for _ in 0..200 {
-                let ms = plant.frame_ms(scale.scale);
-                times.push(ms);
-                scale = scale.after_frame(ms);
+            for (measured, first, later) in [(9.0, 90.0, 180.0), (900.0, 90.0, 45.0)] {
+                let mut plant = Plant { full_ms: first, scatter: 0.25, state: seed };
+                let times = settled_times(measured, &mut plant, later);
+                let p95 = times[times.len() * 95 / 100];
+                let median = times[times.len() / 2];
+                let case = format!("seed {seed}, measured {measured} ms, cost {first} → {later} ms");
+                assert!(p95 <= 33.0, "{case}: p95 {p95:.1} ms");
+                assert!(
+                    median >= 0.7 * TARGET_FRAME_MS,
+                    "{case}: median {median:.1} ms: the preview starves"
+                );
             }
-            times.sort_by(f64::total_cmp);
-            let p95 = times[times.len() * 95 / 100];
-            let median = times[times.len() / 2];
-            assert!(p95 <= 33.0, "seed {seed}: p95 {p95:.1} ms");
-            assert!(
-                median >= 0.6 * TARGET_FRAME_MS,
-                "seed {seed}: median {median:.1} ms: the preview starves"
-            );
-            assert!(
-                times[times.len() - 1] <= 1.6 * TARGET_FRAME_MS,
-                "seed {seed}: worst {:.1} ms",
-                times[199]
-            );
         }
+    }
+
+    #[test]
+    fn one_idle_gap_shrinks_the_preview_by_at_most_a_step() {
+        let scale = DynamicScale::start([600, 800], Some((100.0, [600, 800])));
+        let after_gap = scale.after_frame(2000.0);
+        assert!(after_gap.scale >= scale.scale / 1.5 - 1e-9, "{scale:?} → {after_gap:?}");
+        for bad in [f64::NAN, f64::INFINITY, 0.0, -1.0] {
+            assert_eq!(scale.after_frame(bad), scale, "a frame of {bad} ms");
+        }
+        assert_eq!(DynamicScale::start([600, 800], Some((f64::INFINITY, [600, 800]))).scale, 0.5);
     }
 
     #[test]

@@ -158,10 +158,5 @@ impl Bench {
 fn box_pixels(maps: &RenderMaps, settings: &FrameSettings) -> usize {
     let shape_box = maps.shape_box(&settings.params).with_box_proxy();
     let frame = FrameUniforms::new(maps, &shape_box, settings);
-    let shader = renderer::cpu::CpuShader::new(&frame, maps);
-    let [width, height] = settings.size;
-    (0..height)
-        .flat_map(|row| (0..width).map(move |col| glam::Vec2::new(col as f32 + 0.5, row as f32 + 0.5)))
-        .filter(|&pixel| shader.proxy_point(pixel).is_some())
-        .count()
+    renderer::cpu::proxy_pixel_count(&frame, maps, &shape_box)
 }

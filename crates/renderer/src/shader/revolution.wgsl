@@ -473,7 +473,7 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         if bound < planar_reach && v.x >= v.y {
             let slope = -dot(f_gradient(local, dist), dir);
             if slope > PLANAR_MIN_SLOPE {
-                // Not past the box's far side (a safe step may go there: nothing lies beyond).
+                // Not past the interval's far end (a safe step may go there: nothing lies beyond).
                 let planar = min(min(PLANAR_OVERSHOOT * v.x / slope, PLANAR_CAP * bound), span.y - t);
                 if planar > step {
                     step = planar;

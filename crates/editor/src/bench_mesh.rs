@@ -17,7 +17,7 @@ use renderer::{FrameSettings, FrameUniforms, MapPrecision, Params, Quality, Rend
 const SIZE: [u32; 2] = [800, 600];
 
 /// The march's quality here: 64 iterations, no refinement, safe stepping, float maps. Not the
-/// measured *Balanced* preset (32 iterations), which is chosen on one object: across the
+/// measured *Balanced* preset (16 iterations), which is chosen on one object: across the
 /// 100 × 100 grid a ray crosses many cells, each crossing costing a step, and 32 iterations
 /// left 15 % of the mesh's pixels uncovered (38 985 of 46 154).
 const QUALITY: Quality =

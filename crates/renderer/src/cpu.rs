@@ -249,6 +249,14 @@ impl<'a> CpuShader<'a> {
         self.safe_bound(v, dir)
     }
 
+    /// A safe step from the meridian half-plane; see the shader's `meridian_step`.
+    fn meridian_step(&self, p: Vec3, dir: Vec3, f: f32) -> f32 {
+        if self.flags.x == 1.0 {
+            return 0.0;
+        }
+        meridian_step(p, dir, f, self.variant.y)
+    }
+
     fn safe_bound(&self, v: Vec3, dir: Vec3) -> f32 {
         let lipschitz = 1.0 + self.variant.y * dir.y.abs();
         (v.x / lipschitz).max(v.y)
@@ -343,7 +351,7 @@ impl<'a> CpuShader<'a> {
             t_outside = t;
             value_outside = value;
             let least = min_step.max(footprint.x + t * footprint.y);
-            let mut step = bound.max(least);
+            let mut step = bound.max(least).max(self.meridian_step(local, dir, v.x));
             planar_bound = -1.0;
             if bound < planar_reach && v.x >= v.y {
                 let slope = -self.f_gradient(local, dist).dot(dir);
@@ -701,6 +709,28 @@ pub fn eye_in_object_space(view: &ViewUniforms) -> Vec4 {
     inverse_linear_times(&view_from_object, eye_in_view - w * view_from_object.w_axis.xyz()).extend(w)
 }
 
+/// The longest step from `p` along unit `dir` over which a field `f` = d − e − b·clamp(depth, 0,
+/// c) (d 1-Lipschitz in the meridian half-plane, bevel slope `bevel`) stays ≥ 0: the ray's
+/// point moves in (r, y) by at most |r'|·s + a/(2 r_c)·s² and |dir.y|·s (a = |dir.xz|², r_c
+/// its closest approach to the axis). 0 where it does not apply; see the shader's
+/// `meridian_step`.
+fn meridian_step(p: Vec3, dir: Vec3, f: f32, bevel: f32) -> f32 {
+    let (p_xz, dir_xz) = (Vec2::new(p.x, p.z), Vec2::new(dir.x, dir.z));
+    let across = dir_xz.dot(dir_xz);
+    let r_sq = p_xz.dot(p_xz);
+    if f <= 0.0 || across < 1.0e-12 || r_sq <= 0.0 {
+        return 0.0;
+    }
+    let radial = p_xz.dot(dir_xz);
+    let closest_sq = r_sq - radial * radial / across;
+    if closest_sq <= 1.0e-12 {
+        return 0.0;
+    }
+    let curvature = across / (2.0 * closest_sq.sqrt());
+    let linear = radial.abs() / r_sq.sqrt() + (1.0 + bevel) * dir.y.abs();
+    2.0 * f / (linear + (linear * linear + 4.0 * curvature * f).sqrt())
+}
+
 /// `span` cut to where the ray lies within `radius` of the y axis, `(span.x, −1)` where it never
 /// does; see the shader's `clip_to_cylinder`.
 fn clip_to_cylinder(span: Vec2, origin: Vec3, dir: Vec3, radius: f32) -> Vec2 {
@@ -792,7 +822,7 @@ mod ground_tests {
 }
 
 #[cfg(test)]
-mod cylinder_clip_tests {
+mod ray_bound_tests {
     use super::*;
     use proptest::prelude::*;
 
@@ -827,6 +857,31 @@ mod cylinder_clip_tests {
                 if r > radius + slack {
                     prop_assert!(!kept, "t = {t} at r = {r} > {radius} was kept: {clipped:?}");
                 }
+            }
+        }
+    }
+
+    proptest! {
+        /// Along the whole meridian step the ray's point moves in the meridian half-plane, plus
+        /// the bevel's b·|Δy|, by no more than f: a 1-Lipschitz d cannot reach 0 within it.
+        #[test]
+        fn the_meridian_step_stays_within_the_field(
+            p in prop::array::uniform3(-2.0f32..2.0),
+            dir in prop::array::uniform3(-1.0f32..1.0),
+            f in 1.0e-4f32..1.0,
+            bevel in 0.0f32..3.0,
+        ) {
+            let dir = Vec3::from(dir);
+            prop_assume!(dir.length() > 0.1);
+            let (p, dir) = (Vec3::from(p), dir.normalize());
+            let step = meridian_step(p, dir, f, bevel);
+            let start = Vec2::new(Vec2::new(p.x, p.z).length(), p.y);
+            for k in 0..=400 {
+                let s = step * k as f32 / 400.0;
+                let q = p + s * dir;
+                let moved = (Vec2::new(Vec2::new(q.x, q.z).length(), q.y) - start).length();
+                let change = moved + bevel * dir.y.abs() * s;
+                prop_assert!(change <= f * (1.0 + 1e-3) + 1e-5, "at {s} of {step}: {change} > {f}");
             }
         }
     }

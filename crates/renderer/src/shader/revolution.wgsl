@@ -339,6 +339,28 @@ fn step_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
     return safe_bound(v, dir);
 }
 
+// A safe step from the meridian half-plane (safe stepping; 0 where it does not apply): d is
+// 1-Lipschitz in (r, y), and along the ray r(t) = √(r_c² + a·(t − t_c)²) (a = |dir.xz|²,
+// r_c the ray's closest approach to the axis) moves by at most |r'|·s + a/(2 r_c)·s² in a step
+// s, y by |dir.y|·s, so f = d − e − b·clamp(depth, 0, c) stays ≥ 0 while that plus
+// (1 + b)·|dir.y|·s is ≤ f. Near the closest approach r' ≈ 0 and the step is ≈ √(2 r_c f / a),
+// far longer than f: rays passing by a silhouette no longer creep along it.
+fn meridian_step(p: vec3<f32>, dir: vec3<f32>, f: f32) -> f32 {
+    let across = dot(dir.xz, dir.xz);
+    let r_sq = dot(p.xz, p.xz);
+    if solid.flags.x == 1.0 || f <= 0.0 || across < 1.0e-12 || r_sq <= 0.0 {
+        return 0.0;
+    }
+    let radial = dot(p.xz, dir.xz);
+    let closest_sq = r_sq - radial * radial / across;
+    if closest_sq <= 1.0e-12 {
+        return 0.0;
+    }
+    let curvature = across / (2.0 * sqrt(closest_sq));
+    let linear = abs(radial) / sqrt(r_sq) + (1.0 + solid.variant.y) * abs(dir.y);
+    return 2.0 * f / (linear + sqrt(linear * linear + 4.0 * curvature * f));
+}
+
 fn safe_bound(v: vec3<f32>, dir: vec3<f32>) -> f32 {
     let lipschitz = 1.0 + solid.variant.y * abs(dir.y);
     return max(v.x / lipschitz, v.y);
@@ -468,7 +490,7 @@ fn march(origin: vec3<f32>, dir: vec3<f32>, footprint: vec2<f32>) -> March {
         t_outside = t;
         value_outside = value;
         let least = max(min_step, footprint.x + t * footprint.y);
-        var step = max(bound, least);
+        var step = max(max(bound, least), meridian_step(local, dir, v.x));
         planar_bound = -1.0;
         if bound < planar_reach && v.x >= v.y {
             let slope = -dot(f_gradient(local, dist), dir);

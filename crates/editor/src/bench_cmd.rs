@@ -10,8 +10,7 @@ use anyhow::Context as _;
 use clap::{Args, Subcommand};
 use renderer::gpu::{GpuContext, OffscreenRenderer};
 use renderer::{
-    Backend, FrameSettings, FrameUniforms, Params, Quality, RenderImage, RenderMaps, Renderer, ShapeBox,
-    Stepping,
+    Backend, FrameSettings, FrameUniforms, Params, Quality, RenderImage, RenderMaps, Renderer, Stepping,
 };
 
 /// `revbump bench` arguments.
@@ -61,19 +60,6 @@ fn median(values: &mut [f64]) -> f64 {
 fn variants() -> [(String, Params); 4] {
     let base = Params { bump: 0.01, ..Params::default() };
     renderer::presets::VARIANT_PRESETS.map(|preset| (preset.label(), preset.params(base)))
-}
-
-/// The fragments a proxy rasterizes: the pixels of its fill-rate-floor render (`floor`, whose
-/// shader writes one step on every fragment). A march render cannot count them: a ray that
-/// misses the cylinder holding the solid takes no step.
-fn rasterized_pixels(
-    floor: &OffscreenRenderer,
-    context: &GpuContext,
-    maps: &RenderMaps,
-    frame: &FrameUniforms,
-    proxy: &ShapeBox,
-) -> anyhow::Result<usize> {
-    Ok(floor.render(context, maps, frame, proxy)?.aov.iter().filter(|a| a[7] >= 1.0).count())
 }
 
 /// All the steps of a render's rays, and their mean over its hits.
@@ -359,12 +345,12 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
                 &hull_box,
                 &FrameSettings { write_misses: true, light, ..settings },
             );
-            let box_fragments = rasterized_pixels(&floor, &context, &maps, &counted, &plain_box)?;
+            let box_fragments = renderer::cpu::proxy_pixel_count(&counted, &maps, &plain_box);
             for (proxy, shape_box) in [("box", plain_box), ("hull", hull_box)] {
                 let march_ms = median(&mut march.time_frames(&context, &maps, &frame, &shape_box, frames)?);
                 let image = march.render(&context, &maps, &counted, &shape_box)?;
                 let (steps, hit_steps) = step_totals(&image);
-                let fragments = rasterized_pixels(&floor, &context, &maps, &counted, &shape_box)?;
+                let fragments = renderer::cpu::proxy_pixel_count(&counted, &maps, &shape_box);
                 let steps_over_box = steps / box_fragments.max(1) as f64;
                 let started = Instant::now();
                 cpu.render_frame(&maps, &frame, &shape_box, Backend::Cpu);
@@ -406,13 +392,11 @@ fn bench_render(project: Option<&std::path::Path>, frames: u32) -> anyhow::Resul
             write_misses: true,
         };
         let shape_box = maps.shape_box(&params);
-        let hull_fragments = rasterized_pixels(
-            &floor,
-            &context,
-            &maps,
+        let hull_fragments = renderer::cpu::proxy_pixel_count(
             &FrameUniforms::new(&maps, &shape_box, &settings(Quality::default())),
+            &maps,
             &shape_box,
-        )?;
+        );
         let reference_quality = Quality { iterations: 4096, refinement: 32, ..Quality::default() };
         let reference = cpu.render(&maps, &settings(reference_quality), Backend::Cpu).image;
         for stepping in [Stepping::Safe, Stepping::Paper] {

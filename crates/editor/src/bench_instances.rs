@@ -106,10 +106,9 @@ pub fn bench_instances(
             contents: bytemuck::cast_slice(&columns),
             usage: wgpu::BufferUsages::VERTEX,
         });
-        let proxies = [shape_box.with_box_proxy(), shape_box]
-            .map(|proxy| FrameResources::new(context, &pipeline.layout, maps, &frame, &proxy));
-        let [boxes, hulls] = proxies;
-        let (boxes, hulls) = (boxes?, hulls?);
+        let boxes =
+            FrameResources::new(context, &pipeline.layout, maps, &frame, &shape_box.with_box_proxy())?;
+        let hulls = FrameResources::new(context, &pipeline.layout, maps, &frame, &shape_box)?;
         let baseline = MeshBaseline::new(
             context,
             &mesh.positions,

@@ -123,6 +123,11 @@ impl DynamicScale {
         }
     }
 
+    /// The scale a frame is drawn at: 1 where [`scaled`] draws full size.
+    pub fn drawn(&self) -> f64 {
+        if self.scale > FULL_SIZE_ABOVE { 1.0 } else { self.scale }
+    }
+
     fn planned(full_frame_ms: f64) -> Self {
         let scale = (TARGET_FRAME_MS / full_frame_ms).sqrt().clamp(MIN_SCALE, 1.0);
         Self { scale, full_frame_ms: Some(full_frame_ms) }
@@ -134,7 +139,7 @@ impl DynamicScale {
         if !(frame_ms > 0.0 && frame_ms.is_finite()) {
             return self;
         }
-        let drawn = if scaled([1, 1], self.scale).is_some() { self.scale } else { 1.0 };
+        let drawn = self.drawn();
         let observed = frame_ms / (drawn * drawn);
         let estimate = match self.full_frame_ms {
             Some(estimate) if observed < estimate => estimate + Self::FALL * (observed - estimate),
@@ -145,9 +150,13 @@ impl DynamicScale {
     }
 }
 
+/// Scales above this draw the panel's full resolution: a preview so near full size saves too
+/// little to be worth the blur.
+pub const FULL_SIZE_ABOVE: f64 = 0.9;
+
 /// The preview size at `scale`; `None` (full resolution) where the scale is nearly 1.
 pub fn scaled(size: [u32; 2], scale: f64) -> Option<[u32; 2]> {
-    (scale <= 0.9).then(|| size.map(|side| ((side as f64 * scale).round() as u32).max(1)))
+    (scale <= FULL_SIZE_ABOVE).then(|| size.map(|side| ((side as f64 * scale).round() as u32).max(1)))
 }
 
 #[cfg(test)]
@@ -211,8 +220,7 @@ mod tests {
             if frame == 200 {
                 plant.full_ms = later_full_ms;
             }
-            let drawn = if scaled([600, 800], scale.scale).is_some() { scale.scale } else { 1.0 };
-            let ms = plant.frame_ms(drawn);
+            let ms = plant.frame_ms(scale.drawn());
             if frame >= 220 {
                 times.push(ms);
             }

@@ -953,14 +953,13 @@ fn fs_depth(in: Varyings) -> DepthOnly {
     return DepthOnly(vec4<f32>(vec3<f32>(depth), 1.0), depth);
 }
 
-// The fill-rate floor for benchmarks: the same box, targets and depth write, no march. Its
-// steps AOV is 1 on every fragment, so a render of it counts the fragments a proxy rasterizes.
+// The fill-rate floor for benchmarks: the same box, targets and depth write, no march.
 @fragment
 fn fs_floor(in: Varyings) -> Shaded {
     var out: Shaded;
     out.colour = BACKGROUND;
     out.hit_position = vec4<f32>(0.0);
-    out.normal_steps = vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    out.normal_steps = vec4<f32>(0.0);
     out.depth = in.clip.z;
     return out;
 }

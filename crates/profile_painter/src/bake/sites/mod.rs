@@ -101,17 +101,18 @@ impl DomainCoverage<'_> {
 /// The binary pattern of a neighbourhood's 9 stored coverages (row by row from the top left,
 /// as [`DomainCoverage::raw_neighbourhood`] reads them) where each is 0 or [`COVERAGE_ONE`]:
 /// bit `k` set where pixel `k` is solid. Thresholded profiles are all such pixels.
+///
+/// Without a branch per pixel: on noise whether a pixel is solid is a coin toss, and a branch
+/// on it was mispredicted about half the time (the detection and the corner pre-test read the
+/// pattern of every site).
 #[inline(always)]
 pub(super) fn binary_pattern(raw: &[u16; 9]) -> Option<u16> {
-    let mut pattern = 0u16;
+    let (mut pattern, mut binary) = (0u16, true);
     for (k, &c) in raw.iter().enumerate() {
-        if c == COVERAGE_ONE {
-            pattern |= 1 << k;
-        } else if c != 0 {
-            return None;
-        }
+        pattern |= u16::from(c == COVERAGE_ONE) << k;
+        binary &= (c == 0) | (c == COVERAGE_ONE);
     }
-    Some(pattern)
+    binary.then_some(pattern)
 }
 
 /// Columns per block of [`SiteRows`]' index into a row.

@@ -139,26 +139,11 @@ impl DomainCoverage<'_> {
     /// noise nearly every pixel fails both, and its corner search is skipped; the result is the
     /// same either way.
     fn corner_models_possible(&self, x: i64, y: i64) -> (bool, bool) {
-        const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
         let raw = self.raw_neighbourhood(x, y);
-        let pattern = super::binary_pattern(&raw);
-        // Binary coverages as 0 and 1 without dividing them (the same values).
-        let c: [f32; 9] = match pattern {
-            Some(pattern) => std::array::from_fn(|k| f32::from(pattern >> k & 1)),
-            None => super::detect::coverage_of(&raw),
-        };
-        const LINES: [(usize, usize, usize); 8] =
-            [(0, 1, 2), (3, 4, 5), (6, 7, 8), (0, 3, 6), (1, 4, 7), (2, 5, 8), (0, 4, 8), (2, 4, 6)];
-        let (mut convex, mut concave) = (true, true);
-        for (a, middle, b) in LINES {
-            convex &= c[middle] >= c[a].min(c[b]) - SLACK;
-            concave &= c[middle] <= c[a].max(c[b]) + SLACK;
+        match super::binary_pattern(&raw) {
+            Some(pattern) => binary_models_possible()[usize::from(pattern)],
+            None => models_possible_by_lines(&super::detect::coverage_of(&raw)),
         }
-        if let Some(pattern) = pattern {
-            convex &= binary_corners::convex_possible(pattern);
-            concave &= binary_corners::concave_possible(pattern);
-        }
-        (convex, concave)
     }
 
     /// `site` as a corner site, with its arms, where it lies at a sharp corner; `pre_test`
@@ -256,6 +241,39 @@ impl DomainCoverage<'_> {
         let normal = if length > 1e-6 { [bisector[0] / length, bisector[1] / length] } else { site.normal };
         Some((EdgeSite::plain(corner, normal, site.pixel), [sa.foot, sb.foot]))
     }
+}
+
+/// The line test of [`DomainCoverage::corner_models_possible`] on 3 × 3 coverages `c`:
+/// `(convex, concave)`.
+fn models_possible_by_lines(c: &[f32; 9]) -> (bool, bool) {
+    const SLACK: f32 = 2.0 * CORNER_COVERAGE_TOLERANCE + 1e-4;
+    const LINES: [(usize, usize, usize); 8] =
+        [(0, 1, 2), (3, 4, 5), (6, 7, 8), (0, 3, 6), (1, 4, 7), (2, 5, 8), (0, 4, 8), (2, 4, 6)];
+    let (mut convex, mut concave) = (true, true);
+    for (a, middle, b) in LINES {
+        convex &= c[middle] >= c[a].min(c[b]) - SLACK;
+        concave &= c[middle] <= c[a].max(c[b]) + SLACK;
+    }
+    (convex, concave)
+}
+
+/// [`DomainCoverage::corner_models_possible`] of each of the 512 binary patterns (bit `k` of
+/// the index: pixel `k` solid): the line test on its coverages of 0 and 1 and the patterns
+/// `binary_corners` lists, made once. On noise every site's pattern is binary, and the line
+/// test's comparisons were a tenth of the bake's corner stage.
+fn binary_models_possible() -> &'static [(bool, bool); 512] {
+    static TABLE: std::sync::OnceLock<[(bool, bool); 512]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|pattern| {
+            let pattern = pattern as u16;
+            let (convex, concave) =
+                models_possible_by_lines(&std::array::from_fn(|k| f32::from(pattern >> k & 1)));
+            (
+                convex && binary_corners::convex_possible(pattern),
+                concave && binary_corners::concave_possible(pattern),
+            )
+        })
+    })
 }
 
 /// Of the pairs of `around` (by `of(id)`: normal and reach, 1 or 2 pixels) whose normals turn

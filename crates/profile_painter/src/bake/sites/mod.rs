@@ -9,6 +9,7 @@
 
 mod binary_corners;
 mod corners;
+mod dense_estimates;
 mod detect;
 mod refine;
 
@@ -155,6 +156,18 @@ impl SiteRows {
     pub fn release_grid(&mut self) {
         self.released = !self.grid.is_empty();
         self.grid = Vec::new();
+    }
+
+    /// Whether the lookups read the grid of site ids (sites are dense).
+    pub fn has_grid(&self) -> bool {
+        !self.grid.is_empty()
+    }
+
+    /// The ids of the sites of pixel rows `rows` (clipped to the domain), one range: sites are
+    /// numbered in row order.
+    pub fn ids_of_rows(&self, rows: std::ops::Range<usize>) -> std::ops::Range<usize> {
+        let last = self.start.len() - 1;
+        self.start[rows.start.min(last)] as usize..self.start[rows.end.min(last)] as usize
     }
 
     /// Indexes `sites` (in row order, columns ascending within a row) of a grid `width ×

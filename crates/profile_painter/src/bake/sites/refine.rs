@@ -6,6 +6,7 @@ use crate::bake::build::in_build;
 use rayon::prelude::*;
 
 use super::super::build::Build;
+use super::dense_estimates::DenseEstimates;
 use super::detect::edge_offset;
 use super::{DomainCoverage, EdgeSite, SEGMENT_HALF_LENGTH, SiteRows};
 use crate::profile::SOLID_THRESHOLD;
@@ -24,7 +25,21 @@ const NORMAL_CANDIDATES: usize = 32;
 /// distances, more than f32 loses at the largest domain's coordinates (≈ 5·10⁻³ at 49 152).
 /// Along dense edges (noise) nearly every texel settles within its 3 × 3 sites.
 const SETTLED_WITHIN_NEIGHBOURS: f32 = 2.0 - 0.8662 - 1e-3;
-const SETTLED_WITHIN_NEIGHBOURS_SQ: f32 = SETTLED_WITHIN_NEIGHBOURS * SETTLED_WITHIN_NEIGHBOURS;
+pub(super) const SETTLED_WITHIN_NEIGHBOURS_SQ: f32 = SETTLED_WITHIN_NEIGHBOURS * SETTLED_WITHIN_NEIGHBOURS;
+
+/// The squared distance (texels²) from `p` to the segment through `foot` along the unit
+/// `tangent`, ± [`SEGMENT_HALF_LENGTH`]: the arithmetic of every first estimate, in one place.
+#[inline(always)]
+pub(super) fn segment_distance_sq(p: [f32; 2], foot: [f32; 2], [tx, ty]: [f32; 2]) -> f32 {
+    let v = [p[0] - foot[0], p[1] - foot[1]];
+    let along = v[0] * tx + v[1] * ty;
+    // `clamp` as comparisons (it carries NaN handling that does not vectorize).
+    let along = if along > SEGMENT_HALF_LENGTH { SEGMENT_HALF_LENGTH } else { along };
+    let along = if along < -SEGMENT_HALF_LENGTH { -SEGMENT_HALF_LENGTH } else { along };
+    let nearest = [foot[0] + along * tx, foot[1] + along * ty];
+    let d = [p[0] - nearest[0], p[1] - nearest[1]];
+    d[0] * d[0] + d[1] * d[1]
+}
 
 /// Lanes of the normal refinement's segment search.
 const AROUND_LANES: usize = 8;
@@ -77,15 +92,8 @@ impl AroundSegments {
         let mut best = [f32::INFINITY; AROUND_LANES];
         for g in &self.groups[..self.count.div_ceil(AROUND_LANES)] {
             for k in 0..AROUND_LANES {
-                let v = [p[0] - g.foot_x[k], p[1] - g.foot_y[k]];
-                let (tx, ty) = (g.tangent_x[k], g.tangent_y[k]);
-                let along = v[0] * tx + v[1] * ty;
-                // `clamp` as comparisons (it carries NaN handling that does not vectorize).
-                let along = if along > SEGMENT_HALF_LENGTH { SEGMENT_HALF_LENGTH } else { along };
-                let along = if along < -SEGMENT_HALF_LENGTH { -SEGMENT_HALF_LENGTH } else { along };
-                let foot = [g.foot_x[k] + along * tx, g.foot_y[k] + along * ty];
-                let d = [p[0] - foot[0], p[1] - foot[1]];
-                let distance_sq = d[0] * d[0] + d[1] * d[1];
+                let distance_sq =
+                    segment_distance_sq(p, [g.foot_x[k], g.foot_y[k]], [g.tangent_x[k], g.tangent_y[k]]);
                 best[k] = if distance_sq < best[k] { distance_sq } else { best[k] };
             }
         }
@@ -131,6 +139,9 @@ thread_local! {
     /// Each bake thread's first estimates, kept from bake to bake (a band's rows of the widest
     /// domain baked, 8 bytes a texel).
     static ESTIMATES: std::cell::RefCell<FirstEstimates> = std::cell::RefCell::default();
+    /// Each bake thread's dense first estimates (where sites are dense), kept from bake to
+    /// bake (a band's rows and four more of the widest domain baked, 20 bytes a texel).
+    static DENSE: std::cell::RefCell<DenseEstimates> = std::cell::RefCell::default();
 }
 
 impl FirstEstimates {
@@ -150,6 +161,13 @@ impl FirstEstimates {
     }
 }
 
+/// Where a band's first estimates come from: every texel's at once where sites are dense (the
+/// site-id grid exists, [`DenseEstimates`]), else each when a site first needs it.
+enum Estimates<'a> {
+    Dense(&'a mut DenseEstimates),
+    Lazy(&'a mut FirstEstimates),
+}
+
 impl DomainCoverage<'_> {
     /// Re-estimates every site's normal from the distance to the segments around it: the
     /// coverage gradient is a poor normal where a pixel is barely touched, while that first
@@ -166,13 +184,16 @@ impl DomainCoverage<'_> {
             .into_par_iter()
             .map(|band| {
                 let (ids, estimate_rows) = band_of(rows, band, height);
-                ESTIMATES.with_borrow_mut(|estimates| {
-                    estimates.begin(estimate_rows, width);
-                    in_build!(
-                        build,
-                        self.refine_band(estimates, ids, all, rows, [width, height]),
-                        self.refine_band_avx2(estimates, ids, all, rows, [width, height])
-                    )
+                DENSE.with_borrow_mut(|dense| {
+                    ESTIMATES.with_borrow_mut(|lazy| {
+                        let estimates =
+                            if rows.has_grid() { Estimates::Dense(dense) } else { Estimates::Lazy(lazy) };
+                        in_build!(
+                            build,
+                            self.refine_band(estimates, ids, estimate_rows, all, rows, [width, height]),
+                            self.refine_band_avx2(estimates, ids, estimate_rows, all, rows, [width, height])
+                        )
+                    })
                 })
             })
             .collect();
@@ -195,30 +216,46 @@ impl DomainCoverage<'_> {
     #[target_feature(enable = "avx2")]
     fn refine_band_avx2(
         &self,
-        estimates: &mut FirstEstimates,
+        estimates: Estimates,
         ids: std::ops::Range<usize>,
+        estimate_rows: std::ops::Range<usize>,
         sites: &[EdgeSite],
         rows: &SiteRows,
         size: [usize; 2],
     ) -> Vec<([f32; 2], [f32; 2])> {
-        self.refine_band(estimates, ids, sites, rows, size)
+        self.refine_band(estimates, ids, estimate_rows, sites, rows, size)
     }
 
-    /// The refined feet and normals of sites `ids` (one band's), in order.
+    /// The refined feet and normals of sites `ids` (one band's, whose first estimates are those
+    /// of texel rows `estimate_rows`), in order.
     #[inline(always)]
     fn refine_band(
         &self,
-        estimates: &mut FirstEstimates,
+        estimates: Estimates,
         ids: std::ops::Range<usize>,
+        estimate_rows: std::ops::Range<usize>,
         sites: &[EdgeSite],
         rows: &SiteRows,
         size: [usize; 2],
     ) -> Vec<([f32; 2], [f32; 2])> {
-        ids.map(|id| {
-            let refined = self.refined_site(estimates, &sites[id], sites, rows, size);
-            (refined.foot, refined.normal)
-        })
-        .collect()
+        let refined = |site: EdgeSite| (site.foot, site.normal);
+        match estimates {
+            Estimates::Dense(dense) => {
+                let near = rows.ids_of_rows(estimate_rows.start.saturating_sub(2)..estimate_rows.end + 2);
+                dense.fill(self, &sites[near], estimate_rows, size[0]);
+                ids.map(|id| refined(self.refined_site(&sites[id], size, |px, py| dense.estimate(px, py))))
+                    .collect()
+            }
+            Estimates::Lazy(lazy) => {
+                lazy.begin(estimate_rows, size[0]);
+                ids.map(|id| {
+                    refined(self.refined_site(&sites[id], size, |px, py| {
+                        self.first_estimate(lazy, sites, rows, px, py)
+                    }))
+                })
+                .collect()
+            }
+        }
     }
 
     /// The first distance estimate at pixel (px, py): to the nearest segment of the sites
@@ -257,20 +294,18 @@ impl DomainCoverage<'_> {
     }
 
     /// `site` with its normal re-estimated ([`Self::refine_normals`]) from the first estimates
-    /// at its four neighbours, `[width, height]` being the domain's size.
+    /// at its four neighbours (`local_signed(px, py)`), `[width, height]` being the domain's
+    /// size.
     #[inline(always)]
     fn refined_site(
         &self,
-        estimates: &mut FirstEstimates,
         site: &EdgeSite,
-        sites: &[EdgeSite],
-        rows: &SiteRows,
         [width, height]: [usize; 2],
+        mut local_signed: impl FnMut(usize, usize) -> f32,
     ) -> EdgeSite {
         let (x, y) = (site.pixel.0 as usize, site.pixel.1 as usize);
         let (x0, x1) = (x.saturating_sub(1), (x + 1).min(width - 1));
         let (y0, y1) = (y.saturating_sub(1), (y + 1).min(height - 1));
-        let mut local_signed = |px: usize, py: usize| self.first_estimate(estimates, sites, rows, px, py);
         let gx = (local_signed(x1, y) - local_signed(x0, y)) / (x1 - x0).max(1) as f32;
         let gy = (local_signed(x, y1) - local_signed(x, y0)) / (y1 - y0).max(1) as f32;
         // In f64, as glibc's `hypotf` computes it (so the same bits there; another libm may
@@ -433,8 +468,9 @@ mod tests {
         }
     }
 
-    /// The normal refinement compiled for AVX2 gives every site of a vase the same foot and
-    /// normal, bit for bit, as the build for any CPU.
+    /// The normal refinement compiled for AVX2 gives every site of a vase (estimates when asked)
+    /// and of noise (estimates all at once) the same foot and normal, bit for bit, as the build
+    /// for any CPU.
     #[test]
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
@@ -442,12 +478,6 @@ mod tests {
         if !crate::bake::build::avx2_here("the AVX2 normal refinement against the refinement for any CPU") {
             return;
         }
-        let profile = crate::demo::vase(256, 256).unwrap();
-        let coverage = DomainCoverage { profile: &profile, pad: 3 };
-        let (width, height) = (259, 262);
-        let sites = coverage.find_sites(width, height);
-        let mut rows = SiteRows::default();
-        rows.rebuild(&sites, width, height);
         let bits = |refined: &[([f32; 2], [f32; 2])]| {
             refined
                 .iter()
@@ -456,16 +486,63 @@ mod tests {
                 .map(f32::to_bits)
                 .collect::<Vec<_>>()
         };
-        assert!(sites.len() > 500);
-        let (mut portable, mut avx2) = (FirstEstimates::default(), FirstEstimates::default());
-        for band in 0..height.div_ceil(BAND_ROWS) {
-            let (ids, estimate_rows) = band_of(&rows, band, height);
-            portable.begin(estimate_rows.clone(), width);
-            avx2.begin(estimate_rows, width);
-            let expected = coverage.refine_band(&mut portable, ids.clone(), &sites, &rows, [width, height]);
-            // SAFETY: the CPU has AVX2, checked above.
-            let found = unsafe { coverage.refine_band_avx2(&mut avx2, ids, &sites, &rows, [width, height]) };
-            assert_eq!(bits(&expected), bits(&found), "band {band}");
+        // A vase (sparse sites: estimates when asked) and noise (dense: all at once).
+        for profile in [crate::demo::vase(256, 256).unwrap(), StressProfile::Noise.profile(128).unwrap()] {
+            let coverage = DomainCoverage { profile: &profile, pad: 3 };
+            let (width, height) = (profile.width() as usize + 3, profile.height() as usize + 6);
+            let sites = coverage.find_sites(width, height);
+            let mut rows = SiteRows::default();
+            rows.rebuild(&sites, width, height);
+            assert!(sites.len() > 500);
+            let (mut portable, mut avx2) = (FirstEstimates::default(), FirstEstimates::default());
+            let (mut portable_dense, mut avx2_dense) = (DenseEstimates::default(), DenseEstimates::default());
+            for band in 0..height.div_ceil(BAND_ROWS) {
+                let (ids, estimate_rows) = band_of(&rows, band, height);
+                let (expected, found) = if rows.has_grid() {
+                    let expected = coverage.refine_band(
+                        Estimates::Dense(&mut portable_dense),
+                        ids.clone(),
+                        estimate_rows.clone(),
+                        &sites,
+                        &rows,
+                        [width, height],
+                    );
+                    // SAFETY: the CPU has AVX2, checked above.
+                    let found = unsafe {
+                        coverage.refine_band_avx2(
+                            Estimates::Dense(&mut avx2_dense),
+                            ids,
+                            estimate_rows,
+                            &sites,
+                            &rows,
+                            [width, height],
+                        )
+                    };
+                    (expected, found)
+                } else {
+                    let expected = coverage.refine_band(
+                        Estimates::Lazy(&mut portable),
+                        ids.clone(),
+                        estimate_rows.clone(),
+                        &sites,
+                        &rows,
+                        [width, height],
+                    );
+                    // SAFETY: the CPU has AVX2, checked above.
+                    let found = unsafe {
+                        coverage.refine_band_avx2(
+                            Estimates::Lazy(&mut avx2),
+                            ids,
+                            estimate_rows,
+                            &sites,
+                            &rows,
+                            [width, height],
+                        )
+                    };
+                    (expected, found)
+                };
+                assert_eq!(bits(&expected), bits(&found), "band {band}");
+            }
         }
     }
 }

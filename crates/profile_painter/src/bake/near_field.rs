@@ -379,6 +379,9 @@ impl NearField {
     }
 }
 
+/// Texels per lane group of [`EdgeSearch::nearest_in_tile_row`]: a tile's row.
+pub(super) const TILE_LANES: usize = TILE;
+
 /// Finds a texel's nearest edge segment from the stamps.
 pub(super) struct EdgeSearch<'a> {
     pub near: &'a NearField,
@@ -407,5 +410,70 @@ impl EdgeSearch<'_> {
             site.normal
         };
         Some((distance, gradient))
+    }
+
+    /// [`Self::nearest`] of the texels `bits` (bit k: texel x + k) of the tile row at column
+    /// `x` (a multiple of [`TILE`]) and row `y`, `solid[k]` their sides: per texel its distance
+    /// and gradient, `None` where no segment lies within [`BAND`] (or the bit is clear). Where
+    /// no lane's segment is a corner's arm, the lanes are computed side by side, each with
+    /// [`Self::nearest`]'s arithmetic (the same bits), so the square roots and divisions of a
+    /// row overlap instead of each waiting for its texel's lookups.
+    #[inline(always)]
+    pub fn nearest_in_tile_row(
+        &self,
+        x: usize,
+        y: usize,
+        bits: u32,
+        solid: [bool; TILE],
+    ) -> [Option<(f32, [f32; 2])>; TILE] {
+        debug_assert!(x.is_multiple_of(TILE));
+        let scalar = || {
+            std::array::from_fn(|k| {
+                if bits >> k & 1 == 0 {
+                    return None;
+                }
+                self.nearest([(x + k) as f32 + 0.5, y as f32 + 0.5], solid[k])
+            })
+        };
+        let Some(&tile) = self.near.tile_of.get((y / TILE) * self.near.tiles_wide + x / TILE) else {
+            return scalar();
+        };
+        let Some(tile) =
+            self.near.bands.get(y / (TILE * BAND_TILE_ROWS)).and_then(|band| band.get(tile as usize))
+        else {
+            return scalar();
+        };
+        let numbers = tile.segment[y % TILE];
+        // Per lane its site's foot and normal; lanes without a segment read site 0 and are
+        // dropped at the end.
+        let mut foot = [[0.0f32; 2]; TILE];
+        let mut normal = [[0.0f32; 2]; TILE];
+        let mut any_corner = false;
+        for k in 0..TILE {
+            let number = if bits >> k & 1 == 1 && numbers[k] != NONE { numbers[k] } else { 0 };
+            let site = &self.sites.list[number as usize / 2];
+            any_corner |= self.sites.arms_of(site).is_some();
+            (foot[k], normal[k]) = (site.foot, site.normal);
+        }
+        if any_corner {
+            return scalar();
+        }
+        let (mut distance, mut gradient) = ([0.0f32; TILE], [[0.0f32; 2]; TILE]);
+        for k in 0..TILE {
+            // `SiteSegments::of` of a plain site and `Segment::offset_from`, lane by lane.
+            let segment = Segment {
+                centre: foot[k],
+                direction: [-normal[k][1], normal[k][0]],
+                half_length: SEGMENT_HALF_LENGTH,
+            };
+            let (distance_sq, offset) = segment.offset_from([(x + k) as f32 + 0.5, y as f32 + 0.5]);
+            distance[k] = distance_sq.sqrt();
+            let inverse = (if solid[k] { -1.0 } else { 1.0 }) / distance[k];
+            gradient[k] =
+                if distance[k] > 1e-4 { [offset[0] * inverse, offset[1] * inverse] } else { normal[k] };
+        }
+        std::array::from_fn(|k| {
+            (bits >> k & 1 == 1 && numbers[k] != NONE).then_some((distance[k], gradient[k]))
+        })
     }
 }

@@ -4,7 +4,7 @@
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
 use super::build::Build;
-use super::near_field::EdgeSearch;
+use super::near_field::{EdgeSearch, TILE_LANES};
 use super::pack::{byte_in_range, rg_a_word};
 use super::voronoi::{NearestRow, ROW_CHUNK};
 use crate::bake::build::in_build;
@@ -51,15 +51,6 @@ impl TexelSolver<'_> {
         sign_row
     }
 
-    /// The texel with centre `p` (texels), if an edge segment lies within the band: the signed
-    /// distance (texels) to the nearest edge segment and the unit gradient (object space).
-    #[inline(always)]
-    fn near_texel(&self, p: [f32; 2], sign: f32) -> Option<(f32, [f32; 2])> {
-        let (length, gradient) = self.search.nearest(p, sign < 0.0)?;
-        // Object space has +y up: flip the texel-space y component.
-        Some((sign * length, [gradient[0], -gradient[1]]))
-    }
-
     /// For each of the `texels` texels of row `y` from column `x` on (a chunk) with a segment
     /// within the band, `near(k, signed, gradient)`: texel x + k's signed distance (texels) to
     /// the nearest segment and its unit gradient (object space); `sign` holds the chunk's signs.
@@ -72,13 +63,21 @@ impl TexelSolver<'_> {
         sign: &[f32],
         mut near: impl FnMut(usize, f32, [f32; 2]),
     ) {
-        let mut mask = self.search.near.near_mask(x, y, texels);
-        while mask != 0 {
-            let k = mask.trailing_zeros() as usize;
-            mask &= mask - 1;
-            let p = [x as f32 + 0.5 + k as f32, y as f32 + 0.5];
-            if let Some((signed, gradient)) = self.near_texel(p, sign[k]) {
-                near(k, signed, gradient);
+        let mask = self.search.near.near_mask(x, y, texels);
+        // A tile's row of texels at a time (`EdgeSearch::nearest_in_tile_row`).
+        for group in 0..texels.div_ceil(TILE_LANES) {
+            let bits = (mask >> (group * TILE_LANES)) & ((1 << TILE_LANES) - 1);
+            if bits == 0 {
+                continue;
+            }
+            let first = group * TILE_LANES;
+            let solid = std::array::from_fn(|k| sign.get(first + k).is_some_and(|&s| s < 0.0));
+            let found = self.search.nearest_in_tile_row(x + first, y, bits, solid);
+            for (k, texel) in found.into_iter().enumerate() {
+                if let Some((length, gradient)) = texel {
+                    // Object space has +y up: flip the texel-space y component.
+                    near(first + k, sign[first + k] * length, [gradient[0], -gradient[1]]);
+                }
             }
         }
     }

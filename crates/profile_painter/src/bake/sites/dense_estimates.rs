@@ -144,7 +144,7 @@ impl DenseEstimates {
 #[cfg(test)]
 mod tests {
     use super::super::SiteRows;
-    use super::super::detect::edge_offset;
+    use super::super::refine::tests::sites_of_cells;
     use super::*;
     use crate::stress::StressProfile;
 
@@ -205,15 +205,7 @@ mod tests {
         ) {
             let profile = crate::profile::Profile::from_fn(12, 8, |i, j| f32::from(u8::from((i + j) % 3 == 0))).unwrap();
             let coverage = DomainCoverage { profile: &profile, pad: 2 };
-            let mut sites: Vec<EdgeSite> = cells
-                .iter()
-                .map(|&(x, y, angle, c)| {
-                    let normal = [angle.cos(), angle.sin()];
-                    EdgeSite::at_offset((x, y), normal, edge_offset(normal, c))
-                })
-                .collect();
-            sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
-            sites.dedup_by_key(|s| s.pixel);
+            let sites = sites_of_cells(&cells);
             check(&coverage, &sites, [12, 12], first_row..(first_row + rows).min(12));
         }
     }

@@ -320,9 +320,34 @@ impl DomainCoverage<'_> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::stress::StressProfile;
+
+    /// First sites from `(x, y, normal's angle, coverage)` cells: one in each cell's pixel
+    /// (the first of a pixel's), its foot as far along the normal as `edge_offset` puts it, in
+    /// row order.
+    pub(in super::super) fn sites_of_cells(cells: &[(u16, u16, f32, f32)]) -> Vec<EdgeSite> {
+        let mut sites: Vec<EdgeSite> = cells
+            .iter()
+            .map(|&(x, y, angle, c)| {
+                let normal = [angle.cos(), angle.sin()];
+                EdgeSite::at_offset((x, y), normal, edge_offset(normal, c))
+            })
+            .collect();
+        sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
+        sites.dedup_by_key(|s| s.pixel);
+        sites
+    }
+
+    /// A band's estimates as `rows` has them: all at once where it keeps a grid.
+    fn estimates_of<'a>(
+        rows: &SiteRows,
+        dense: &'a mut DenseEstimates,
+        lazy: &'a mut FirstEstimates,
+    ) -> Estimates<'a> {
+        if rows.has_grid() { Estimates::Dense(dense) } else { Estimates::Lazy(lazy) }
+    }
 
     /// The first estimate at pixel (px, py) by trying every site within 2 pixels.
     fn brute_force_first_estimate(
@@ -364,15 +389,7 @@ mod tests {
             let (width, height) = (12usize, 12usize);
             let profile = crate::profile::Profile::from_fn(12, 8, |_, _| 0.0).unwrap();
             let coverage = DomainCoverage { profile: &profile, pad: 2 };
-            let mut sites: Vec<EdgeSite> = cells
-                .iter()
-                .map(|&(x, y, angle, c)| {
-                    let normal = [angle.cos(), angle.sin()];
-                    EdgeSite::at_offset((x, y), normal, edge_offset(normal, c))
-                })
-                .collect();
-            sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
-            sites.dedup_by_key(|s| s.pixel);
+            let sites = sites_of_cells(&cells);
             let mut rows = SiteRows::default();
             rows.rebuild_with(&sites, width, height, grid);
             let mut estimates = FirstEstimates::default();
@@ -498,48 +515,24 @@ mod tests {
             let (mut portable_dense, mut avx2_dense) = (DenseEstimates::default(), DenseEstimates::default());
             for band in 0..height.div_ceil(BAND_ROWS) {
                 let (ids, estimate_rows) = band_of(&rows, band, height);
-                let (expected, found) = if rows.has_grid() {
-                    let expected = coverage.refine_band(
-                        Estimates::Dense(&mut portable_dense),
-                        ids.clone(),
-                        estimate_rows.clone(),
+                let expected = coverage.refine_band(
+                    estimates_of(&rows, &mut portable_dense, &mut portable),
+                    ids.clone(),
+                    estimate_rows.clone(),
+                    &sites,
+                    &rows,
+                    [width, height],
+                );
+                // SAFETY: the CPU has AVX2, checked above.
+                let found = unsafe {
+                    coverage.refine_band_avx2(
+                        estimates_of(&rows, &mut avx2_dense, &mut avx2),
+                        ids,
+                        estimate_rows,
                         &sites,
                         &rows,
                         [width, height],
-                    );
-                    // SAFETY: the CPU has AVX2, checked above.
-                    let found = unsafe {
-                        coverage.refine_band_avx2(
-                            Estimates::Dense(&mut avx2_dense),
-                            ids,
-                            estimate_rows,
-                            &sites,
-                            &rows,
-                            [width, height],
-                        )
-                    };
-                    (expected, found)
-                } else {
-                    let expected = coverage.refine_band(
-                        Estimates::Lazy(&mut portable),
-                        ids.clone(),
-                        estimate_rows.clone(),
-                        &sites,
-                        &rows,
-                        [width, height],
-                    );
-                    // SAFETY: the CPU has AVX2, checked above.
-                    let found = unsafe {
-                        coverage.refine_band_avx2(
-                            Estimates::Lazy(&mut avx2),
-                            ids,
-                            estimate_rows,
-                            &sites,
-                            &rows,
-                            [width, height],
-                        )
-                    };
-                    (expected, found)
+                    )
                 };
                 assert_eq!(bits(&expected), bits(&found), "band {band}");
             }

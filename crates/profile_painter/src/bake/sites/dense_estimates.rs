@@ -21,10 +21,16 @@ const SIDE: usize = 2;
 /// band.
 #[derive(Default)]
 pub(super) struct DenseEstimates {
+    /// Per pixel of the site rows (row-major, [`SIDE`] columns beyond the domain either side):
+    /// its site's foot (texels, y down), [`FAR`] where it has none.
     foot_x: Vec<f32>,
     foot_y: Vec<f32>,
+    /// Per pixel of the site rows: its site's unit tangent (the normal turned a quarter), 0
+    /// where it has none.
     tangent_x: Vec<f32>,
     tangent_y: Vec<f32>,
+    /// Per texel of the estimate rows: the squared distance (texels²) to the nearest segment of
+    /// its 3 × 3 sites.
     near_sq: Vec<f32>,
     /// Per texel of the estimate rows: the first estimate where `near_sq` settles it (the
     /// distance, negative inside).
@@ -34,6 +40,7 @@ pub(super) struct DenseEstimates {
     solid: Vec<bool>,
     /// The first estimate row.
     first_row: usize,
+    /// The domain's width (texels).
     width: usize,
 }
 

@@ -24,8 +24,9 @@ pub(super) const BAND: f32 = 3.0;
 /// needs a segment without it.
 const STAMP_SLACK: f32 = 1e-3;
 
-/// Side of the square tiles of stamped texels.
-const TILE: usize = 8;
+/// Side of the square tiles of stamped texels; also the texels of a tile row that
+/// [`EdgeSearch::nearest_in_tile_row`] computes side by side.
+pub(super) const TILE: usize = 8;
 
 /// No tile (the edge does not pass near) or no segment (not stamped).
 const NONE: u32 = u32::MAX;
@@ -215,12 +216,19 @@ impl NearField {
         &self.bands[y / (TILE * BAND_TILE_ROWS)]
     }
 
+    /// The segments stamped nearest to the texels of the tile row holding texel (x, y) (per
+    /// texel [`NONE`] where none lies within [`BAND`]); `None` where no tile was stamped there.
+    #[inline(always)]
+    fn stamped_row(&self, x: usize, y: usize) -> Option<&[u32; TILE]> {
+        let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
+        let tile = self.bands.get(y / (TILE * BAND_TILE_ROWS))?.get(tile as usize)?;
+        Some(&tile.segment[y % TILE])
+    }
+
     /// The segment stamped nearest to texel (x, y), if one lies within [`BAND`] of it.
     #[inline(always)]
     fn stamped(&self, x: usize, y: usize) -> Option<u32> {
-        let tile = *self.tile_of.get((y / TILE) * self.tiles_wide + x / TILE)?;
-        let tile = self.bands.get(y / (TILE * BAND_TILE_ROWS))?.get(tile as usize)?;
-        let number = tile.segment[y % TILE][x % TILE];
+        let number = self.stamped_row(x, y)?[x % TILE];
         (number != NONE).then_some(number)
     }
 
@@ -379,8 +387,19 @@ impl NearField {
     }
 }
 
-/// Texels per lane group of [`EdgeSearch::nearest_in_tile_row`]: a tile's row.
-pub(super) const TILE_LANES: usize = TILE;
+/// The distance (texels) from `p` to `segment` (by the stamps' arithmetic) and the unit
+/// gradient of the signed distance there (texel space, y down): away from the nearest point
+/// outside, towards it inside (`solid`), `normal` (the site's) on the edge itself. Both cases
+/// computed and one selected, so that a tile row's lanes run side by side.
+#[inline(always)]
+fn distance_and_gradient(segment: &Segment, p: [f32; 2], solid: bool, normal: [f32; 2]) -> (f32, [f32; 2]) {
+    let (distance_sq, offset) = segment.offset_from(p);
+    let distance = distance_sq.sqrt();
+    // One division: packed divisions with idle lanes are very slow on some CPUs.
+    let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
+    let gradient = if distance > 1e-4 { [offset[0] * inverse, offset[1] * inverse] } else { normal };
+    (distance, gradient)
+}
 
 /// Finds a texel's nearest edge segment from the stamps.
 pub(super) struct EdgeSearch<'a> {
@@ -399,25 +418,15 @@ impl EdgeSearch<'_> {
         let number = self.near.stamped(p[0] as usize, p[1] as usize)?;
         let site = &self.sites.list[number as usize / 2];
         let segment = &SiteSegments::of(site, self.sites).segments[number as usize % 2];
-        // The offset from the nearest point, by the stamps' arithmetic.
-        let (distance_sq, offset) = segment.offset_from(p);
-        let distance = distance_sq.sqrt();
-        let gradient = if distance > 1e-4 {
-            // One division: packed divisions with idle lanes are very slow on some CPUs.
-            let inverse = (if solid { -1.0 } else { 1.0 }) / distance;
-            [offset[0] * inverse, offset[1] * inverse]
-        } else {
-            site.normal
-        };
-        Some((distance, gradient))
+        Some(distance_and_gradient(segment, p, solid, site.normal))
     }
 
     /// [`Self::nearest`] of the texels `bits` (bit k: texel x + k) of the tile row at column
     /// `x` (a multiple of [`TILE`]) and row `y`, `solid[k]` their sides: per texel its distance
     /// and gradient, `None` where no segment lies within [`BAND`] (or the bit is clear). Where
-    /// no lane's segment is a corner's arm, the lanes are computed side by side, each with
-    /// [`Self::nearest`]'s arithmetic (the same bits), so the square roots and divisions of a
-    /// row overlap instead of each waiting for its texel's lookups.
+    /// no lane's segment is a corner's arm, the lanes are computed side by side, each by
+    /// [`Self::nearest`]'s `distance_and_gradient` (the same bits), so the square roots and
+    /// divisions of a row overlap instead of each waiting for its texel's lookups.
     #[inline(always)]
     pub fn nearest_in_tile_row(
         &self,
@@ -435,45 +444,34 @@ impl EdgeSearch<'_> {
                 self.nearest([(x + k) as f32 + 0.5, y as f32 + 0.5], solid[k])
             })
         };
-        let Some(&tile) = self.near.tile_of.get((y / TILE) * self.near.tiles_wide + x / TILE) else {
+        let Some(numbers) = self.near.stamped_row(x, y) else {
             return scalar();
         };
-        let Some(tile) =
-            self.near.bands.get(y / (TILE * BAND_TILE_ROWS)).and_then(|band| band.get(tile as usize))
-        else {
-            return scalar();
-        };
-        let numbers = tile.segment[y % TILE];
+        let present: [bool; TILE] = std::array::from_fn(|k| bits >> k & 1 == 1 && numbers[k] != NONE);
         // Per lane its site's foot and normal; lanes without a segment read site 0 and are
         // dropped at the end.
         let mut foot = [[0.0f32; 2]; TILE];
         let mut normal = [[0.0f32; 2]; TILE];
         let mut any_corner = false;
         for k in 0..TILE {
-            let number = if bits >> k & 1 == 1 && numbers[k] != NONE { numbers[k] } else { 0 };
-            let site = &self.sites.list[number as usize / 2];
+            let site = &self.sites.list[if present[k] { numbers[k] as usize / 2 } else { 0 }];
             any_corner |= self.sites.arms_of(site).is_some();
             (foot[k], normal[k]) = (site.foot, site.normal);
         }
         if any_corner {
             return scalar();
         }
-        let (mut distance, mut gradient) = ([0.0f32; TILE], [[0.0f32; 2]; TILE]);
+        let mut found = [(0.0f32, [0.0f32; 2]); TILE];
         for k in 0..TILE {
-            // `SiteSegments::of` of a plain site and `Segment::offset_from`, lane by lane.
+            // `SiteSegments::of` of a plain site, lane by lane.
             let segment = Segment {
                 centre: foot[k],
                 direction: [-normal[k][1], normal[k][0]],
                 half_length: SEGMENT_HALF_LENGTH,
             };
-            let (distance_sq, offset) = segment.offset_from([(x + k) as f32 + 0.5, y as f32 + 0.5]);
-            distance[k] = distance_sq.sqrt();
-            let inverse = (if solid[k] { -1.0 } else { 1.0 }) / distance[k];
-            gradient[k] =
-                if distance[k] > 1e-4 { [offset[0] * inverse, offset[1] * inverse] } else { normal[k] };
+            found[k] =
+                distance_and_gradient(&segment, [(x + k) as f32 + 0.5, y as f32 + 0.5], solid[k], normal[k]);
         }
-        std::array::from_fn(|k| {
-            (bits >> k & 1 == 1 && numbers[k] != NONE).then_some((distance[k], gradient[k]))
-        })
+        std::array::from_fn(|k| present[k].then_some(found[k]))
     }
 }

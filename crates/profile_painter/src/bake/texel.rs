@@ -4,7 +4,7 @@
 //! ([`TexelSolver::pack_row`]). Both compute the same distances and gradients.
 
 use super::build::Build;
-use super::near_field::{EdgeSearch, TILE_LANES};
+use super::near_field::{EdgeSearch, TILE};
 use super::pack::{byte_in_range, rg_a_word};
 use super::voronoi::{NearestRow, ROW_CHUNK};
 use crate::bake::build::in_build;
@@ -65,12 +65,12 @@ impl TexelSolver<'_> {
     ) {
         let mask = self.search.near.near_mask(x, y, texels);
         // A tile's row of texels at a time (`EdgeSearch::nearest_in_tile_row`).
-        for group in 0..texels.div_ceil(TILE_LANES) {
-            let bits = (mask >> (group * TILE_LANES)) & ((1 << TILE_LANES) - 1);
+        for group in 0..texels.div_ceil(TILE) {
+            let bits = (mask >> (group * TILE)) & ((1 << TILE) - 1);
             if bits == 0 {
                 continue;
             }
-            let first = group * TILE_LANES;
+            let first = group * TILE;
             let solid = std::array::from_fn(|k| sign.get(first + k).is_some_and(|&s| s < 0.0));
             let found = self.search.nearest_in_tile_row(x + first, y, bits, solid);
             for (k, texel) in found.into_iter().enumerate() {

@@ -6,7 +6,7 @@
 //! the same bits.
 
 use super::refine::{SETTLED_WITHIN_NEIGHBOURS_SQ, segment_distance_sq};
-use super::{DomainCoverage, EdgeSite};
+use super::{DomainCoverage, EdgeSite, SiteRows};
 use crate::profile::SOLID_THRESHOLD;
 
 /// Where a pixel without a site keeps its foot: so far that no texel's nearest is there (the
@@ -45,19 +45,21 @@ pub(super) struct DenseEstimates {
 }
 
 impl DenseEstimates {
-    /// Lays out `sites` (those of pixel rows `rows.start − 2 .. rows.end + 2`, any order) for
-    /// estimate rows `rows` of a domain `width` wide, and computes every texel's distance to
-    /// its 3 × 3 sites' segments.
+    /// Lays out the sites of pixel rows `rows.start − 2 .. rows.end + 2` (`sites`, indexed by
+    /// `site_rows`) for estimate rows `rows` of a domain `width` wide, and computes every
+    /// texel's distance to its 3 × 3 sites' segments.
     #[inline(always)]
     pub fn fill(
         &mut self,
         coverage: &DomainCoverage,
         sites: &[EdgeSite],
+        site_rows: &SiteRows,
         rows: std::ops::Range<usize>,
         width: usize,
     ) {
+        let sites = &sites[site_rows.ids_of_rows(rows.start.saturating_sub(SIDE)..rows.end + SIDE)];
         let stride = width + 2 * SIDE;
-        let site_rows = rows.len() + 2 * SIDE;
+        let laid_rows = rows.len() + 2 * SIDE;
         (self.first_row, self.width) = (rows.start, width);
         for (values, fill) in [
             (&mut self.foot_x, FAR),
@@ -66,12 +68,12 @@ impl DenseEstimates {
             (&mut self.tangent_y, 0.0),
         ] {
             values.clear();
-            values.resize(site_rows * stride, fill);
+            values.resize(laid_rows * stride, fill);
         }
         let first_site_row = rows.start as isize - SIDE as isize;
         for site in sites {
             let row = site.pixel.1 as isize - first_site_row;
-            if !(0..site_rows as isize).contains(&row) {
+            if !(0..laid_rows as isize).contains(&row) {
                 continue;
             }
             let index = row as usize * stride + site.pixel.0 as usize + SIDE;
@@ -150,7 +152,6 @@ impl DenseEstimates {
 
 #[cfg(test)]
 mod tests {
-    use super::super::SiteRows;
     use super::super::refine::tests::sites_of_cells;
     use super::*;
     use crate::stress::StressProfile;
@@ -178,9 +179,8 @@ mod tests {
     ) {
         let mut site_rows = SiteRows::default();
         site_rows.rebuild_with(sites, width, height, true);
-        let near = site_rows.ids_of_rows(rows.start.saturating_sub(2)..rows.end + 2);
         let mut dense = DenseEstimates::default();
-        dense.fill(coverage, &sites[near], rows.clone(), width);
+        dense.fill(coverage, sites, &site_rows, rows.clone(), width);
         for py in rows {
             for px in 0..width {
                 let asked = sites

@@ -140,7 +140,7 @@ thread_local! {
     /// domain baked, 8 bytes a texel).
     static ESTIMATES: std::cell::RefCell<FirstEstimates> = std::cell::RefCell::default();
     /// Each bake thread's dense first estimates (where sites are dense), kept from bake to
-    /// bake (a band's rows and four more of the widest domain baked, 20 bytes a texel).
+    /// bake (a band's rows and four more of the widest domain baked, about 25 bytes a texel).
     static DENSE: std::cell::RefCell<DenseEstimates> = std::cell::RefCell::default();
 }
 
@@ -168,6 +168,14 @@ enum Estimates<'a> {
     Lazy(&'a mut FirstEstimates),
 }
 
+impl<'a> Estimates<'a> {
+    /// The estimates for sites indexed by `rows`: all at once where it keeps the grid of site
+    /// ids (sites are dense).
+    fn for_rows(rows: &SiteRows, dense: &'a mut DenseEstimates, lazy: &'a mut FirstEstimates) -> Self {
+        if rows.has_grid() { Self::Dense(dense) } else { Self::Lazy(lazy) }
+    }
+}
+
 impl DomainCoverage<'_> {
     /// Re-estimates every site's normal from the distance to the segments around it: the
     /// coverage gradient is a poor normal where a pixel is barely touched, while that first
@@ -186,8 +194,7 @@ impl DomainCoverage<'_> {
                 let (ids, estimate_rows) = band_of(rows, band, height);
                 DENSE.with_borrow_mut(|dense| {
                     ESTIMATES.with_borrow_mut(|lazy| {
-                        let estimates =
-                            if rows.has_grid() { Estimates::Dense(dense) } else { Estimates::Lazy(lazy) };
+                        let estimates = Estimates::for_rows(rows, dense, lazy);
                         in_build!(
                             build,
                             self.refine_band(estimates, ids, estimate_rows, all, rows, [width, height]),
@@ -241,8 +248,7 @@ impl DomainCoverage<'_> {
         let refined = |site: EdgeSite| (site.foot, site.normal);
         match estimates {
             Estimates::Dense(dense) => {
-                let near = rows.ids_of_rows(estimate_rows.start.saturating_sub(2)..estimate_rows.end + 2);
-                dense.fill(self, &sites[near], estimate_rows, size[0]);
+                dense.fill(self, sites, rows, estimate_rows, size[0]);
                 ids.map(|id| refined(self.refined_site(&sites[id], size, |px, py| dense.estimate(px, py))))
                     .collect()
             }
@@ -338,15 +344,6 @@ pub(super) mod tests {
         sites.sort_by_key(|s| (s.pixel.1, s.pixel.0));
         sites.dedup_by_key(|s| s.pixel);
         sites
-    }
-
-    /// A band's estimates as `rows` has them: all at once where it keeps a grid.
-    fn estimates_of<'a>(
-        rows: &SiteRows,
-        dense: &'a mut DenseEstimates,
-        lazy: &'a mut FirstEstimates,
-    ) -> Estimates<'a> {
-        if rows.has_grid() { Estimates::Dense(dense) } else { Estimates::Lazy(lazy) }
     }
 
     /// The first estimate at pixel (px, py) by trying every site within 2 pixels.
@@ -516,7 +513,7 @@ pub(super) mod tests {
             for band in 0..height.div_ceil(BAND_ROWS) {
                 let (ids, estimate_rows) = band_of(&rows, band, height);
                 let expected = coverage.refine_band(
-                    estimates_of(&rows, &mut portable_dense, &mut portable),
+                    Estimates::for_rows(&rows, &mut portable_dense, &mut portable),
                     ids.clone(),
                     estimate_rows.clone(),
                     &sites,
@@ -526,7 +523,7 @@ pub(super) mod tests {
                 // SAFETY: the CPU has AVX2, checked above.
                 let found = unsafe {
                     coverage.refine_band_avx2(
-                        estimates_of(&rows, &mut avx2_dense, &mut avx2),
+                        Estimates::for_rows(&rows, &mut avx2_dense, &mut avx2),
                         ids,
                         estimate_rows,
                         &sites,
